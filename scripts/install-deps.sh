@@ -12,7 +12,11 @@ PACKAGES=(
   nlohmann-json3-dev                # JSON output
   libfmt-dev                        # formatting
   libgtest-dev libbenchmark-dev     # tests and benchmarks
-  python3                           # the demo's summary table (standard library only)
+  libpagmo-dev                      # optimisers for controller tuning (PSO, CMA-ES, DE, NSGA-II)
+  pybind11-dev                      # the Python module
+  python3 python3-numpy             # the Python module's interpreter and arrays (/usr/bin/python3)
+  python3-matplotlib python3-pil    # figures (PNG/PDF/SVG) and GIF animations
+  python3-pytest                    # the Python tests
 )
 
 missing=()
