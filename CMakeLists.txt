@@ -27,6 +27,8 @@ find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Pagmo REQUIRED)   # PSO, CMA-ES, DE, NSGA-II (controller tuning)
+find_package(TBB REQUIRED)     # pagmo's thread_bfe runs on TBB; we cap its thread count
 
 # --- the library -----------------------------------------------------------------------
 add_library(cdcr
@@ -51,12 +53,13 @@ add_library(cdcr
   src/io/files.cpp
   src/io/results.cpp
   src/io/comparison.cpp
+  src/tuning/optimizer.cpp
 )
 # Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
 # (std::allocator::construct was removed); this one file is C++17, its interface is plain.
 set_source_files_properties(src/integration/integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_include_directories(cdcr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cdcr PUBLIC Eigen3::Eigen fmt::fmt PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(cdcr PUBLIC Eigen3::Eigen fmt::fmt PRIVATE yaml-cpp nlohmann_json::nlohmann_json Pagmo::pagmo TBB::tbb)
 target_compile_definitions(cdcr PUBLIC CDCR_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # --- the command line (thin: parsing and printing only) --------------------------------

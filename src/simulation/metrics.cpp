@@ -22,6 +22,7 @@ ControlMetrics controlMetrics(const ClosedLoopScenario& sc, const ClosedLoopTraj
     m.iae += trapezoid([&](Eigen::Index i) { return std::abs(e(i)); });
     m.ise += trapezoid([&](Eigen::Index i) { return e(i) * e(i); });
     m.itae += trapezoid([&](Eigen::Index i) { return t[i] * std::abs(e(i)); });
+    m.itse += trapezoid([&](Eigen::Index i) { return t[i] * e(i) * e(i); });
     m.control_effort += trapezoid([&](Eigen::Index i) { return tr.u(i, k) * tr.u(i, k); });
     m.steady_state_error = std::max(m.steady_state_error, std::abs(e(rows - 1)));
     const double start = tr.plant.q(0, k), step = sc.setpoint[k] - start;

@@ -41,6 +41,7 @@ TEST(ControlMetrics, FirstOrderResponse) {
   EXPECT_NEAR(m.iae, a * tau * (1 - std::exp(-T / tau)), 1e-9);
   EXPECT_NEAR(m.ise, a * a * tau / 2 * (1 - std::exp(-2 * T / tau)), 1e-11);
   EXPECT_NEAR(m.itae, a * tau * tau * (1 - std::exp(-T / tau) * (1 + T / tau)), 1e-9);
+  EXPECT_NEAR(m.itse, a * a * tau * tau / 4 * (1 - std::exp(-2 * T / tau) * (1 + 2 * T / tau)), 1e-12);
   EXPECT_EQ(m.overshoot, 0.0);
   EXPECT_NEAR(m.rise_time, tau * std::log(9.0), 2e-5);
   EXPECT_NEAR(m.settling_time, tau * std::log(50.0), 2e-5);

@@ -2,7 +2,7 @@
 // trapezoidal rule over the output samples; e_k = theta_k,d - theta_k.
 //
 // Sums over modules: IAE = sum_k int |e_k| dt [rad s], ISE = sum_k int e_k^2 dt [rad^2 s],
-// ITAE = sum_k int t |e_k| dt [rad s^2], control_effort = sum_k int u_k^2 dt [N^2 s].
+// ITAE = sum_k int t |e_k| dt [rad s^2], ITSE = sum_k int t e_k^2 dt [rad^2 s^2], control_effort = sum_k int u_k^2 dt [N^2 s].
 // Over the modules whose set-point differs from their initial angle ("active"), the worst:
 // overshoot [%] of the step theta_d - theta(0); rise_time [s] from 10 % to 90 % of it;
 // settling_time [s], the last time |e| leaves 2 % of it (NaN if it never settles within
@@ -17,7 +17,7 @@
 namespace cdcr {
 
 struct ControlMetrics {
-  double iae = 0, ise = 0, itae = 0;
+  double iae = 0, ise = 0, itae = 0, itse = 0;
   double overshoot = 0;       ///< [%]
   double rise_time = 0;       ///< [s] (NaN if 90 % is never reached)
   double settling_time = 0;   ///< [s] (NaN if it has not settled by the end)

@@ -1,0 +1,299 @@
+#include "cdcr/tuning/optimizer.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/algorithms/de.hpp>
+#include <pagmo/algorithms/nsga2.hpp>
+#include <pagmo/algorithms/pso_gen.hpp>
+#include <pagmo/batch_evaluators/thread_bfe.hpp>
+#include <pagmo/bfe.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+#include <pagmo/utils/multi_objective.hpp>
+#include <stdexcept>
+#include <thread>
+
+#include <tbb/global_control.h>
+
+namespace cdcr::tuning {
+
+Algorithm algorithmFromName(const std::string& name) {
+  if (name == "pso") return Algorithm::Pso;
+  if (name == "cmaes") return Algorithm::Cmaes;
+  if (name == "de") return Algorithm::De;
+  if (name == "nsga2") return Algorithm::Nsga2;
+  throw std::invalid_argument(fmt::format("algorithm.name: '{}' is not one of pso, cmaes, de, nsga2", name));
+}
+
+std::string algorithmName(Algorithm a) {
+  switch (a) {
+    case Algorithm::Pso: return "pso";
+    case Algorithm::Cmaes: return "cmaes";
+    case Algorithm::De: return "de";
+    case Algorithm::Nsga2: return "nsga2";
+  }
+  return "?";
+}
+
+bool usesBatchEvaluator(Algorithm a) { return a == Algorithm::Pso || a == Algorithm::Nsga2; }
+
+void Objective::validate() const {
+  if (lower.empty() || lower.size() != upper.size())
+    throw std::invalid_argument(fmt::format("objective: {} lower and {} upper bounds", lower.size(), upper.size()));
+  for (std::size_t i = 0; i < lower.size(); ++i)
+    if (!(std::isfinite(lower[i]) && std::isfinite(upper[i]) && lower[i] < upper[i]))
+      throw std::invalid_argument(fmt::format("objective: bounds of parameter {} are [{}, {}] (need finite lower < upper)", i,
+                                              lower[i], upper[i]));
+  if (objectives < 1) throw std::invalid_argument(fmt::format("objective: {} objectives", objectives));
+  if (!f) throw std::invalid_argument("objective: no cost function");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kHalted = std::numeric_limits<double>::max();
+
+// State shared by the problem, the batch evaluator and the driver. Bookkeeping (counts,
+// best, generation records) runs on one thread: after each batch (PSO, NSGA-II) or inside
+// the sequential fitness calls (CMA-ES, DE).
+struct Shared {
+  const Objective* objective = nullptr;
+  const OptimizeOptions* options = nullptr;
+  bool batch = false;  // evaluations come through the batch evaluator
+  Clock::time_point t0;
+  std::atomic<bool> halted{false};  // every further candidate gets kHalted
+  std::string halted_by;
+  long evaluations = 0;      // real evaluations
+  long in_generation = 0;    // candidates seen in the current generation
+  double generation_sum = 0; // their first-objective costs (real ones)
+  long generation_real = 0;
+  bool generation_cut = false;
+  int generation = -1;       // completed generations (-1: the initial population is running)
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> best_u;
+  std::vector<GenerationRecord> history;
+  double mean_generation_time = 0;
+  double last_generation_end = 0;
+
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+  bool stopRequested() const { return options->stop && options->stop->load(std::memory_order_relaxed); }
+  long population() const { return options->algorithm.population; }
+
+  std::vector<double> map(const std::vector<double>& u) const {
+    std::vector<double> x(u.size());
+    for (std::size_t i = 0; i < u.size(); ++i) x[i] = objective->lower[i] + u[i] * (objective->upper[i] - objective->lower[i]);
+    return x;
+  }
+  void halt(const std::string& why) {
+    if (halted.exchange(true)) return;
+    halted_by = why;
+  }
+  // Before a generation starts: the budgets.
+  void beforeGeneration() {
+    if (halted) return;
+    if (stopRequested()) return halt("interrupted");
+    if (generation < 0) return;  // the initial population always runs
+    const Budget& b = options->budget;
+    if (b.evaluations > 0 && evaluations + population() > b.evaluations) return halt("evaluations");
+    if (b.wall_time > 0 && elapsed() + mean_generation_time > b.wall_time) return halt("wall_time");
+  }
+  // One candidate's result, in candidate order.
+  void account(const std::vector<double>& u, const std::vector<double>& f) {
+    ++in_generation;
+    if (f[0] == kHalted) {
+      generation_cut = true;
+    } else {
+      ++evaluations;
+      generation_sum += f[0];
+      ++generation_real;
+      if (f[0] < best) best = f[0], best_u = u;
+    }
+    if (in_generation == population()) endGeneration();
+  }
+  void endGeneration() {
+    const double now = elapsed();
+    if (!generation_cut) {
+      ++generation;
+      GenerationRecord r;
+      r.generation = generation;
+      r.evaluations = evaluations;
+      r.best = best;
+      r.mean = generation_sum / static_cast<double>(generation_real);
+      r.wall_time = now;
+      history.push_back(r);
+      if (generation > 0)
+        mean_generation_time = (mean_generation_time * (generation - 1) + (now - last_generation_end)) / generation;
+      if (options->on_generation) {
+        const Budget& b = options->budget;
+        double left = std::numeric_limits<double>::quiet_NaN();
+        if (generation > 0) {
+          left = (b.generations - generation) * mean_generation_time;
+          if (b.wall_time > 0) left = std::min(left, std::max(0.0, b.wall_time - now));
+          if (b.evaluations > 0)
+            left = std::min(left, static_cast<double>((b.evaluations - evaluations) / population()) * mean_generation_time);
+        }
+        options->on_generation(r, left);
+      }
+    }
+    last_generation_end = now;
+    in_generation = 0;
+    generation_sum = 0;
+    generation_real = 0;
+    generation_cut = false;
+  }
+};
+
+std::vector<double> evaluate(const Shared& s, const pagmo::vector_double& u) {
+  const Objective& o = *s.objective;
+  if (s.halted.load(std::memory_order_relaxed) || s.stopRequested())
+    return std::vector<double>(static_cast<std::size_t>(o.objectives), kHalted);
+  std::vector<double> f = o.f(s.map(u));
+  if (f.size() != static_cast<std::size_t>(o.objectives))
+    throw std::logic_error(fmt::format("objective returned {} values, expected {}", f.size(), o.objectives));
+  return f;
+}
+
+// The pagmo problem: the unit box, mapped affinely onto the objective's box, so that every
+// algorithm's step sizes (CMA-ES's sigma0, PSO's max_vel) are fractions of each range.
+struct UnitBoxProblem {
+  std::shared_ptr<Shared> shared;
+  pagmo::vector_double fitness(const pagmo::vector_double& u) const {
+    Shared& s = *shared;
+    if (s.batch) return evaluate(s, u);  // bookkeeping after the batch
+    if (s.in_generation == 0) s.beforeGeneration();
+    std::vector<double> f = evaluate(s, u);
+    s.account(u, f);
+    return f;
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    const std::size_t n = shared->objective->lower.size();
+    return {pagmo::vector_double(n, 0.0), pagmo::vector_double(n, 1.0)};
+  }
+  pagmo::vector_double::size_type get_nobj() const { return static_cast<std::size_t>(shared->objective->objectives); }
+  std::string get_name() const { return "cdcr objective on the unit box"; }
+};
+
+// pagmo's thread_bfe, with the budget check before and the bookkeeping after each batch.
+struct AccountingBfe {
+  std::shared_ptr<Shared> shared;
+  pagmo::vector_double operator()(const pagmo::problem& p, const pagmo::vector_double& dvs) const {
+    Shared& s = *shared;
+    const std::size_t n = p.get_nx(), nf = p.get_nf(), count = dvs.size() / n;
+    if (static_cast<long>(count) != s.population())
+      throw std::logic_error(fmt::format("batch of {} candidates, expected the population of {}", count, s.population()));
+    s.beforeGeneration();
+    pagmo::vector_double f = pagmo::thread_bfe{}(p, dvs);
+    for (std::size_t i = 0; i < count; ++i)
+      s.account(pagmo::vector_double(dvs.begin() + i * n, dvs.begin() + (i + 1) * n),
+                pagmo::vector_double(f.begin() + i * nf, f.begin() + (i + 1) * nf));
+    return f;
+  }
+  std::string get_name() const { return "thread_bfe with cdcr's bookkeeping"; }
+};
+
+pagmo::algorithm makeAlgorithm(const AlgorithmSpec& a, int nobj, unsigned gens, unsigned seed, const pagmo::bfe& bfe) {
+  const bool multi = nobj > 1;
+  if (multi != (a.kind == Algorithm::Nsga2))
+    throw std::invalid_argument(multi ? fmt::format("algorithm.name: {} objectives need nsga2, not {}", nobj, algorithmName(a.kind))
+                                      : "algorithm.name: nsga2 needs two or more objectives");
+  const int np = a.population;
+  try {
+    switch (a.kind) {
+      case Algorithm::Pso: {
+        if (np < 2) throw std::invalid_argument(fmt::format("algorithm.population: {} (PSO needs >= 2)", np));
+        pagmo::pso_gen p(gens, a.pso.omega, a.pso.eta1, a.pso.eta2, a.pso.max_vel, a.pso.variant, a.pso.neighbourhood,
+                         a.pso.neighbourhood_size, false, seed);
+        p.set_bfe(bfe);
+        return pagmo::algorithm{p};
+      }
+      case Algorithm::Cmaes:
+        if (np < 5) throw std::invalid_argument(fmt::format("algorithm.population: {} (CMA-ES needs >= 5)", np));
+        // ftol = xtol = 0: the budget, not pagmo's convergence test, ends the run.
+        return pagmo::algorithm{pagmo::cmaes(gens, -1, -1, -1, -1, a.cmaes.sigma0, 0.0, 0.0, false, /*force_bounds=*/true, seed)};
+      case Algorithm::De:
+        if (np < 5) throw std::invalid_argument(fmt::format("algorithm.population: {} (DE needs >= 5)", np));
+        return pagmo::algorithm{pagmo::de(gens, a.de.F, a.de.CR, a.de.variant, 0.0, 0.0, seed)};
+      case Algorithm::Nsga2: {
+        if (np < 8 || np % 4 != 0)
+          throw std::invalid_argument(fmt::format("algorithm.population: {} (NSGA-II needs a multiple of 4, >= 8)", np));
+        pagmo::nsga2 g(gens, a.nsga2.cr, a.nsga2.eta_c, a.nsga2.m, a.nsga2.eta_m, seed);
+        g.set_bfe(bfe);
+        return pagmo::algorithm{g};
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    if (what.rfind("algorithm.", 0) == 0) throw;
+    throw std::invalid_argument(fmt::format("algorithm ({}): {}", algorithmName(a.kind), what));
+  }
+  throw std::invalid_argument("algorithm: unknown");
+}
+
+}  // namespace
+
+OptimizeResult optimize(const Objective& objective, const OptimizeOptions& options) {
+  objective.validate();
+  const Budget& b = options.budget;
+  if (b.generations < 1) throw std::invalid_argument(fmt::format("budget.generations: {} (need >= 1)", b.generations));
+  if (b.evaluations < 0) throw std::invalid_argument(fmt::format("budget.evaluations: {} (need >= 0; 0: no limit)", b.evaluations));
+  if (!(b.wall_time >= 0) || !std::isfinite(b.wall_time))
+    throw std::invalid_argument(fmt::format("budget.wall_time: {} s (need >= 0; 0: no limit)", b.wall_time));
+  if (options.threads < 0) throw std::invalid_argument(fmt::format("threads: {} (need >= 0; 0: every core)", options.threads));
+  const int nobj = objective.objectives;
+  auto shared = std::make_shared<Shared>();
+  shared->objective = &objective;
+  shared->options = &options;
+  shared->batch = usesBatchEvaluator(options.algorithm.kind);
+  const pagmo::bfe bfe{AccountingBfe{shared}};
+  pagmo::algorithm algo = makeAlgorithm(options.algorithm, nobj, static_cast<unsigned>(b.generations), options.seed, bfe);
+
+  const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+
+  pagmo::problem prob{UnitBoxProblem{shared}};
+  shared->t0 = Clock::now();
+  const auto np = static_cast<pagmo::population::size_type>(options.algorithm.population);
+  pagmo::population pop = shared->batch ? pagmo::population(prob, bfe, np, options.seed) : pagmo::population(prob, np, options.seed);
+  pop = algo.evolve(pop);
+
+  OptimizeResult out;
+  out.history = shared->history;
+  out.evaluations = shared->evaluations;
+  out.generations = std::max(0, shared->generation);
+  out.stopped_by = shared->halted ? shared->halted_by : "generations";
+  out.wall_time = shared->elapsed();
+  if (shared->best_u.empty()) return out;  // interrupted before any evaluation
+  if (nobj == 1) {
+    out.best_x = shared->map(shared->best_u);
+    out.best_f = {shared->best};
+    return out;
+  }
+  // The non-dominated front of the final population, by the first objective.
+  std::vector<pagmo::vector_double> F;
+  std::vector<std::size_t> real;
+  for (std::size_t i = 0; i < pop.size(); ++i)
+    if (pop.get_f()[i][0] != kHalted) real.push_back(i), F.push_back(pop.get_f()[i]);
+  if (F.empty()) return out;
+  const auto fronts = std::get<0>(pagmo::fast_non_dominated_sorting(F));
+  std::vector<std::size_t> idx(fronts.front().begin(), fronts.front().end());
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t c) { return F[a] < F[c] || (F[a] == F[c] && a < c); });
+  for (std::size_t i : idx) {
+    const std::vector<double> x = shared->map(pop.get_x()[real[i]]);
+    if (!out.front_x.empty() && out.front_x.back() == x) continue;  // duplicates
+    out.front_x.push_back(x);
+    out.front_f.push_back(F[i]);
+  }
+  out.best_x = out.front_x.front();
+  out.best_f = out.front_f.front();
+  return out;
+}
+
+}  // namespace cdcr::tuning
