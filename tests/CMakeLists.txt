@@ -21,6 +21,7 @@ add_executable(cdcr_tests
   simulation/metrics_test.cpp
   cli/cli_eval_test.cpp
   tuning/optimizer_test.cpp
+  tuning/tuning_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main nlohmann_json::nlohmann_json)

@@ -114,6 +114,16 @@ struct Grid {
   const std::function<void(std::size_t, double, const Eigen::VectorXd&)>& observer;
   std::size_t next = 1;  // index 0 is delivered before integrating
   Eigen::VectorXd buffer;
+  const OdeSystem* system = nullptr;
+  // The system's own validity test after an accepted step; false (with `why`) ends the run.
+  bool valid(double t, const double* x, std::size_t n, double& t_fail, std::string& why) const {
+    if (!system || !system->check) return true;
+    std::string m = system->check(t, Eigen::Map<const Eigen::VectorXd>(x, static_cast<Eigen::Index>(n)));
+    if (m.empty()) return true;
+    t_fail = t;
+    why = std::move(m);
+    return false;
+  }
 };
 
 // Runs a dense-output stepper over [ta, tb], delivering grid points as it passes them.
@@ -156,6 +166,7 @@ bool runDense(Dense& stepper, Sys sys, State& x, double ta, double tb, const Int
       why = fmt::format("state became non-finite at t = {} s", t_fail);
       return false;
     }
+    if (!grid.valid(stepper.current_time(), &xs[0], xs.size(), t_fail, why)) return false;
     // The step actually taken (a landing step may legitimately be short).
     const double taken = stepper.current_time() - t;
     if (!landing && taken < 1e-14 * std::max(1.0, std::abs(t))) {
@@ -194,6 +205,7 @@ bool runRk4(const Counter& sys, std::vector<double>& x, double ta, double tb, co
         why = fmt::format("state became non-finite at t = {} s", t);
         return false;
       }
+      if (!grid.valid(t, x.data(), x.size(), t_fail, why)) return false;
       if (stats.steps > opt.max_steps) {
         t_fail = t;
         why = fmt::format("step limit of {} steps reached at t = {} s", opt.max_steps, t);
@@ -224,7 +236,7 @@ IntegrationResult integrate(const OdeSystem& system, const Eigen::VectorXd& x0, 
 
   IntegrationResult result;
   const auto start = std::chrono::steady_clock::now();
-  Grid grid{times, observer, 1, Eigen::VectorXd(system.dim)};
+  Grid grid{times, observer, 1, Eigen::VectorXd(system.dim), &system};
   observer(0, times.front(), x0);
   result.outputs = 1;
 

@@ -82,7 +82,9 @@ void law(const ControllerSpec& c, const std::vector<ModuleLaw>& laws, const Eige
       const double in = m.exact_integrator ? z : e[k];
       const auto x = cs.segment(xi, m.fi.states());
       I = m.fi.C.dot(x) + m.fi.D * in;
-      out.cdot.segment(xi, m.fi.states()) = m.fi.A * x + m.fi.B * in;
+      auto rate = out.cdot.segment(xi, m.fi.states());  // no temporaries: this runs at every evaluation
+      rate.noalias() = m.fi.A * x;
+      rate += m.fi.B * in;
       at += m.fi.states();
     } else {
       I = z;
@@ -92,7 +94,9 @@ void law(const ControllerSpec& c, const std::vector<ModuleLaw>& laws, const Eige
     if (m.derivative_filter) {
       const auto y = cs.segment(at, m.fd.states());
       Dt = m.fd.C.dot(y) + m.fd.D * edot[k];
-      out.cdot.segment(at, m.fd.states()) = m.fd.A * y + m.fd.B * edot[k];
+      auto rate = out.cdot.segment(at, m.fd.states());
+      rate.noalias() = m.fd.A * y;
+      rate += m.fd.B * edot[k];
       at += m.fd.states();
     }
     if (m.tf > 0) {  // first-order low-pass on the D term
@@ -141,6 +145,19 @@ struct Actuation {
     return alloc.allocateForce(tau, F);
   }
 };
+
+// An unstable loop can drive the angles to absurd values without any number becoming
+// non-finite: leaving the model's range |theta_k| < 2 l_k / d_k (where the inner cable's
+// length would turn negative) ends the run as diverged. Empty when in range.
+std::string outOfRange(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, double t) {
+  for (int k = 0; k < robot.nq(); ++k) {
+    const double range = 2.0 * robot.modules[k].length / robot.modules[k].cable_distance;
+    if (std::abs(q[k]) > range)
+      return fmt::format("theta{} = {:.4g} rad left the model's range (|theta| < 2 l/d = {:.4g} rad) at t = {} s: "
+                         "the closed loop is unstable", k + 1, q[k], range, t);
+  }
+  return {};
+}
 
 // Keeps the first m samples of every recorded series.
 void truncate(ClosedLoopTrajectory& out, Eigen::Index m) {
@@ -247,18 +264,10 @@ ClosedLoopTrajectory simulateSampled(const ClosedLoopScenario& sc) {
       break;
     }
     x = x1;
-    // An unstable loop can drive the angles to absurd values without any number becoming
-    // non-finite: leaving the model's range |theta_k| < 2 l_k / d_k (where the inner cable's
-    // length would turn negative) ends the run as diverged.
-    for (int k = 0; k < n; ++k) {
-      const double range = 2.0 * robot.modules[k].length / robot.modules[k].cable_distance;
-      if (std::abs(x[k]) > range) {
-        total.status = IntegrationStatus::Diverged;
-        total.end_time = t1;
-        total.message = fmt::format("theta{} = {:.4g} rad left the model's range (|theta| < 2 l/d = {:.4g} rad) at t = {} s: "
-                                    "the sampled loop is unstable", k + 1, x[k], range, t1);
-        break;
-      }
+    if (std::string why = outOfRange(robot, x.head(n), t1); !why.empty()) {
+      total.status = IntegrationStatus::Diverged;
+      total.end_time = t1;
+      total.message = why;
     }
     if (total.status != IntegrationStatus::Ok) break;
   }
@@ -304,6 +313,7 @@ ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& sc) {
     dx.segment(n, n) = qdd;
     dx.tail(ns) = lo.cdot;
   };
+  sys.check = [&](double t, OdeSystem::Vec x) { return outOfRange(robot, x.head(n), t); };
 
   const std::vector<double> times = sc.plant.outputTimes();
   const auto rows = static_cast<Eigen::Index>(times.size());

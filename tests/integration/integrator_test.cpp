@@ -169,3 +169,34 @@ TEST(Integrator, BadOptionsNameTheField) {
 
 }  // namespace
 }  // namespace cdcr
+
+namespace cdcr {
+namespace {
+
+// The system's own validity check ends a run as diverged at the first accepted step past
+// the limit, with the system's message, for every method.
+TEST(Integrator, SystemCheckEndsTheRun) {
+  OdeSystem s;
+  s.dim = 1;
+  s.rhs = [](double, OdeSystem::Vec x, OdeSystem::VecOut dx) { dx[0] = x[0]; };  // x = e^t
+  s.check = [](double t, OdeSystem::Vec x) { return x[0] > 2.0 ? "x > 2 at t = " + std::to_string(t) : std::string(); };
+  std::vector<double> times;
+  for (int i = 0; i <= 100; ++i) times.push_back(0.01 * i);
+  for (IntegrationMethod m : {IntegrationMethod::Dopri5, IntegrationMethod::Rk4, IntegrationMethod::BulirschStoer,
+                              IntegrationMethod::Rosenbrock4}) {
+    IntegratorOptions o;
+    o.method = m;
+    o.step = 1e-3;
+    std::size_t seen = 0;
+    const IntegrationResult r = integrate(s, Eigen::VectorXd::Ones(1), times, o, [&](std::size_t i, double, const Eigen::VectorXd&) { seen = i; });
+    EXPECT_EQ(r.status, IntegrationStatus::Diverged) << toString(m);
+    EXPECT_EQ(r.message.rfind("x > 2", 0), 0u) << r.message;
+    EXPECT_GT(r.end_time, std::log(2.0) - 1e-12) << toString(m);
+    // Checked after accepted steps: Bulirsch-Stoer's long steps notice later.
+    EXPECT_LT(r.end_time, std::log(2.0) + (m == IntegrationMethod::BulirschStoer ? 1.0 : 0.05)) << toString(m);
+    EXPECT_LE(times[seen], r.end_time);  // nothing delivered past the failure
+  }
+}
+
+}  // namespace
+}  // namespace cdcr

@@ -44,6 +44,9 @@ struct OdeSystem {
   int dim = 0;
   std::function<void(double t, Vec x, VecOut dxdt)> rhs;
   std::function<void(double t, Vec x, Eigen::Ref<Eigen::MatrixXd> dfdx)> jacobian;
+  /// Optional validity test after every accepted step: a non-empty message ends the run as
+  /// Diverged with that message (e.g. a state outside the model's range).
+  std::function<std::string(double t, Vec x)> check;
 };
 
 enum class IntegrationStatus { Ok, Diverged };

@@ -1,0 +1,113 @@
+// cdcr tune: controller gains by PSO (or CMA-ES, DE, NSGA-II) over closed-loop scenarios.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "cdcr/io/files.hpp"
+#include "cdcr/io/tuning_yaml.hpp"
+#include "cli_util.hpp"
+#include "commands.hpp"
+
+namespace cdcr::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void onInterrupt(int) { g_stop.store(true); }
+
+struct TuneOptions {
+  std::string file, out;
+  long seed = -1;
+  int threads = -1;
+  std::vector<std::string> set;
+};
+
+std::string duration(double s) {
+  if (!std::isfinite(s)) return "?";
+  if (s < 60) return fmt::format("{:.0f} s", s);
+  return fmt::format("{}:{:02d} min", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+}
+
+int runTune(const TuneOptions& o) {
+  std::vector<std::string> overrides = o.set;
+  if (o.seed >= 0) overrides.push_back(fmt::format("seed={}", o.seed));
+  if (o.threads >= 0) overrides.push_back(fmt::format("threads={}", o.threads));
+  io::TuningFile file;
+  try {
+    file = io::loadTuningFile(o.file, overrides);
+  } catch (const InvalidParameter& e) {
+    throw UsageError(e.what());
+  }
+  const tuning::TuningSpec& spec = file.spec;
+  const int threads = spec.threads > 0 ? spec.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const bool tty = isatty(STDERR_FILENO) == 1;
+  std::cerr << fmt::format("cdcr tune: {} ({}, population {}, {} generations, {} scenarios, {} parameters, seed {}, {} threads)\n",
+                           spec.name, tuning::algorithmName(spec.algorithm.kind), spec.algorithm.population, spec.budget.generations,
+                           spec.scenarios.size(), spec.parameters.size(), spec.seed, threads);
+  g_stop = false;
+  auto previous = std::signal(SIGINT, onInterrupt);
+  auto progress = [&](const tuning::GenerationRecord& r, double left) {
+    const double rate = r.wall_time > 0 ? r.evaluations / r.wall_time : 0.0;
+    const std::string line = fmt::format("gen {:>4}/{}  best {:.6g}  mean {:.6g}  {} evals  {:.1f} evals/s  {} left", r.generation,
+                                         spec.budget.generations, r.best, r.mean, r.evaluations, rate, duration(left));
+    if (tty)
+      std::cerr << "\r\033[K" << line << std::flush;
+    else
+      std::cerr << line << "\n";
+  };
+  tuning::TuningResult result;
+  try {
+    result = tuning::tune(spec, progress, &g_stop);
+  } catch (...) {
+    std::signal(SIGINT, previous);
+    throw;
+  }
+  std::signal(SIGINT, previous);
+  if (tty) std::cerr << "\n";
+  if (result.run.best_x.empty()) {
+    std::cerr << "cdcr tune: interrupted before the first generation completed; nothing written\n";
+    return kFailure;
+  }
+  std::vector<std::pair<std::string, std::string>> files;
+  files.push_back({o.out + "/best.json", io::tuningBestJson(file, result)});
+  files.push_back({o.out + "/run.json", io::tuningRunJson(file, result, threads)});
+  files.push_back({o.out + "/history.csv", io::tuningHistoryCsv(result)});
+  if (spec.algorithm.kind == tuning::Algorithm::Nsga2) files.push_back({o.out + "/pareto.csv", io::tuningParetoCsv(file, result)});
+  const ControllerSpec tuned = tuning::withParameters(spec.scenarios[0].scenario.controller, spec.parameters, result.run.best_x);
+  for (std::size_t i = 0; i < spec.scenarios.size(); ++i)
+    files.push_back({fmt::format("{}/tuned/{}.yaml", o.out, spec.scenarios[i].name), io::tunedScenarioYaml(file, i, tuned)});
+  files.push_back({o.out + "/tuned_compare.yaml", io::tunedComparisonYaml(file, tuned)});
+  io::writeFilesAtomically(files);
+
+  std::cout << fmt::format("{}: {} after {} generations, {} evaluations in {:.1f} s ({:.1f} evaluations/s)\n", spec.name,
+                           result.run.stopped_by == "generations" ? "done" : "stopped by " + result.run.stopped_by, result.run.generations,
+                           result.run.evaluations, result.run.wall_time, result.run.evaluations / std::max(1e-9, result.run.wall_time));
+  for (std::size_t i = 0; i < result.parameter_names.size(); ++i)
+    std::cout << fmt::format("  {:<8} = {:.6g}\n", result.parameter_names[i], result.run.best_x[i]);
+  std::cout << fmt::format("  cost     = {:.6g}\n", result.best.cost);
+  for (const tuning::ScenarioOutcome& s : result.best.scenarios)
+    std::cout << fmt::format("  {:<22} {:<8} cost {:.6g}\n", s.name, s.status, s.cost);
+  std::cout << fmt::format("-> {}\n", o.out);
+  return result.run.stopped_by == "interrupted" ? kFailure : kOk;
+}
+
+}  // namespace
+
+Command addTuneCommand(CLI::App& app) {
+  auto o = std::make_shared<TuneOptions>();
+  CLI::App* sub = app.add_subcommand("tune", "Tune controller gains by PSO, CMA-ES, DE or NSGA-II (pagmo2) on closed-loop scenarios");
+  sub->add_option("file", o->file, "Tuning file (YAML, see docs/tuning-file.md)")->required();
+  sub->add_option("--out", o->out, "Output folder: best.json, run.json, history.csv, pareto.csv (NSGA-II), tuned/*.yaml, tuned_compare.yaml")
+      ->required();
+  sub->add_option("--seed", o->seed, "Seed (overrides the file's `seed`)")->check(CLI::Range(0L, 4294967295L));
+  sub->add_option("--threads", o->threads, "Threads (overrides the file's `threads`; 0: every core)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--set", o->set, "Override a key of the tuning file: key.path=value (YAML value); repeatable");
+  return {sub, [o] { return runTune(*o); }};
+}
+
+}  // namespace cdcr::cli

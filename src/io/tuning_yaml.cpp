@@ -1,0 +1,319 @@
+#include "cdcr/io/tuning_yaml.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cdcr/io/scenario_yaml.hpp"
+#include "yaml_util.hpp"
+
+namespace cdcr::io {
+namespace {
+using namespace detail;
+namespace fs = std::filesystem;
+
+std::string resolve(const std::string& base, const std::string& f) {
+  return fs::path(f).is_absolute() || base.empty() ? f : (fs::path(base) / f).string();
+}
+
+std::string g17(double v) { return fmt::format("{:.17g}", v); }
+
+nlohmann::ordered_json jnum(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
+
+nlohmann::ordered_json metricsJson(const ControlMetrics& m) {
+  return {{"IAE", m.iae},
+          {"ISE", m.ise},
+          {"ITAE", m.itae},
+          {"ITSE", m.itse},
+          {"overshoot", m.overshoot},
+          {"rise_time", jnum(m.rise_time)},
+          {"settling_time", jnum(m.settling_time)},
+          {"steady_state_error", m.steady_state_error},
+          {"peak_tension", m.peak_tension},
+          {"control_effort", m.control_effort}};
+}
+
+nlohmann::ordered_json outcomeJson(const tuning::CandidateOutcome& o, const std::vector<tuning::TuningScenario>& sc) {
+  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < o.scenarios.size(); ++i) {
+    const tuning::ScenarioOutcome& s = o.scenarios[i];
+    nlohmann::ordered_json j = {{"scenario", s.name}, {"weight", sc[i].weight}, {"status", s.status}, {"cost", s.cost}};
+    if (!s.message.empty()) j["message"] = s.message;
+    if (s.status == "ok") j["metrics"] = metricsJson(s.metrics);
+    arr.push_back(j);
+  }
+  return arr;
+}
+
+nlohmann::ordered_json gainsJson(const ControllerSpec& c) {
+  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+  for (const PidGains& g : c.modules) arr.push_back({{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"lambda", g.lambda}, {"mu", g.mu}});
+  return arr;
+}
+
+}  // namespace
+
+TuningFile loadTuningFile(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root = loadDocument(readTextFile(path, "tuning file"), path, "tuning file");
+  Ctx ctx{path, {}};
+  for (const std::string& o : overrides) {
+    applyOverride(root, o);
+    ctx.overridden.push_back(o.substr(0, o.find('=')));
+  }
+  const std::string base = fs::path(path).parent_path().string();
+  return locatedYamlErrors(path, [&] {
+    rejectUnknownKeys(ctx, root, "",
+                      {"name", "description", "scenarios", "set", "parameters", "cost", "objectives", "algorithm", "budget", "seed",
+                       "threads"});
+    TuningFile f;
+    f.source = path;
+    tuning::TuningSpec& spec = f.spec;
+    spec.name = root["name"] ? text(ctx, root["name"], "name") : fs::path(path).stem().string();
+    if (const YAML::Node set = root["set"]) {
+      if (!set.IsSequence()) ctx.fail(set, "set", "expected a list of key.path=value assignments");
+      for (std::size_t j = 0; j < set.size(); ++j) f.set.push_back(text(ctx, set[j], fmt::format("set[{}]", j)));
+    }
+    const YAML::Node sc = root["scenarios"];
+    if (!sc || !sc.IsSequence() || sc.size() == 0) ctx.fail(sc ? sc : root, "scenarios", "expected a non-empty list of closed-loop scenario files");
+    for (std::size_t i = 0; i < sc.size(); ++i) {
+      const std::string p = fmt::format("scenarios[{}]", i);
+      std::string file;
+      double weight = 1.0;
+      if (sc[i].IsMap()) {
+        rejectUnknownKeys(ctx, sc[i], p, {"file", "weight"});
+        if (!sc[i]["file"]) ctx.fail(sc[i], p + ".file", "missing");
+        file = text(ctx, sc[i]["file"], p + ".file");
+        if (sc[i]["weight"]) weight = number(ctx, sc[i]["weight"], p + ".weight");
+        if (!(weight > 0)) ctx.fail(sc[i]["weight"], p + ".weight", fmt::format("must be > 0, got {}", weight));
+      } else {
+        file = text(ctx, sc[i], p);
+      }
+      file = resolve(base, file);
+      ScenarioFile loaded;
+      try {
+        loaded = loadScenario(file, f.set);
+      } catch (const InvalidParameter& e) {
+        ctx.fail(sc[i], p, e.what());
+      }
+      if (!loaded.closed_loop) ctx.fail(sc[i], p, fmt::format("{} is not a closed-loop scenario (no controller block)", file));
+      f.scenario_files.push_back(file);
+      spec.scenarios.push_back({loaded.closed_loop->plant.name, *loaded.closed_loop, weight});
+    }
+    const YAML::Node ps = root["parameters"];
+    if (!ps || !ps.IsMap() || ps.size() == 0) ctx.fail(ps ? ps : root, "parameters", "expected a mapping of name: [min, max]");
+    for (const auto& kv : ps) {
+      const std::string name = kv.first.Scalar(), p = "parameters." + name;
+      tuning::FreeParameter fp;
+      fp.name = name;
+      const YAML::Node v = kv.second;
+      if (v.IsSequence()) {
+        const std::vector<double> b = numbers(ctx, v, p);
+        if (b.size() != 2) ctx.fail(v, p, fmt::format("expected [min, max], got {} numbers", b.size()));
+        fp.lower = b[0], fp.upper = b[1];
+      } else {
+        rejectUnknownKeys(ctx, v, p, {"min", "max", "scale"});
+        if (!v["min"] || !v["max"]) ctx.fail(v, p, "expected min and max");
+        fp.lower = number(ctx, v["min"], p + ".min");
+        fp.upper = number(ctx, v["max"], p + ".max");
+        if (v["scale"]) {
+          const std::string s = text(ctx, v["scale"], p + ".scale");
+          if (s != "linear" && s != "log") ctx.fail(v["scale"], p + ".scale", fmt::format("'{}' is not linear or log", s));
+          fp.log_scale = s == "log";
+        }
+      }
+      spec.parameters.push_back(fp);
+    }
+    if (const YAML::Node c = root["cost"]) {
+      rejectUnknownKeys(ctx, c, "cost", {"metric", "penalties", "diverged"});
+      if (c["metric"]) spec.cost.metric = text(ctx, c["metric"], "cost.metric");
+      if (c["diverged"]) spec.cost.diverged = number(ctx, c["diverged"], "cost.diverged");
+      if (const YAML::Node pen = c["penalties"]) {
+        rejectUnknownKeys(ctx, pen, "cost.penalties", {"overshoot", "settling_time", "peak_tension", "control_effort"});
+        if (pen["overshoot"]) spec.cost.overshoot = number(ctx, pen["overshoot"], "cost.penalties.overshoot");
+        if (pen["settling_time"]) spec.cost.settling_time = number(ctx, pen["settling_time"], "cost.penalties.settling_time");
+        if (pen["peak_tension"]) spec.cost.peak_tension = number(ctx, pen["peak_tension"], "cost.penalties.peak_tension");
+        if (pen["control_effort"]) spec.cost.control_effort = number(ctx, pen["control_effort"], "cost.penalties.control_effort");
+      }
+    }
+    if (const YAML::Node o = root["objectives"]) {
+      if (!o.IsSequence()) ctx.fail(o, "objectives", "expected a list of names");
+      for (std::size_t i = 0; i < o.size(); ++i) spec.objectives.push_back(text(ctx, o[i], fmt::format("objectives[{}]", i)));
+    }
+    if (const YAML::Node a = root["algorithm"]) {
+      rejectUnknownKeys(ctx, a, "algorithm", {"name", "population", "pso", "cmaes", "de", "nsga2"});
+      tuning::AlgorithmSpec& al = spec.algorithm;
+      if (a["name"]) {
+        try {
+          al.kind = tuning::algorithmFromName(text(ctx, a["name"], "algorithm.name"));
+        } catch (const std::invalid_argument& e) {
+          ctx.failAt(a["name"], e.what());
+        }
+      }
+      if (a["population"]) al.population = static_cast<int>(integer(ctx, a["population"], "algorithm.population"));
+      auto unsignedOf = [&](const YAML::Node& n, const std::string& p) {
+        const long v = integer(ctx, n, p);
+        if (v < 0) ctx.fail(n, p, fmt::format("must be >= 0, got {}", v));
+        return static_cast<unsigned>(v);
+      };
+      if (const YAML::Node p = a["pso"]) {
+        rejectUnknownKeys(ctx, p, "algorithm.pso", {"omega", "eta1", "eta2", "max_vel", "variant", "neighbourhood", "neighbourhood_size"});
+        if (p["omega"]) al.pso.omega = number(ctx, p["omega"], "algorithm.pso.omega");
+        if (p["eta1"]) al.pso.eta1 = number(ctx, p["eta1"], "algorithm.pso.eta1");
+        if (p["eta2"]) al.pso.eta2 = number(ctx, p["eta2"], "algorithm.pso.eta2");
+        if (p["max_vel"]) al.pso.max_vel = number(ctx, p["max_vel"], "algorithm.pso.max_vel");
+        if (p["variant"]) al.pso.variant = unsignedOf(p["variant"], "algorithm.pso.variant");
+        if (const YAML::Node nb = p["neighbourhood"]) {
+          const std::string s = text(ctx, nb, "algorithm.pso.neighbourhood");
+          const std::vector<std::string> names = {"gbest", "lbest", "von_neumann", "adaptive_random"};
+          const auto it = std::find(names.begin(), names.end(), s);
+          if (it == names.end()) ctx.fail(nb, "algorithm.pso.neighbourhood", fmt::format("'{}' is not one of {}", s, fmt::join(names, ", ")));
+          al.pso.neighbourhood = static_cast<unsigned>(it - names.begin()) + 1;
+        }
+        if (p["neighbourhood_size"]) al.pso.neighbourhood_size = unsignedOf(p["neighbourhood_size"], "algorithm.pso.neighbourhood_size");
+      }
+      if (const YAML::Node p = a["cmaes"]) {
+        rejectUnknownKeys(ctx, p, "algorithm.cmaes", {"sigma0"});
+        if (p["sigma0"]) al.cmaes.sigma0 = number(ctx, p["sigma0"], "algorithm.cmaes.sigma0");
+      }
+      if (const YAML::Node p = a["de"]) {
+        rejectUnknownKeys(ctx, p, "algorithm.de", {"F", "CR", "variant"});
+        if (p["F"]) al.de.F = number(ctx, p["F"], "algorithm.de.F");
+        if (p["CR"]) al.de.CR = number(ctx, p["CR"], "algorithm.de.CR");
+        if (p["variant"]) al.de.variant = unsignedOf(p["variant"], "algorithm.de.variant");
+      }
+      if (const YAML::Node p = a["nsga2"]) {
+        rejectUnknownKeys(ctx, p, "algorithm.nsga2", {"cr", "eta_c", "m", "eta_m"});
+        if (p["cr"]) al.nsga2.cr = number(ctx, p["cr"], "algorithm.nsga2.cr");
+        if (p["eta_c"]) al.nsga2.eta_c = number(ctx, p["eta_c"], "algorithm.nsga2.eta_c");
+        if (p["m"]) al.nsga2.m = number(ctx, p["m"], "algorithm.nsga2.m");
+        if (p["eta_m"]) al.nsga2.eta_m = number(ctx, p["eta_m"], "algorithm.nsga2.eta_m");
+      }
+    }
+    if (const YAML::Node b = root["budget"]) {
+      rejectUnknownKeys(ctx, b, "budget", {"generations", "evaluations", "wall_time"});
+      if (b["generations"]) spec.budget.generations = static_cast<int>(integer(ctx, b["generations"], "budget.generations"));
+      if (b["evaluations"]) spec.budget.evaluations = integer(ctx, b["evaluations"], "budget.evaluations");
+      if (b["wall_time"]) spec.budget.wall_time = number(ctx, b["wall_time"], "budget.wall_time");
+    }
+    if (root["seed"]) {
+      const long s = integer(ctx, root["seed"], "seed");
+      if (s < 0 || s > 4294967295L) ctx.fail(root["seed"], "seed", fmt::format("must be in [0, 2^32), got {}", s));
+      spec.seed = static_cast<unsigned>(s);
+    }
+    if (root["threads"]) spec.threads = static_cast<int>(integer(ctx, root["threads"], "threads"));
+    try {
+      tuning::TuningSpec checked = spec;
+      if (checked.algorithm.kind == tuning::Algorithm::Nsga2 && checked.objectives.empty()) checked.objectives = {"cost", "control_effort"};
+      checked.validate();
+    } catch (const std::invalid_argument& e) {
+      // Name the file; the message names the key.
+      const std::string what = e.what();
+      const std::string key = what.substr(0, what.find(':'));
+      for (const std::string& o : ctx.overridden)
+        if (key == o || key.rfind(o + ".", 0) == 0) throw InvalidParameter(fmt::format("--set {}", what));
+      throw InvalidParameter(fmt::format("{}: {}", path, what));
+    }
+    return f;
+  });
+}
+
+std::string gainsOverride(const ControllerSpec& c) {
+  std::vector<std::string> mods;
+  for (const PidGains& g : c.modules)
+    mods.push_back(fmt::format("{{kp: {}, ki: {}, kd: {}, lambda: {}, mu: {}}}", g17(g.kp), g17(g.ki), g17(g.kd), g17(g.lambda), g17(g.mu)));
+  return fmt::format("controller.gains=[{}]", fmt::join(mods, ", "));
+}
+
+std::string tuningBestJson(const TuningFile& file, const tuning::TuningResult& r) {
+  nlohmann::ordered_json j;
+  j["name"] = file.spec.name;
+  j["algorithm"] = tuning::algorithmName(file.spec.algorithm.kind);
+  j["seed"] = file.spec.seed;
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < r.parameter_names.size() && i < r.run.best_x.size(); ++i) params[r.parameter_names[i]] = r.run.best_x[i];
+  j["params"] = params;
+  j["cost"] = r.run.best_f.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.best.cost);
+  if (!file.spec.objectives.empty() || file.spec.algorithm.kind == tuning::Algorithm::Nsga2) j["objectives"] = r.best.objectives;
+  if (!r.run.best_x.empty()) {
+    const ControllerSpec tuned =
+        tuning::withParameters(file.spec.scenarios[0].scenario.controller, file.spec.parameters, r.run.best_x);
+    j["gains"] = gainsJson(tuned);
+  }
+  j["scenarios"] = outcomeJson(r.best, file.spec.scenarios);
+  j["generations"] = r.run.generations;
+  j["evaluations"] = r.run.evaluations;
+  j["stopped_by"] = r.run.stopped_by;
+  if (!r.front.empty()) j["pareto_front_size"] = r.front.size();
+  return j.dump(2) + "\n";
+}
+
+std::string tuningRunJson(const TuningFile& file, const tuning::TuningResult& r, int threads) {
+  nlohmann::ordered_json j;
+  j["name"] = file.spec.name;
+  j["threads"] = threads;
+  j["wall_time"] = r.run.wall_time;
+  j["evaluations"] = r.run.evaluations;
+  j["evaluations_per_second"] = r.run.wall_time > 0 ? r.run.evaluations / r.run.wall_time : 0.0;
+  j["simulations_per_second"] = r.run.wall_time > 0 ? r.run.evaluations * file.spec.scenarios.size() / r.run.wall_time : 0.0;
+  j["generations"] = r.run.generations;
+  j["stopped_by"] = r.run.stopped_by;
+  return j.dump(2) + "\n";
+}
+
+std::string tuningHistoryCsv(const tuning::TuningResult& r) {
+  std::string out = "generation,evaluations,best_cost,mean_cost,wall_time_s\n";
+  for (const tuning::GenerationRecord& g : r.run.history)
+    out += fmt::format("{},{},{},{},{:.6g}\n", g.generation, g.evaluations, g17(g.best), g17(g.mean), g.wall_time);
+  return out;
+}
+
+std::string tuningParetoCsv(const TuningFile& file, const tuning::TuningResult& r) {
+  std::vector<std::string> head = file.spec.objectives.empty() ? std::vector<std::string>{"cost", "control_effort"} : file.spec.objectives;
+  for (const std::string& p : r.parameter_names) head.push_back(p);
+  std::string out = fmt::format("{}\n", fmt::join(head, ","));
+  for (std::size_t i = 0; i < r.run.front_x.size(); ++i) {
+    std::vector<std::string> cells;
+    for (double v : r.run.front_f[i]) cells.push_back(g17(v));
+    for (double v : r.run.front_x[i]) cells.push_back(g17(v));
+    out += fmt::format("{}\n", fmt::join(cells, ","));
+  }
+  return out;
+}
+
+std::string tunedScenarioYaml(const TuningFile& file, std::size_t i, const ControllerSpec& tuned) {
+  const std::string& src = file.scenario_files.at(i);
+  YAML::Node root = loadDocument(readTextFile(src, "scenario file"), src, "scenario file");
+  for (const std::string& o : file.set) applyOverride(root, o);
+  applyOverride(root, gainsOverride(tuned));
+  const std::string base = fs::path(src).parent_path().string();
+  if (root["robot"] && root["robot"].IsMap() && root["robot"]["file"])
+    root["robot"]["file"] = fs::absolute(resolve(base, root["robot"]["file"].Scalar())).lexically_normal().string();
+  root["name"] = file.spec.scenarios[i].name + "_tuned";
+  YAML::Emitter em;
+  em.SetDoublePrecision(17);
+  em << root;
+  return fmt::format("# {} with the gains tuned by {} ({}), written by cdcr tune.\n{}\n", src, file.source, file.spec.name, em.c_str());
+}
+
+std::string tunedComparisonYaml(const TuningFile& file, const ControllerSpec& tuned) {
+  YAML::Node root;
+  root["name"] = file.spec.name + "_compare";
+  for (const std::string& f : file.scenario_files) root["scenarios"].push_back(fs::absolute(f).lexically_normal().string());
+  YAML::Node start, best;
+  const std::string base = file.spec.scenarios.front().scenario.controller.name;
+  start["label"] = base;
+  best["label"] = base + "-tuned";
+  start["set"] = YAML::Node(YAML::NodeType::Sequence);
+  for (const std::string& o : file.set) start["set"].push_back(o), best["set"].push_back(o);
+  best["set"].push_back(gainsOverride(tuned));
+  root["controllers"].push_back(start);
+  root["controllers"].push_back(best);
+  YAML::Emitter em;
+  em << root;
+  return fmt::format("# The starting controller of {} against the tuned one, written by cdcr tune.\n"
+                     "# cdcr compare THIS_FILE --out DIR\n{}\n",
+                     file.source, em.c_str());
+}
+
+}  // namespace cdcr::io

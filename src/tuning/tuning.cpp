@@ -1,0 +1,235 @@
+#include "cdcr/tuning/tuning.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include <tbb/parallel_for.h>
+
+namespace cdcr::tuning {
+namespace {
+
+const std::vector<std::string> kGainNames = {"kp", "ki", "kd", "lambda", "mu"};
+const std::vector<std::string> kMetricNames = {"itae", "iae", "ise", "itse"};
+const std::vector<std::string> kObjectiveNames = {"cost",          "itae",         "iae",          "ise",
+                                                  "itse",          "overshoot",    "settling_time", "peak_tension",
+                                                  "control_effort", "steady_state_error"};
+
+bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+// "kp" -> (kp, -1: every module); "kp_2" -> (kp, 1)
+std::pair<std::string, int> splitName(const std::string& name) {
+  const auto us = name.rfind('_');
+  if (us != std::string::npos && us + 1 < name.size() &&
+      name.find_first_not_of("0123456789", us + 1) == std::string::npos) {
+    return {name.substr(0, us), std::stoi(name.substr(us + 1)) - 1};
+  }
+  return {name, -1};
+}
+
+double& gainField(PidGains& g, const std::string& field) {
+  if (field == "kp") return g.kp;
+  if (field == "ki") return g.ki;
+  if (field == "kd") return g.kd;
+  if (field == "lambda") return g.lambda;
+  return g.mu;
+}
+
+double metricValue(const ControlMetrics& m, const std::string& name, double duration) {
+  if (name == "itae") return m.itae;
+  if (name == "iae") return m.iae;
+  if (name == "ise") return m.ise;
+  if (name == "itse") return m.itse;
+  if (name == "overshoot") return m.overshoot;
+  if (name == "settling_time") return std::isnan(m.settling_time) ? duration : m.settling_time;
+  if (name == "peak_tension") return m.peak_tension;
+  if (name == "control_effort") return m.control_effort;
+  if (name == "steady_state_error") return m.steady_state_error;
+  throw std::logic_error("unknown metric " + name);
+}
+
+double divergedCost(const CostSpec& c, double end_time, double duration) {
+  return c.diverged * (2.0 - std::clamp(end_time / duration, 0.0, 1.0));
+}
+
+ScenarioOutcome runScenario(const TuningSpec& spec, const TuningScenario& ts, const ControllerSpec& controller) {
+  ScenarioOutcome o;
+  o.name = ts.name;
+  const double T = ts.scenario.plant.duration;
+  try {
+    ClosedLoopScenario sc = ts.scenario;
+    sc.controller = controller;
+    const ClosedLoopTrajectory tr = simulateClosedLoop(sc);
+    o.end_time = tr.plant.integration.end_time;
+    if (tr.plant.integration.status != IntegrationStatus::Ok) {
+      o.status = "diverged";
+      o.message = tr.plant.integration.message;
+      o.cost = divergedCost(spec.cost, o.end_time, T);
+      return o;
+    }
+    o.metrics = controlMetrics(sc, tr);
+    const CostSpec& c = spec.cost;
+    o.cost = metricValue(o.metrics, c.metric, T) + c.overshoot * o.metrics.overshoot +
+             c.settling_time * metricValue(o.metrics, "settling_time", T) + c.peak_tension * o.metrics.peak_tension +
+             c.control_effort * o.metrics.control_effort;
+    o.status = std::isfinite(o.cost) ? "ok" : "failed";
+    if (!std::isfinite(o.cost)) {
+      o.message = "non-finite cost";
+      o.cost = divergedCost(spec.cost, 0.0, T);
+    }
+  } catch (const std::exception& e) {  // e.g. an order the fractional operators reject
+    o.status = "failed";
+    o.message = e.what();
+    o.cost = divergedCost(spec.cost, 0.0, T);
+  }
+  return o;
+}
+
+}  // namespace
+
+void TuningSpec::validate() const {
+  if (scenarios.empty()) throw std::invalid_argument("scenarios: at least one closed-loop scenario is needed");
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const double w = scenarios[i].weight;
+    if (!(w > 0) || !std::isfinite(w)) throw std::invalid_argument(fmt::format("scenarios[{}].weight: {} (need a finite number > 0)", i, w));
+    if (scenarios[i].scenario.plant.robot.nq() != scenarios[0].scenario.plant.robot.nq())
+      throw std::invalid_argument(fmt::format("scenarios[{}]: {} modules, scenarios[0] has {}", i,
+                                              scenarios[i].scenario.plant.robot.nq(), scenarios[0].scenario.plant.robot.nq()));
+  }
+  const int nq = scenarios[0].scenario.plant.robot.nq();
+  if (parameters.empty()) throw std::invalid_argument("parameters: at least one free parameter is needed");
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    const FreeParameter& p = parameters[i];
+    const std::string at = fmt::format("parameters.{}", p.name);
+    const auto [field, module] = splitName(p.name);
+    if (!contains(kGainNames, field))
+      throw std::invalid_argument(fmt::format("{}: unknown parameter (kp, ki, kd, lambda, mu, or e.g. kp_1 for one module)", at));
+    if (module >= nq || module < -1) throw std::invalid_argument(fmt::format("{}: the robot has {} modules", at, nq));
+    if (!(std::isfinite(p.lower) && std::isfinite(p.upper) && p.lower < p.upper))
+      throw std::invalid_argument(fmt::format("{}: bounds [{}, {}] (need finite min < max)", at, p.lower, p.upper));
+    if ((field == "kp" || field == "ki" || field == "kd") && p.lower < 0)
+      throw std::invalid_argument(fmt::format("{}: min {}: gains must be >= 0", at, p.lower));
+    if (p.log_scale && !(p.lower > 0)) throw std::invalid_argument(fmt::format("{}: log scale needs min > 0, got {}", at, p.lower));
+    if ((field == "lambda" || field == "mu") && !(p.lower > 0 && p.upper < 2))
+      throw std::invalid_argument(fmt::format("{}: bounds [{}, {}]: the orders must stay in (0, 2)", at, p.lower, p.upper));
+    for (std::size_t j = 0; j < i; ++j) {
+      const auto [f2, m2] = splitName(parameters[j].name);
+      if (f2 == field && (m2 == module || m2 == -1 || module == -1))
+        throw std::invalid_argument(fmt::format("{}: overlaps parameters.{}", at, parameters[j].name));
+    }
+  }
+  if (!contains(kMetricNames, cost.metric))
+    throw std::invalid_argument(fmt::format("cost.metric: '{}' is not one of itae, iae, ise, itse", cost.metric));
+  for (auto [name, v] : {std::pair{"overshoot", cost.overshoot}, {"settling_time", cost.settling_time},
+                         {"peak_tension", cost.peak_tension}, {"control_effort", cost.control_effort}})
+    if (!(v >= 0) || !std::isfinite(v)) throw std::invalid_argument(fmt::format("cost.penalties.{}: {} (need a finite number >= 0)", name, v));
+  if (!(cost.diverged > 0) || !std::isfinite(cost.diverged))
+    throw std::invalid_argument(fmt::format("cost.diverged: {} (need a finite number > 0)", cost.diverged));
+  for (const std::string& o : objectives)
+    if (!contains(kObjectiveNames, o))
+      throw std::invalid_argument(fmt::format("objectives: '{}' is not one of cost, itae, iae, ise, itse, overshoot, settling_time, "
+                                              "peak_tension, control_effort, steady_state_error", o));
+  if (!objectives.empty() && algorithm.kind != Algorithm::Nsga2)
+    throw std::invalid_argument(fmt::format("objectives: only nsga2 takes several objectives (algorithm is {})", algorithmName(algorithm.kind)));
+  if (algorithm.kind == Algorithm::Nsga2 && objectives.size() == 1)
+    throw std::invalid_argument("objectives: nsga2 needs two or more");
+  if (threads < 0) throw std::invalid_argument(fmt::format("threads: {} (need >= 0; 0: every core)", threads));
+  if (budget.generations < 1) throw std::invalid_argument(fmt::format("budget.generations: {} (need >= 1)", budget.generations));
+  if (budget.evaluations < 0)
+    throw std::invalid_argument(fmt::format("budget.evaluations: {} (need >= 0; 0: no limit)", budget.evaluations));
+  if (!(budget.wall_time >= 0) || !std::isfinite(budget.wall_time))
+    throw std::invalid_argument(fmt::format("budget.wall_time: {} s (need >= 0; 0: no limit)", budget.wall_time));
+  for (const TuningScenario& s : scenarios) s.scenario.validate();
+}
+
+ControllerSpec withParameters(const ControllerSpec& base, const std::vector<FreeParameter>& parameters,
+                              const std::vector<double>& values) {
+  ControllerSpec c = base;
+  c.name = base.name + " (tuned)";
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    const auto [field, module] = splitName(parameters[i].name);
+    for (int k = 0; k < static_cast<int>(c.modules.size()); ++k)
+      if (module < 0 || module == k) gainField(c.modules[static_cast<std::size_t>(k)], field) = values[i];
+  }
+  return c;
+}
+
+CandidateOutcome evaluateCandidate(const TuningSpec& spec, const std::vector<double>& values, bool parallel) {
+  CandidateOutcome out;
+  const std::size_t n = spec.scenarios.size();
+  out.scenarios.resize(n);
+  auto one = [&](std::size_t i) {
+    out.scenarios[i] = runScenario(spec, spec.scenarios[i], withParameters(spec.scenarios[i].scenario.controller, spec.parameters, values));
+  };
+  if (parallel && n > 1) {
+    tbb::parallel_for(std::size_t{0}, n, one);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) one(i);
+  }
+  for (std::size_t i = 0; i < n; ++i) out.cost += spec.scenarios[i].weight * out.scenarios[i].cost;  // in order
+  if (spec.objectives.empty()) {
+    out.objectives = {out.cost};
+    return out;
+  }
+  for (const std::string& name : spec.objectives) {
+    if (name == "cost") {
+      out.objectives.push_back(out.cost);
+      continue;
+    }
+    double s = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const ScenarioOutcome& o = out.scenarios[i];
+      const double T = spec.scenarios[i].scenario.plant.duration;
+      s += spec.scenarios[i].weight * (o.status == "ok" ? metricValue(o.metrics, name, T) : divergedCost(spec.cost, o.end_time, T));
+    }
+    out.objectives.push_back(s);
+  }
+  return out;
+}
+
+TuningResult tune(const TuningSpec& spec_in, const std::function<void(const GenerationRecord&, double)>& on_generation,
+                  const std::atomic<bool>* stop) {
+  TuningSpec spec = spec_in;
+  if (spec.algorithm.kind == Algorithm::Nsga2 && spec.objectives.empty()) spec.objectives = {"cost", "control_effort"};
+  spec.validate();
+  // Every scenario's controller must have the structure the parameters need (a gain per module).
+  for (const TuningScenario& s : spec.scenarios)
+    if (static_cast<int>(s.scenario.controller.modules.size()) != s.scenario.plant.robot.nq())
+      throw std::invalid_argument(fmt::format("{}: the controller has {} modules' gains, the robot {} modules", s.name,
+                                              s.scenario.controller.modules.size(), s.scenario.plant.robot.nq()));
+  const std::size_t d = spec.parameters.size();
+  auto toValues = [&](const std::vector<double>& x) {
+    std::vector<double> v(d);
+    for (std::size_t i = 0; i < d; ++i) v[i] = spec.parameters[i].log_scale ? std::pow(10.0, x[i]) : x[i];
+    return v;
+  };
+  Objective obj;
+  for (const FreeParameter& p : spec.parameters) {
+    obj.lower.push_back(p.log_scale ? std::log10(p.lower) : p.lower);
+    obj.upper.push_back(p.log_scale ? std::log10(p.upper) : p.upper);
+  }
+  obj.objectives = spec.objectives.empty() ? 1 : static_cast<int>(spec.objectives.size());
+  // Algorithms without a batch evaluator get their parallelism from the scenarios instead.
+  const bool parallel_scenarios = !usesBatchEvaluator(spec.algorithm.kind);
+  obj.f = [&](const std::vector<double>& x) { return evaluateCandidate(spec, toValues(x), parallel_scenarios).objectives; };
+
+  OptimizeOptions o;
+  o.algorithm = spec.algorithm;
+  o.budget = spec.budget;
+  o.seed = spec.seed;
+  o.threads = spec.threads;
+  o.on_generation = on_generation;
+  o.stop = stop;
+  TuningResult r;
+  r.run = optimize(obj, o);
+  for (const FreeParameter& p : spec.parameters) r.parameter_names.push_back(p.name);
+  if (r.run.best_x.empty()) return r;
+  r.run.best_x = toValues(r.run.best_x);
+  for (auto& x : r.run.front_x) x = toValues(x);
+  r.best = evaluateCandidate(spec, r.run.best_x);
+  for (const auto& x : r.run.front_x) r.front.push_back(evaluateCandidate(spec, x));
+  return r;
+}
+
+}  // namespace cdcr::tuning

@@ -1,0 +1,209 @@
+// Controller tuning: the cost is the metrics of the simulated runs, unstable candidates are
+// finite bad costs, tuned gains beat Table 2's under the same cost, runs are reproducible
+// for any thread count, tuning files are strict, and `cdcr tune` writes files that
+// `cdcr simulate` runs to the same metrics.
+#include "cdcr/tuning/tuning.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cdcr/io/tuning_yaml.hpp"
+#include "cdcr/model/presets.hpp"
+
+namespace cdcr::tuning {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A short version of the Fig. 15 tasks: 0.3 s, Rosenbrock (high gains make the loop stiff).
+std::string writeTuningFile(const std::string& name, const std::string& extra, const std::string& set = "controller.preset=OPID") {
+  const std::string dir = ::testing::TempDir() + "cdcr_tune_" + name + "/";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const auto& [file, eq] : {std::pair{"a.yaml", "{1_1: 2.0}"}, {"b.yaml", "{2_1: 2.0}"}})
+    std::ofstream(dir + file) << fmt::format(
+        "robot: dcm-cdcr\ncontroller: {{preset: PID}}\nreference: {{equilibrium_of: {}}}\nduration: 0.3\noutput: {{dt: 1.0e-3}}\n"
+        "integrator: {{method: rosenbrock4, rtol: 1.0e-8, atol: 1.0e-10}}\n",
+        eq);
+  std::ofstream(dir + "tune.yaml") << fmt::format(
+      "name: {}\nscenarios: [a.yaml, {{file: b.yaml, weight: 2}}]\nset: [{}]\n"
+      "parameters:\n  kp: [0, 60]\n  ki: [0, 120]\n  kd: [0, 10]\n{}",
+      name, set, extra);
+  return dir + "tune.yaml";
+}
+
+TEST(Tuning, CostIsTheWeightedSumOfTheSimulatedMetrics) {
+  const io::TuningFile f = io::loadTuningFile(writeTuningFile("cost", "cost: {penalties: {control_effort: 0.01}}\n"));
+  ASSERT_EQ(f.spec.scenarios.size(), 2u);
+  EXPECT_EQ(f.spec.scenarios[1].weight, 2.0);
+  const std::vector<double> x = {6.0, 20.0, 1.5};
+  const CandidateOutcome c = evaluateCandidate(f.spec, x);
+  double expect = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    ClosedLoopScenario sc = f.spec.scenarios[i].scenario;
+    sc.controller = withParameters(sc.controller, f.spec.parameters, x);
+    EXPECT_EQ(sc.controller.modules[1].kd, 1.5);
+    EXPECT_EQ(sc.controller.modules[0].lambda, 1.0);  // not a free parameter: the preset's
+    const ControlMetrics m = controlMetrics(sc, simulateClosedLoop(sc));
+    EXPECT_EQ(c.scenarios[i].status, "ok");
+    EXPECT_EQ(c.scenarios[i].metrics.itae, m.itae);
+    EXPECT_GT(m.control_effort, 0.0);
+    expect += f.spec.scenarios[i].weight * (m.itae + 0.01 * m.control_effort);
+  }
+  EXPECT_DOUBLE_EQ(c.cost, expect);
+  EXPECT_EQ(evaluateCandidate(f.spec, x, /*parallel=*/true).cost, c.cost);  // scenario threads change nothing
+}
+
+TEST(Tuning, UnstableAndInvalidCandidatesAreFiniteBadCosts) {
+  const io::TuningFile f = io::loadTuningFile(writeTuningFile("unstable", ""));
+  TuningSpec spec = f.spec;
+  // Sampled at 1 ms, module 2's loop with a large K_D is unstable (DESIGN.md).
+  for (TuningScenario& s : spec.scenarios) s.scenario.controller.sample_time = 1e-3;
+  const CandidateOutcome bad = evaluateCandidate(spec, {6.0, 3.0, 10.0});
+  // Task a never excites module 2 (theta2 stays exactly 0), so only task b sees it.
+  EXPECT_EQ(bad.scenarios[0].status, "ok");
+  {
+    const ScenarioOutcome& s = bad.scenarios[1];
+    EXPECT_EQ(s.status, "diverged") << s.name << ": " << s.message;
+    EXPECT_NE(s.message.find("left the model's range"), std::string::npos) << s.message;
+    EXPECT_LT(s.end_time, 0.3);
+    EXPECT_GT(s.cost, spec.cost.diverged);
+    EXPECT_LE(s.cost, 2 * spec.cost.diverged);
+  }
+  // An order the operators reject is a failed run, not an exception.
+  spec.parameters.push_back({"lambda", 0.5, 1.5});
+  const CandidateOutcome invalid = evaluateCandidate(spec, {6.0, 3.0, 1.0, -0.5});
+  EXPECT_EQ(invalid.scenarios[0].status, "failed");
+  EXPECT_EQ(invalid.scenarios[0].cost, 2 * spec.cost.diverged);
+  EXPECT_TRUE(std::isfinite(invalid.cost));
+}
+
+TEST(Tuning, PsoBeatsTableTwoAndIsBitIdenticalForOneAndTwoThreads) {
+  io::TuningFile f = io::loadTuningFile(writeTuningFile("pso", "algorithm: {name: pso, population: 8}\nbudget: {generations: 4}\nseed: 5\n"));
+  const ControllerSpec table2 = paperController("OPID");
+  const CandidateOutcome paper = evaluateCandidate(f.spec, {table2.modules[0].kp, table2.modules[0].ki, table2.modules[0].kd});
+  f.spec.threads = 1;
+  const TuningResult r1 = tune(f.spec);
+  f.spec.threads = 2;
+  const TuningResult r2 = tune(f.spec);
+  EXPECT_LT(r1.best.cost, 0.5 * paper.cost) << "tuned " << r1.best.cost << " vs Table 2 " << paper.cost;
+  EXPECT_EQ(r1.best.cost, r1.run.best_f[0]);  // the re-evaluated best is the best the optimiser saw
+  EXPECT_EQ(r1.run.evaluations, 8 * 5);
+  EXPECT_EQ(io::tuningBestJson(f, r1), io::tuningBestJson(f, r2));
+  EXPECT_EQ(r1.run.best_x, r2.run.best_x);
+}
+
+TEST(Tuning, Nsga2GivesAFrontOfCostAgainstEffort) {
+  const io::TuningFile f = io::loadTuningFile(
+      writeTuningFile("nsga2", "algorithm: {name: nsga2, population: 8}\nbudget: {generations: 3}\nobjectives: [cost, control_effort]\n"));
+  const TuningResult r = tune(f.spec);
+  ASSERT_FALSE(r.run.front_f.empty());
+  ASSERT_EQ(r.front.size(), r.run.front_x.size());
+  for (std::size_t i = 0; i < r.front.size(); ++i) {
+    EXPECT_EQ(r.front[i].objectives, r.run.front_f[i]);
+    if (i > 0) {
+      EXPECT_GT(r.run.front_f[i][0], r.run.front_f[i - 1][0]);
+      EXPECT_LT(r.run.front_f[i][1], r.run.front_f[i - 1][1]);
+    }
+  }
+  const std::string csv = io::tuningParetoCsv(f, r);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "cost,control_effort,kp,ki,kd");
+}
+
+TEST(TuningFile, ErrorsNameTheKey) {
+  auto error = [](const std::string& name, const std::string& extra, const std::vector<std::string>& over = {}) {
+    try {
+      io::loadTuningFile(writeTuningFile(name, extra), over);
+    } catch (const InvalidParameter& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("e1", "budgett: {generations: 3}\n").find("budgett: unknown key"), std::string::npos);
+  EXPECT_NE(error("e2", "cost: {metric: itea}\n").find("cost.metric: 'itea'"), std::string::npos);
+  EXPECT_NE(error("e3", "algorithm: {name: ga}\n").find("'ga' is not one of"), std::string::npos);
+  EXPECT_NE(error("e4", "objectives: [cost, itae]\n").find("only nsga2"), std::string::npos);
+  EXPECT_NE(error("e5", "algorithm: {pso: {neighbourhood: ring}}\n").find("algorithm.pso.neighbourhood"), std::string::npos);
+  EXPECT_NE(error("e6", "", {"parameters.kp=[5, 1]"}).find("--set parameters.kp: bounds [5, 1]"), std::string::npos);
+  EXPECT_NE(error("e7", "", {"parameters.lambda=[0.5, 2.5]"}).find("orders must stay in (0, 2)"), std::string::npos);
+  EXPECT_NE(error("e8", "", {"parameters.kp_3=[0, 1]"}).find("the robot has 2 modules"), std::string::npos);
+  EXPECT_NE(error("e9", "", {"parameters.kp_1=[0, 1]"}).find("overlaps parameters.kp"), std::string::npos);
+  EXPECT_NE(error("e10", "", {"scenarios[0]=missing.yaml"}).find("cannot open scenario file"), std::string::npos);
+  EXPECT_NE(error("e11", "", {"parameters.kd=[-1, 1]"}).find("gains must be >= 0"), std::string::npos);
+}
+
+struct CliResult {
+  int code;
+  std::string out, err;
+};
+
+CliResult cdcr(const std::string& args) {
+  static int calls = 0;
+  const std::string base = fmt::format("{}cdcr_tune_cli_{}_{}", ::testing::TempDir(), ::getpid(), ++calls);
+  const int status = std::system((std::string(CDCR_CLI_PATH) + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(base + ".out"), slurp(base + ".err")};
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(CliTune, WritesResultsThatSimulateReproduces) {
+  const std::string file = writeTuningFile("cli", "algorithm: {name: pso, population: 6}\nbudget: {generations: 2}\n");
+  const std::string out = fs::path(file).parent_path().string() + "/out";
+  const CliResult r = cdcr("tune " + file + " --out " + out + " --seed 3 --threads 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("gen    2/2"), std::string::npos) << r.err;  // a log line per generation when not a terminal
+  const auto best = nlohmann::json::parse(slurp(out + "/best.json"));
+  EXPECT_EQ(best["seed"], 3);
+  EXPECT_EQ(best["params"].size(), 3u);
+  EXPECT_EQ(best["scenarios"].size(), 2u);
+  const std::string history = slurp(out + "/history.csv");
+  EXPECT_EQ(history.substr(0, history.find('\n')), "generation,evaluations,best_cost,mean_cost,wall_time_s");
+  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), 4);  // header + generations 0..2
+  EXPECT_TRUE(fs::exists(out + "/run.json"));
+  EXPECT_FALSE(fs::exists(out + "/pareto.csv"));
+  // The tuned scenario file runs in `cdcr simulate` to the metrics best.json reports.
+  const std::string sim = out + "/sim_b";
+  const CliResult s = cdcr("simulate " + out + "/tuned/b.yaml --out " + sim);
+  ASSERT_EQ(s.code, 0) << s.err;
+  const auto summary = nlohmann::json::parse(slurp(sim + "/summary.json"));
+  EXPECT_EQ(summary["controller"]["gains"][0]["kp"].get<double>(), best["params"]["kp"].get<double>());
+  // The same run again, with one thread: identical best.json.
+  const CliResult again = cdcr("tune " + file + " --out " + out + "2 --seed 3 --threads 1");
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(slurp(out + "/best.json"), slurp(out + "2/best.json"));
+  // And the comparison file runs in `cdcr compare`: the tuned row has the tuned cost.
+  const CliResult c = cdcr("compare " + out + "/tuned_compare.yaml --out " + out + "/cmp");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const auto cmp = nlohmann::json::parse(slurp(out + "/cmp/comparison.json"));
+  ASSERT_EQ(cmp["rows"].size(), 4u);
+  EXPECT_EQ(cmp["rows"][3]["ITAE"].get<double>(), best["scenarios"][1]["metrics"]["ITAE"].get<double>());
+}
+
+TEST(CliTune, BadInputExitsTwoAndWritesNothing) {
+  const std::string file = writeTuningFile("clibad", "budget: {generations: 0}\n");
+  const std::string out = fs::path(file).parent_path().string() + "/out";
+  const CliResult r = cdcr("tune " + file + " --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("budget.generations: 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace cdcr::tuning
