@@ -2,14 +2,16 @@
 # a PI^lambda D^mu controller, the same on both modules, by particle swarm optimisation
 # over the three Fig. 15 set-point tasks. Cost, bounds and swarm as in tune_opid.yaml; the
 # fractional operators are Oustaloup filters ([1e-3, 1e6] rad/s, order 5), which make the
-# loop stiff: Rosenbrock integration at rtol 1e-8 (as fig15_compare.yaml).
+# loop stiff: Rosenbrock integration. rtol 1e-6 (fig15_compare.yaml uses 1e-8): the ITAE of
+# the Table-2 FOPID on task c changes by 9e-9 relative (0.0835460601 vs 0.0835460607) at a
+# third of the steps (176 vs 548).
 #   cdcr tune examples/paper/tune_fopid.yaml --out out/paper/tune_fopid
 name: tune_fopid
 scenarios:
   - fig15a_module1.yaml
   - fig15b_module2.yaml
   - fig15c_both.yaml
-set: [controller.preset=FOPID, integrator.method=rosenbrock4, integrator.rtol=1e-8, integrator.atol=1e-10]
+set: [controller.preset=FOPID, integrator.method=rosenbrock4, integrator.rtol=1e-6, integrator.atol=1e-8]
 parameters:
   kp: [0.0, 60.0]      # N/rad       (Table 2 FOPID: 2.1635)
   ki: [0.0, 120.0]     # N/(rad s)   (11.2252)

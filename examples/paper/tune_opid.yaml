@@ -11,7 +11,7 @@ scenarios:
   - fig15a_module1.yaml
   - fig15b_module2.yaml
   - fig15c_both.yaml
-set: [controller.preset=OPID, integrator.method=rosenbrock4, integrator.rtol=1e-8, integrator.atol=1e-10]
+set: [controller.preset=OPID, integrator.method=rosenbrock4, integrator.rtol=1e-6, integrator.atol=1e-8]
 parameters:
   kp: [0.0, 60.0]    # N/rad       (Table 2 OPID: 1.0964)
   ki: [0.0, 120.0]   # N/(rad s)   (0.7885)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -64,6 +65,7 @@ std::vector<ModuleLaw> buildLaws(const ControllerSpec& c) {
 struct LawOutput {
   Eigen::VectorXd u, integral, cdot;
   bool saturated = false;
+  std::vector<char> clipped, held;  // per module: output clipped; integral states held
 };
 
 void law(const ControllerSpec& c, const std::vector<ModuleLaw>& laws, const Eigen::VectorXd& e, const Eigen::VectorXd& edot,
@@ -113,8 +115,69 @@ void law(const ControllerSpec& c, const std::vector<ModuleLaw>& laws, const Eige
     // Conditional integration: hold every integral state while the output is clipped and
     // the error would drive it further into the limit.
     const bool hold = clipped && e[k] * (raw - u) > 0;
+    out.clipped[k] = clipped;
+    out.held[k] = hold;
     if (m.exact_integrator) out.cdot[zi] = hold ? 0.0 : e[k];
     if (hold && m.integral_filter) out.cdot.segment(xi, m.fi.states()).setZero();
+  }
+}
+
+// The derivatives of law() at the point it was last evaluated (its clip and hold flags in
+// `lo`): the law is linear between the kinks of the limits and the anti-windup switch, so
+// these are exact there. du: n x (2n + ns) over (e, edot, controller states); dc: ns x (2n + ns).
+void lawJacobian(const std::vector<ModuleLaw>& laws, const LawOutput& lo, Eigen::Ref<Eigen::MatrixXd> du,
+                 Eigen::Ref<Eigen::MatrixXd> dc) {
+  const int n = static_cast<int>(laws.size());
+  du.setZero();
+  dc.setZero();
+  const int zoff = 2 * n;  // controller states start here among the inputs
+  for (int k = 0; k < n; ++k) {
+    const ModuleLaw& m = laws[k];
+    const int ie = k, ied = n + k;
+    int at = m.offset;
+    // The integral term I and the rates of its states.
+    Eigen::RowVectorXd dI = Eigen::RowVectorXd::Zero(du.cols());
+    const bool hold = lo.held[k];
+    const int zi = at;
+    if (m.exact_integrator) {
+      if (!hold) dc(zi, ie) = 1.0;
+      ++at;
+    }
+    if (m.integral_filter) {
+      const int xs = m.fi.states();
+      const int in_col = m.exact_integrator ? zoff + zi : ie;  // the filter's input: z or e
+      if (!hold) {
+        dc.block(at, zoff + at, xs, xs) = m.fi.A;
+        dc.block(at, in_col, xs, 1) = m.fi.B;
+      }
+      dI.segment(zoff + at, xs) = m.fi.C;
+      dI[in_col] += m.fi.D;
+      at += xs;
+    } else {
+      dI[zoff + zi] = 1.0;
+    }
+    // The derivative term.
+    Eigen::RowVectorXd dD = Eigen::RowVectorXd::Zero(du.cols());
+    if (m.derivative_filter) {
+      const int ys = m.fd.states();
+      dc.block(at, zoff + at, ys, ys) = m.fd.A;
+      dc.block(at, ied, ys, 1) = m.fd.B;
+      dD.segment(zoff + at, ys) = m.fd.C;
+      dD[ied] += m.fd.D;
+      at += ys;
+    } else {
+      dD[ied] = 1.0;
+    }
+    if (m.tf > 0) {  // w' = (D - w) / T_f, and the law uses w
+      dc.row(at) = dD / m.tf;
+      dc(at, zoff + at) -= 1.0 / m.tf;
+      dD.setZero();
+      dD[zoff + at] = 1.0;
+    }
+    if (!lo.clipped[k]) {
+      du.row(k) = m.g.ki * dI + m.g.kd * dD;
+      du(k, ie) += m.g.kp;
+    }
   }
 }
 
@@ -280,40 +343,115 @@ ClosedLoopTrajectory simulateSampled(const ClosedLoopScenario& sc) {
 
 }  // namespace
 
+namespace {
+
+// Continuous mode as an ODE in x = [q, dq, controller states]: the right-hand side and its
+// Jacobian. The Jacobian is assembled from the law's exact derivatives (lawJacobian) and
+// central differences of the plant alone in (q, dq) and in u (3n plant evaluations instead
+// of 2 (2n + ns) full ones: the Oustaloup filters bring ns to 44 for the paper's FOPID).
+struct ContinuousLoop {
+  const ClosedLoopScenario& sc;
+  const Robot& robot;
+  const ControllerSpec& ctl;
+  int n, nc, ns;
+  std::vector<ModuleLaw> laws;
+  Data data;
+  Actuation act;
+  Eigen::VectorXd e, edot, F, Q, qdd, fp, fm, up;
+  LawOutput lo;
+  Eigen::MatrixXd du, dc, Pq, Pu;  // law derivatives; plant derivatives in (q, dq) and u
+
+  explicit ContinuousLoop(const ClosedLoopScenario& s)
+      : sc(s), robot(s.plant.robot), ctl(s.controller), n(robot.nq()), nc(robot.ncables()), laws(buildLaws(ctl)),
+        data(robot), act(s) {
+    ns = laws.empty() ? 0 : laws.back().offset + laws.back().states();
+    e.resize(n), edot.resize(n), F.resize(nc), Q.resize(n), qdd.resize(n), fp.resize(n), fm.resize(n), up.resize(n);
+    lo = LawOutput{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd::Zero(ns), false,
+                   std::vector<char>(static_cast<std::size_t>(n)), std::vector<char>(static_cast<std::size_t>(n))};
+    du.resize(n, 2 * n + ns), dc.resize(ns, 2 * n + ns), Pq.resize(n, 2 * n), Pu.resize(n, n);
+  }
+  int dim() const { return 2 * n + ns; }
+
+  // The controller and allocation at (q, dq, controller states): fills lo and F; true if
+  // anything saturated.
+  bool control(const Eigen::Ref<const Eigen::VectorXd>& x) {
+    e = sc.setpoint - x.head(n);
+    edot = -x.segment(n, n);  // constant set-point: derivative on measurement and on error agree
+    law(ctl, laws, e, edot, x.tail(ns), lo);
+    return act.apply(lo.u, F) || lo.saturated;
+  }
+  const Eigen::VectorXd& plant(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                               const Eigen::VectorXd& tensions) {
+    Q.noalias() = act.alloc.B() * tensions;
+    return forwardDynamics(robot, data, q, qd, Q);
+  }
+  void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> dx) {
+    control(x);
+    dx.segment(n, n) = plant(x.head(n), x.segment(n, n), F);
+    dx.head(n) = x.segment(n, n);
+    dx.tail(ns) = lo.cdot;
+  }
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> J) {
+    control(x);  // the point's u, F and clip/hold flags
+    lawJacobian(laws, lo, du, dc);
+    const Eigen::VectorXd u0 = lo.u, F0 = F;
+    Eigen::VectorXd xs = x.head(2 * n);
+    for (int j = 0; j < 2 * n; ++j) {  // plant in (q, dq) at fixed tensions
+      const double h = 1e-6 * std::max(1.0, std::abs(xs[j]));
+      xs[j] = x[j] + h;
+      fp = plant(xs.head(n), xs.tail(n), F0);
+      xs[j] = x[j] - h;
+      fm = plant(xs.head(n), xs.tail(n), F0);
+      xs[j] = x[j];
+      Pq.col(j) = (fp - fm) / (2 * h);
+    }
+    for (int j = 0; j < n; ++j) {  // plant in u, through the allocation
+      const double h = 1e-6 * std::max(1.0, std::abs(u0[j]));
+      up = u0;
+      up[j] = u0[j] + h;
+      act.apply(up, F);
+      fp = plant(x.head(n), x.segment(n, n), F);
+      up[j] = u0[j] - h;
+      act.apply(up, F);
+      fm = plant(x.head(n), x.segment(n, n), F);
+      Pu.col(j) = (fp - fm) / (2 * h);
+    }
+    const int m = dim();
+    J.setZero();
+    J.block(0, n, n, n).setIdentity();
+    // e = theta_d - q and edot = -dq: the law's (e, edot) columns enter with a minus sign.
+    J.block(n, 0, n, 2 * n) = Pq - Pu * du.leftCols(2 * n);
+    J.block(n, 2 * n, n, ns) = Pu * du.rightCols(ns);
+    J.block(2 * n, 0, ns, 2 * n) = -dc.leftCols(2 * n);
+    J.block(2 * n, 2 * n, ns, ns) = dc.rightCols(ns);
+    (void)m;
+  }
+};
+
+}  // namespace
+
+OdeSystem closedLoopOde(const ClosedLoopScenario& sc, Eigen::VectorXd& x0) {
+  sc.validate();
+  if (sc.controller.sample_time > 0) throw std::invalid_argument("closedLoopOde: a sampled loop is not an ODE (controller.sample_time > 0)");
+  auto loop = std::make_shared<ContinuousLoop>(sc);
+  OdeSystem sys;
+  sys.dim = loop->dim();
+  sys.rhs = [loop](double, OdeSystem::Vec x, OdeSystem::VecOut dx) { loop->rhs(x, dx); };
+  sys.jacobian = [loop](double, OdeSystem::Vec x, Eigen::Ref<Eigen::MatrixXd> J) { loop->jacobian(x, J); };
+  sys.check = [loop](double t, OdeSystem::Vec x) { return outOfRange(loop->robot, x.head(loop->n), t); };
+  x0 = Eigen::VectorXd::Zero(loop->dim());
+  x0.head(loop->n) = sc.plant.q0;
+  x0.segment(loop->n, loop->n) = sc.plant.qd0;
+  return sys;
+}
+
 ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& sc) {
   sc.validate();
   if (sc.controller.sample_time > 0) return simulateSampled(sc);
-  const Robot& robot = sc.plant.robot;
-  const ControllerSpec& ctl = sc.controller;
-  const int n = robot.nq(), nc = robot.ncables();
-  const std::vector<ModuleLaw> laws = buildLaws(ctl);
-  const int ns = laws.empty() ? 0 : laws.back().offset + laws.back().states();
-  Data data(robot);
-  Actuation act(sc);
-  Eigen::VectorXd e(n), edot(n), F(nc), Q(n);
-  LawOutput lo{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd::Zero(ns)};
-
-  // Evaluates the controller and allocation at (q, qd, controller states): fills lo and F,
-  // returns whether anything saturated.
-  auto control = [&](const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
-                     const Eigen::Ref<const Eigen::VectorXd>& cs) {
-    e = sc.setpoint - q;
-    edot = -qd;  // constant set-point: derivative on measurement and on error agree
-    law(ctl, laws, e, edot, cs, lo);
-    return act.apply(lo.u, F) || lo.saturated;
-  };
-
-  OdeSystem sys;
-  sys.dim = 2 * n + ns;
-  sys.rhs = [&](double, OdeSystem::Vec x, OdeSystem::VecOut dx) {
-    control(x.head(n), x.segment(n, n), x.tail(ns));
-    Q.noalias() = act.alloc.B() * F;
-    const Eigen::VectorXd& qdd = forwardDynamics(robot, data, x.head(n), x.segment(n, n), Q);
-    dx.head(n) = x.segment(n, n);
-    dx.segment(n, n) = qdd;
-    dx.tail(ns) = lo.cdot;
-  };
-  sys.check = [&](double t, OdeSystem::Vec x) { return outOfRange(robot, x.head(n), t); };
+  const int n = sc.plant.robot.nq(), nc = sc.plant.robot.ncables();
+  Eigen::VectorXd x0;
+  const OdeSystem sys = closedLoopOde(sc, x0);
+  ContinuousLoop probe(sc);  // evaluates u, F and the integral term at the output samples
 
   const std::vector<double> times = sc.plant.outputTimes();
   const auto rows = static_cast<Eigen::Index>(times.size());
@@ -323,16 +461,13 @@ ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& sc) {
   out.plant.F.resize(rows, nc);
   out.integral.resize(rows, n);
   out.u.resize(rows, n);
-  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(2 * n + ns);
-  x0.head(n) = sc.plant.q0;
-  x0.segment(n, n) = sc.plant.qd0;
   out.plant.integration = integrate(sys, x0, times, sc.plant.integrator, [&](std::size_t i, double, const Eigen::VectorXd& x) {
-    out.saturated = control(x.head(n), x.segment(n, n), x.tail(ns)) || out.saturated;
+    out.saturated = probe.control(x) || out.saturated;
     out.plant.q.row(i) = x.head(n).transpose();
     out.plant.qd.row(i) = x.segment(n, n).transpose();
-    out.integral.row(i) = lo.integral.transpose();
-    out.u.row(i) = lo.u.transpose();
-    out.plant.F.row(i) = F.transpose();
+    out.integral.row(i) = probe.lo.integral.transpose();
+    out.u.row(i) = probe.lo.u.transpose();
+    out.plant.F.row(i) = probe.F.transpose();
   });
   const auto m = static_cast<Eigen::Index>(out.plant.integration.outputs);
   out.plant.t.assign(times.begin(), times.begin() + m);

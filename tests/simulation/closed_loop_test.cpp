@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <random>
+
 #include "cdcr/control/fractional.hpp"
 #include "cdcr/control/sampled_controller.hpp"
 #include "cdcr/dynamics/dynamics.hpp"
@@ -301,6 +304,57 @@ TEST(SampledLaw, UnitOrdersAreTheIntegerPidAndStateIsSeparate) {
   SampledLawState c(law);
   step(law, c, 100.0, 100.0, false);
   EXPECT_EQ(step(law, a, 0.0, 0.0, false), step(law, b, 0.0, 0.0, false));
+}
+
+// The continuous loop's Jacobian (the law's exact derivatives, central differences of the
+// plant only) against central differences of the whole right-hand side, for every law
+// structure: integer, fractional integral (lambda < 1 and > 1), fractional derivative
+// (mu < 1 and > 1), derivative filter, feedforward, output limits (clipped rows are zero).
+TEST(ClosedLoop, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
+  struct Case {
+    const char* name;
+    std::vector<PidGains> gains;
+    double tf = 0, u_max = std::numeric_limits<double>::infinity();
+    bool ff = false;
+  };
+  const std::vector<Case> cases = {
+      {"PID", {{6, 4, 1.2, 1, 1}, {3, 2, 0.5, 1, 1}}},
+      {"FOPID paper", {{2.1635, 11.2252, 5.232, 0.778, 0.712}, {2.1635, 11.2252, 5.232, 0.778, 0.712}}},
+      {"lambda>1, mu>1", {{5, 3, 1, 1.3, 1.4}, {4, 2, 0.7, 1.6, 1.2}}, 0.0, 1e9, true},
+      {"filtered D", {{5, 3, 1, 0.8, 1}, {4, 2, 0.7, 1, 1.3}}, 2e-3},
+      {"clipped", {{50, 30, 1, 1, 1}, {4, 2, 0.7, 0.9, 1}}, 0.0, 0.3},
+  };
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (const Case& c : cases) {
+    ControllerSpec spec;
+    spec.modules = c.gains;
+    spec.derivative_filter = c.tf;
+    spec.u_max = c.u_max;
+    spec.feedforward = c.ff;
+    const ClosedLoopScenario sc = scenario(spec, Eigen::Vector2d(0.03, -0.02), 1.0);
+    Eigen::VectorXd x;
+    OdeSystem sys = closedLoopOde(sc, x);
+    for (int trial = 0; trial < 3; ++trial) {
+      for (int i = 0; i < x.size(); ++i) x[i] = (i < 2 ? 0.3 : i < 4 ? 2.0 : 0.01) * U(rng);
+      Eigen::MatrixXd J(x.size(), x.size()), Jfd(x.size(), x.size());
+      sys.jacobian(0.0, x, J);
+      Eigen::VectorXd fp(x.size()), fm(x.size());
+      for (int j = 0; j < x.size(); ++j) {
+        const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
+        Eigen::VectorXd xp = x, xm = x;
+        xp[j] += h;
+        xm[j] -= h;
+        sys.rhs(0.0, xp, fp);
+        sys.rhs(0.0, xm, fm);
+        Jfd.col(j) = (fp - fm) / (2 * h);
+      }
+      for (int i = 0; i < x.size(); ++i) {  // row by row: the filter rows reach 1e6 1/s, the plant rows do not
+        const double scale = std::max(1.0, Jfd.row(i).cwiseAbs().maxCoeff());
+        EXPECT_LT((J.row(i) - Jfd.row(i)).cwiseAbs().maxCoeff(), 1e-6 * scale) << c.name << ", trial " << trial << ", row " << i;
+      }
+    }
+  }
 }
 
 }  // namespace

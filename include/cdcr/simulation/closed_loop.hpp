@@ -28,6 +28,12 @@ struct ClosedLoopTrajectory {
 /// tension allocation. Fractional filters make the system stiff: use rosenbrock4.
 ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& scenario);
 
+/// Continuous mode as an ODE in x = [q, dq, controller states] (what simulateClosedLoop
+/// integrates): right-hand side, Jacobian (the law's exact derivatives and central
+/// differences of the plant), and the model-range check. Sets x0 to the initial state.
+/// The system owns its workspace: call it from one thread at a time.
+OdeSystem closedLoopOde(const ClosedLoopScenario& scenario, Eigen::VectorXd& x0);
+
 /// The time series of timeSeries() plus theta<k>_d [rad] and u<k> [N].
 Table closedLoopSeries(const ClosedLoopScenario& scenario, const ClosedLoopTrajectory& trajectory);
 
