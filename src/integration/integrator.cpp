@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+// Before odeint: the Eigen LU behind its Rosenbrock stepper.
+#include "ublas_lu_eigen.hpp"
+// clang-format off
 #include <boost/numeric/odeint.hpp>
+// clang-format on
 #include <chrono>
 #include <cmath>
 #include <limits>
