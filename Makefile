@@ -4,7 +4,7 @@ BUILD      ?= build
 ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc)
 
-.PHONY: all deps build test test-release test-sanitize demo bench format clean
+.PHONY: all deps build test test-release test-sanitize demo bench bench-tune format clean
 
 all: build
 
@@ -37,6 +37,13 @@ bench: build
 	$(BUILD)/bin/cdcr_bench_simulation
 	$(BUILD)/bin/cdcr_bench_fractional
 	$(BUILD)/bin/cdcr_bench_controller
+	$(BUILD)/bin/cdcr_bench_tuning
+
+# The paper-sized FOPID tuning (30 particles x 50 generations x 3 tasks): wall time and
+# evaluations per second in out/bench/tune_fopid/run.json.
+bench-tune: build
+	$(BUILD)/bin/cdcr tune examples/paper/tune_fopid.yaml --out out/bench/tune_fopid
+	@cat out/bench/tune_fopid/run.json
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
