@@ -26,6 +26,12 @@ echo "== Controllers on the Fig. 15 set-point tasks (continuous, sampled at 1 ms
 "$CDCR" compare examples/paper/fig15_compare.yaml --out "$OUT/fig15_compare" ||
   echo "(the diverged runs are marked in the table; see README.md)"
 echo
+echo "== PSO tuning of the OPID and FOPID on the three Fig. 15 tasks (the paper's procedure; pagmo2 pso_gen, both cores) =="
+for c in opid fopid; do
+  "$CDCR" tune "examples/paper/tune_$c.yaml" --out "$OUT/tune_$c"
+  "$CDCR" compare "$OUT/tune_$c/tuned_compare.yaml" --out "$OUT/tune_$c/compare" >/dev/null
+done
+echo
 echo "== Calibration on synthetic bench data (known answer: E I_b = 0.179953 N m^2, m = 0.023589 kg, offset (2, -1, 3) mm) =="
 "$CDCR" calibrate --data examples/calibration/bench_synthetic.csv --fit bending_stiffness,mass,offset \
   --out "$OUT/calibration"
@@ -51,6 +57,14 @@ for name in ["fig13_static_module1", "fig14_static_module2"]:
         if float(r["tension"]) in (2.0, 10.0, 20.0, 40.0):
             print(f"{name:<22}{float(r['tension']):>8.1f}{float(r['theta1']):>11.5f}{float(r['theta2']):>11.5f}"
                   f"{float(r['tip_x'])*1e3:>12.3f}{float(r['tip_y'])*1e3:>12.3f}{float(r['tip_z'])*1e3:>12.3f}{r['status']:>8}")
+print()
+print(f"{'tuning (ITAE, 3 tasks)':<24}{'Table 2 cost':>13}{'tuned cost':>12}  tuned gains")
+for name in ["opid", "fopid"]:
+    b = json.load(open(os.path.join(out, f"tune_{name}", "best.json")))
+    rows = list(csv.DictReader(open(os.path.join(out, f"tune_{name}", "compare", "comparison.csv"))))
+    start = sum(float(r["ITAE"]) for r in rows if not r["controller"].endswith("-tuned"))
+    gains = ", ".join(f"{k} {v:.4g}" for k, v in b["params"].items())
+    print(f"{name.upper():<24}{start:>13.5f}{b['cost']:>12.5f}  {gains}")
 c = json.load(open(os.path.join(out, "calibration", "calibration.json")))
 print()
 print("calibration: " + ", ".join(f"{p['name']} = {p['value']:.6g} +- {p['std_error']:.2g}" for p in c["parameters"]))
