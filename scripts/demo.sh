@@ -31,6 +31,8 @@ for c in opid fopid; do
   "$CDCR" tune "examples/paper/tune_$c.yaml" --out "$OUT/tune_$c"
   "$CDCR" compare "$OUT/tune_$c/tuned_compare.yaml" --out "$OUT/tune_$c/compare" >/dev/null
 done
+echo "-- beyond the paper: ITAE against control effort for the OPID, a Pareto front by NSGA-II --"
+"$CDCR" tune examples/paper/tune_opid_pareto.yaml --out "$OUT/tune_opid_pareto"
 echo
 echo "== Calibration on synthetic bench data (known answer: E I_b = 0.179953 N m^2, m = 0.023589 kg, offset (2, -1, 3) mm) =="
 "$CDCR" calibrate --data examples/calibration/bench_synthetic.csv --fit bending_stiffness,mass,offset \

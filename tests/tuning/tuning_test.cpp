@@ -205,5 +205,22 @@ TEST(CliTune, BadInputExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(CliTune, InterruptWritesTheBestSoFar) {
+  // 10 000 generations would take minutes: SIGINT after 3 s must stop it and still write.
+  const std::string file = writeTuningFile("cliint", "algorithm: {name: pso, population: 4}\nbudget: {generations: 10000}\n");
+  const std::string out = fs::path(file).parent_path().string() + "/out";
+  const std::string err = out + ".err";
+  const int status = std::system(fmt::format("{} tune {} --out {} --threads 1 >/dev/null 2>{} & pid=$!; sleep 3; kill -INT $pid; wait $pid",
+                                             CDCR_CLI_PATH, file, out, err).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1) << slurp(err);
+  const auto best = nlohmann::json::parse(slurp(out + "/best.json"));
+  EXPECT_EQ(best["stopped_by"], "interrupted");
+  EXPECT_GE(best["generations"].get<int>(), 1);
+  EXPECT_LT(best["generations"].get<int>(), 10000);
+  EXPECT_TRUE(std::isfinite(best["cost"].get<double>()));
+  EXPECT_TRUE(fs::exists(out + "/tuned/a.yaml"));
+}
+
 }  // namespace
 }  // namespace cdcr::tuning
