@@ -50,7 +50,12 @@ int runTune(const TuneOptions& o) {
                            spec.name, tuning::algorithmName(spec.algorithm.kind), spec.algorithm.population, spec.budget.generations,
                            spec.scenarios.size(), spec.parameters.size(), spec.seed, threads);
   g_stop = false;
-  auto previous = std::signal(SIGINT, onInterrupt);
+  // The first Ctrl-C asks for a clean stop; SA_RESETHAND makes a second one kill as usual.
+  struct sigaction action {}, previous {};
+  action.sa_handler = onInterrupt;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, &previous);
   auto progress = [&](const tuning::GenerationRecord& r, double left) {
     const double rate = r.wall_time > 0 ? r.evaluations / r.wall_time : 0.0;
     const std::string line = fmt::format("gen {:>4}/{}  best {:.6g}  mean {:.6g}  {} evals  {:.1f} evals/s  {} left", r.generation,
@@ -64,10 +69,10 @@ int runTune(const TuneOptions& o) {
   try {
     result = tuning::tune(spec, progress, &g_stop);
   } catch (...) {
-    std::signal(SIGINT, previous);
+    sigaction(SIGINT, &previous, nullptr);
     throw;
   }
-  std::signal(SIGINT, previous);
+  sigaction(SIGINT, &previous, nullptr);
   if (tty) std::cerr << "\n";
   if (result.run.best_x.empty()) {
     std::cerr << "cdcr tune: interrupted before the first generation completed; nothing written\n";

@@ -5,7 +5,9 @@
 // odeint uses hand the work to Eigen's partial-pivoting LU, in place in the uBLAS storage.
 // The permutation is kept in Eigen's form (P A = L U, P given by its indices); only these
 // two functions read it, and odeint passes it from one to the other untouched.
-// Include after <boost/numeric/ublas/lu.hpp> and before odeint's rosenbrock4.hpp.
+// Include after <boost/numeric/ublas/lu.hpp> and before odeint's rosenbrock4.hpp, and only in
+// src/integration/integrator.cpp: a second translation unit instantiating Rosenbrock4
+// without these specialisations would break the one-definition rule (two conventions).
 #pragma once
 
 #include <Eigen/Core>

@@ -66,6 +66,12 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
     rejectUnknownKeys(ctx, root, "",
                       {"name", "description", "scenarios", "set", "parameters", "cost", "objectives", "algorithm", "budget", "seed",
                        "threads"});
+    // Whole numbers narrowed to int/unsigned: range-checked first.
+    auto bounded = [&](const YAML::Node& n, const std::string& p, long lo, long hi) {
+      const long v = integer(ctx, n, p);
+      if (v < lo || v > hi) ctx.fail(n, p, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+      return v;
+    };
     TuningFile f;
     f.source = path;
     tuning::TuningSpec& spec = f.spec;
@@ -97,8 +103,11 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
         ctx.fail(sc[i], p, e.what());
       }
       if (!loaded.closed_loop) ctx.fail(sc[i], p, fmt::format("{} is not a closed-loop scenario (no controller block)", file));
+      const std::string sname = loaded.closed_loop->plant.name;
+      if (sname.empty() || sname == "." || sname == ".." || sname.find_first_of("/\\") != std::string::npos)
+        ctx.fail(sc[i], p, fmt::format("scenario name '{}' cannot name the tuned file tuned/<name>.yaml", sname));
       f.scenario_files.push_back(file);
-      spec.scenarios.push_back({loaded.closed_loop->plant.name, *loaded.closed_loop, weight});
+      spec.scenarios.push_back({sname, *loaded.closed_loop, weight});
     }
     const YAML::Node ps = root["parameters"];
     if (!ps || !ps.IsMap() || ps.size() == 0) ctx.fail(ps ? ps : root, "parameters", "expected a mapping of name: [min, max]");
@@ -150,12 +159,8 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
           ctx.failAt(a["name"], e.what());
         }
       }
-      if (a["population"]) al.population = static_cast<int>(integer(ctx, a["population"], "algorithm.population"));
-      auto unsignedOf = [&](const YAML::Node& n, const std::string& p) {
-        const long v = integer(ctx, n, p);
-        if (v < 0) ctx.fail(n, p, fmt::format("must be >= 0, got {}", v));
-        return static_cast<unsigned>(v);
-      };
+      if (a["population"]) al.population = static_cast<int>(bounded(a["population"], "algorithm.population", 1, 1000000));
+      auto unsignedOf = [&](const YAML::Node& n, const std::string& p) { return static_cast<unsigned>(bounded(n, p, 0, 1000000)); };
       if (const YAML::Node p = a["pso"]) {
         rejectUnknownKeys(ctx, p, "algorithm.pso", {"omega", "eta1", "eta2", "max_vel", "variant", "neighbourhood", "neighbourhood_size"});
         if (p["omega"]) al.pso.omega = number(ctx, p["omega"], "algorithm.pso.omega");
@@ -192,8 +197,8 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
     }
     if (const YAML::Node b = root["budget"]) {
       rejectUnknownKeys(ctx, b, "budget", {"generations", "evaluations", "wall_time"});
-      if (b["generations"]) spec.budget.generations = static_cast<int>(integer(ctx, b["generations"], "budget.generations"));
-      if (b["evaluations"]) spec.budget.evaluations = integer(ctx, b["evaluations"], "budget.evaluations");
+      if (b["generations"]) spec.budget.generations = static_cast<int>(bounded(b["generations"], "budget.generations", 1, 100000000));
+      if (b["evaluations"]) spec.budget.evaluations = bounded(b["evaluations"], "budget.evaluations", 0, 1000000000000L);
       if (b["wall_time"]) spec.budget.wall_time = number(ctx, b["wall_time"], "budget.wall_time");
     }
     if (root["seed"]) {
@@ -201,7 +206,7 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
       if (s < 0 || s > 4294967295L) ctx.fail(root["seed"], "seed", fmt::format("must be in [0, 2^32), got {}", s));
       spec.seed = static_cast<unsigned>(s);
     }
-    if (root["threads"]) spec.threads = static_cast<int>(integer(ctx, root["threads"], "threads"));
+    if (root["threads"]) spec.threads = static_cast<int>(bounded(root["threads"], "threads", 0, 4096));
     try {
       tuning::TuningSpec checked = spec;
       if (checked.algorithm.kind == tuning::Algorithm::Nsga2 && checked.objectives.empty()) checked.objectives = {"cost", "control_effort"};

@@ -350,7 +350,7 @@ namespace {
 // central differences of the plant alone in (q, dq) and in u (3n plant evaluations instead
 // of 2 (2n + ns) full ones: the Oustaloup filters bring ns to 44 for the paper's FOPID).
 struct ContinuousLoop {
-  const ClosedLoopScenario& sc;
+  const ClosedLoopScenario sc;  // a copy: closedLoopOde's system outlives its argument
   const Robot& robot;
   const ControllerSpec& ctl;
   int n, nc, ns;
@@ -362,8 +362,8 @@ struct ContinuousLoop {
   Eigen::MatrixXd du, dc, Pq, Pu;  // law derivatives; plant derivatives in (q, dq) and u
 
   explicit ContinuousLoop(const ClosedLoopScenario& s)
-      : sc(s), robot(s.plant.robot), ctl(s.controller), n(robot.nq()), nc(robot.ncables()), laws(buildLaws(ctl)),
-        data(robot), act(s) {
+      : sc(s), robot(sc.plant.robot), ctl(sc.controller), n(robot.nq()), nc(robot.ncables()), laws(buildLaws(ctl)),
+        data(robot), act(sc) {
     ns = laws.empty() ? 0 : laws.back().offset + laws.back().states();
     e.resize(n), edot.resize(n), F.resize(nc), Q.resize(n), qdd.resize(n), fp.resize(n), fm.resize(n), up.resize(n);
     lo = LawOutput{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd::Zero(ns), false,

@@ -45,6 +45,49 @@ std::string algorithmName(Algorithm a) {
 
 bool usesBatchEvaluator(Algorithm a) { return a == Algorithm::Pso || a == Algorithm::Nsga2; }
 
+void AlgorithmSpec::validate() const {
+  const int np = population;
+  auto bad = [](const std::string& key, auto v, const char* need) {
+    throw std::invalid_argument(fmt::format("algorithm.{}: {} (need {})", key, v, need));
+  };
+  auto in = [&](const std::string& key, double v, double lo, double hi, const char* need) {
+    if (!(v >= lo && v <= hi)) bad(key, v, need);
+  };
+  switch (kind) {
+    case Algorithm::Pso:
+      if (np < 2) bad("population", np, ">= 2 for PSO");
+      in("pso.omega", pso.omega, 0, 1, "0 <= omega <= 1");
+      in("pso.eta1", pso.eta1, 0, 4, "0 <= eta1 <= 4");
+      in("pso.eta2", pso.eta2, 0, 4, "0 <= eta2 <= 4");
+      if (!(pso.max_vel > 0 && pso.max_vel <= 1)) bad("pso.max_vel", pso.max_vel, "0 < max_vel <= 1");
+      if (pso.variant < 1 || pso.variant > 6) bad("pso.variant", pso.variant, "1..6");
+      if (pso.neighbourhood < 1 || pso.neighbourhood > 4) bad("pso.neighbourhood", pso.neighbourhood, "1..4");
+      // pagmo does not check these and crashes: lbest needs a ring radius size/2 in [1, population - 1].
+      if (pso.neighbourhood == 2 && (pso.neighbourhood_size < 2 || pso.neighbourhood_size / 2 > static_cast<unsigned>(np - 1)))
+        bad("pso.neighbourhood_size", pso.neighbourhood_size, "2 <= size <= 2 (population - 1) for lbest");
+      if (pso.neighbourhood == 4 && (pso.neighbourhood_size < 1 || pso.neighbourhood_size > static_cast<unsigned>(np - 1)))
+        bad("pso.neighbourhood_size", pso.neighbourhood_size, "1 <= size <= population - 1 for adaptive_random");
+      break;
+    case Algorithm::Cmaes:
+      if (np < 5) bad("population", np, ">= 5 for CMA-ES");
+      if (!(cmaes.sigma0 > 0 && cmaes.sigma0 <= 1)) bad("cmaes.sigma0", cmaes.sigma0, "0 < sigma0 <= 1 (a fraction of each range)");
+      break;
+    case Algorithm::De:
+      if (np < 5) bad("population", np, ">= 5 for DE");
+      in("de.F", de.F, 0, 1, "0 <= F <= 1");
+      in("de.CR", de.CR, 0, 1, "0 <= CR <= 1");
+      if (de.variant < 1 || de.variant > 10) bad("de.variant", de.variant, "1..10");
+      break;
+    case Algorithm::Nsga2:
+      if (np < 8 || np % 4 != 0) bad("population", np, "a multiple of 4, >= 8, for NSGA-II");
+      if (!(nsga2.cr >= 0 && nsga2.cr < 1)) bad("nsga2.cr", nsga2.cr, "0 <= cr < 1");
+      if (!(nsga2.eta_c >= 1 && nsga2.eta_c < 100)) bad("nsga2.eta_c", nsga2.eta_c, "1 <= eta_c < 100");
+      in("nsga2.m", nsga2.m, 0, 1, "0 <= m <= 1");
+      if (!(nsga2.eta_m >= 1 && nsga2.eta_m < 100)) bad("nsga2.eta_m", nsga2.eta_m, "1 <= eta_m < 100");
+      break;
+  }
+}
+
 void Objective::validate() const {
   if (lower.empty() || lower.size() != upper.size())
     throw std::invalid_argument(fmt::format("objective: {} lower and {} upper bounds", lower.size(), upper.size()));
@@ -110,6 +153,7 @@ struct Shared {
     ++in_generation;
     if (f[0] == kHalted) {
       generation_cut = true;
+      if (!halted) halt("interrupted");  // only a stop request skips a candidate without a halt
     } else {
       ++evaluations;
       generation_sum += f[0];
@@ -158,6 +202,10 @@ std::vector<double> evaluate(const Shared& s, const pagmo::vector_double& u) {
   std::vector<double> f = o.f(s.map(u));
   if (f.size() != static_cast<std::size_t>(o.objectives))
     throw std::logic_error(fmt::format("objective returned {} values, expected {}", f.size(), o.objectives));
+  // Reserve DBL_MAX for skipped candidates: a real cost that large (or not a number) is
+  // the largest real cost below it.
+  for (double& v : f)
+    if (!(v < kHalted)) v = std::nextafter(kHalted, 0.0);
   return f;
 }
 
@@ -204,6 +252,7 @@ pagmo::algorithm makeAlgorithm(const AlgorithmSpec& a, int nobj, unsigned gens, 
   if (multi != (a.kind == Algorithm::Nsga2))
     throw std::invalid_argument(multi ? fmt::format("algorithm.name: {} objectives need nsga2, not {}", nobj, algorithmName(a.kind))
                                       : "algorithm.name: nsga2 needs two or more objectives");
+  a.validate();
   const int np = a.population;
   try {
     switch (a.kind) {

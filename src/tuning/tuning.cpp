@@ -18,12 +18,14 @@ const std::vector<std::string> kObjectiveNames = {"cost",          "itae",      
 
 bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
 
-// "kp" -> (kp, -1: every module); "kp_2" -> (kp, 1)
+// "kp" -> (kp, -1: every module); "kp_2" -> (kp, 1); "kp_0" or an absurd index -> (kp, -2)
 std::pair<std::string, int> splitName(const std::string& name) {
   const auto us = name.rfind('_');
   if (us != std::string::npos && us + 1 < name.size() &&
       name.find_first_not_of("0123456789", us + 1) == std::string::npos) {
-    return {name.substr(0, us), std::stoi(name.substr(us + 1)) - 1};
+    const std::string digits = name.substr(us + 1);
+    const int k = digits.size() > 6 ? 0 : std::stoi(digits);
+    return {name.substr(0, us), k >= 1 ? k - 1 : -2};
   }
   return {name, -1};
 }
@@ -90,7 +92,22 @@ ScenarioOutcome runScenario(const TuningSpec& spec, const TuningScenario& ts, co
 
 void TuningSpec::validate() const {
   if (scenarios.empty()) throw std::invalid_argument("scenarios: at least one closed-loop scenario is needed");
+  algorithm.validate();
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j)
+      if (scenarios[j].name == scenarios[i].name)
+        throw std::invalid_argument(fmt::format("scenarios[{}]: the name '{}' is also scenarios[{}]'s (the tuned files are named "
+                                                "by it; give one entry a larger weight instead)", i, scenarios[i].name, j));
+    // Every output (best.json's gains, tuned/*.yaml, tuned_compare.yaml) is one set of gains:
+    // the scenarios must start from the same gains for that to be what each was scored with.
+    const auto& g0 = scenarios[0].scenario.controller.modules;
+    const auto& gi = scenarios[i].scenario.controller.modules;
+    bool same = g0.size() == gi.size();
+    for (std::size_t k = 0; same && k < g0.size(); ++k)
+      same = g0[k].kp == gi[k].kp && g0[k].ki == gi[k].ki && g0[k].kd == gi[k].kd && g0[k].lambda == gi[k].lambda && g0[k].mu == gi[k].mu;
+    if (!same)
+      throw std::invalid_argument(fmt::format("scenarios[{}]: its controller starts from other gains than scenarios[0]'s "
+                                              "(use `set` to give every scenario the same controller)", i));
     const double w = scenarios[i].weight;
     if (!(w > 0) || !std::isfinite(w)) throw std::invalid_argument(fmt::format("scenarios[{}].weight: {} (need a finite number > 0)", i, w));
     if (scenarios[i].scenario.plant.robot.nq() != scenarios[0].scenario.plant.robot.nq())
@@ -105,7 +122,8 @@ void TuningSpec::validate() const {
     const auto [field, module] = splitName(p.name);
     if (!contains(kGainNames, field))
       throw std::invalid_argument(fmt::format("{}: unknown parameter (kp, ki, kd, lambda, mu, or e.g. kp_1 for one module)", at));
-    if (module >= nq || module < -1) throw std::invalid_argument(fmt::format("{}: the robot has {} modules", at, nq));
+    if (module >= nq || module < -1)
+      throw std::invalid_argument(fmt::format("{}: no such module (the robot has modules 1..{})", at, nq));
     if (!(std::isfinite(p.lower) && std::isfinite(p.upper) && p.lower < p.upper))
       throw std::invalid_argument(fmt::format("{}: bounds [{}, {}] (need finite min < max)", at, p.lower, p.upper));
     if ((field == "kp" || field == "ki" || field == "kd") && p.lower < 0)

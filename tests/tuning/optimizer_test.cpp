@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace cdcr::tuning {
@@ -157,6 +158,36 @@ TEST(Optimizer, StopRequestKeepsTheLastCompletedGeneration) {
   EXPECT_EQ(r.best_f[0], rosenbrock(r.best_x));
 }
 
+TEST(Optimizer, StopDuringTheLastGenerationIsReportedAsInterrupted) {
+  for (Algorithm a : {Algorithm::Pso, Algorithm::Cmaes, Algorithm::De}) {
+    std::atomic<bool> stop{false};
+    std::atomic<int> calls{0};
+    Objective o = rosenbrockObjective(2);
+    o.f = [&](const std::vector<double>& x) {
+      if (++calls == 35) stop = true;  // inside generation 3 of 3 (evaluations 31..40)
+      return std::vector<double>{rosenbrock(x)};
+    };
+    OptimizeOptions opt = opts(a, 10, 3);
+    opt.stop = &stop;
+    const OptimizeResult r = optimize(o, opt);
+    EXPECT_EQ(r.stopped_by, "interrupted") << algorithmName(a);
+    EXPECT_EQ(r.generations, 2) << algorithmName(a);
+    EXPECT_EQ(r.evaluations, 35) << algorithmName(a);
+  }
+}
+
+TEST(Optimizer, RealCostsNeverCollideWithTheSkipMarker) {
+  Objective o = rosenbrockObjective(2);
+  o.f = [](const std::vector<double>& x) {
+    return std::vector<double>{x[0] > 0 ? std::numeric_limits<double>::max() : std::numeric_limits<double>::quiet_NaN()};
+  };
+  const OptimizeResult r = optimize(o, opts(Algorithm::Pso, 6, 4));
+  EXPECT_EQ(r.stopped_by, "generations");
+  EXPECT_EQ(r.generations, 4);
+  EXPECT_EQ(r.evaluations, 30);
+  EXPECT_EQ(r.history.size(), 5u);
+}
+
 TEST(Optimizer, BadOptionsNameTheField) {
   auto message = [](const Objective& obj, const OptimizeOptions& o) {
     try {
@@ -171,7 +202,7 @@ TEST(Optimizer, BadOptionsNameTheField) {
   EXPECT_NE(message(rosenbrockObjective(2), opts(Algorithm::Pso, 10, 0)).find("budget.generations: 0"), std::string::npos);
   OptimizeOptions bad = opts(Algorithm::Pso, 10, 5);
   bad.algorithm.pso.omega = 1.5;
-  EXPECT_NE(message(rosenbrockObjective(2), bad).find("algorithm (pso)"), std::string::npos);
+  EXPECT_NE(message(rosenbrockObjective(2), bad).find("algorithm.pso.omega: 1.5"), std::string::npos);
   Objective box = rosenbrockObjective(2);
   box.upper[1] = box.lower[1];
   EXPECT_NE(message(box, opts(Algorithm::Pso, 10, 5)).find("bounds of parameter 1"), std::string::npos);

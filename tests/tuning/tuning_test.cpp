@@ -132,10 +132,33 @@ TEST(TuningFile, ErrorsNameTheKey) {
   EXPECT_NE(error("e5", "algorithm: {pso: {neighbourhood: ring}}\n").find("algorithm.pso.neighbourhood"), std::string::npos);
   EXPECT_NE(error("e6", "", {"parameters.kp=[5, 1]"}).find("--set parameters.kp: bounds [5, 1]"), std::string::npos);
   EXPECT_NE(error("e7", "", {"parameters.lambda=[0.5, 2.5]"}).find("orders must stay in (0, 2)"), std::string::npos);
-  EXPECT_NE(error("e8", "", {"parameters.kp_3=[0, 1]"}).find("the robot has 2 modules"), std::string::npos);
+  EXPECT_NE(error("e8", "", {"parameters.kp_3=[0, 1]"}).find("no such module"), std::string::npos);
+  EXPECT_NE(error("e8b", "", {"parameters.ki_0=[0, 1]"}).find("parameters.ki_0: no such module"), std::string::npos);
+  EXPECT_NE(error("e8c", "", {"parameters.kd_99999999999=[0, 1]"}).find("no such module"), std::string::npos);
   EXPECT_NE(error("e9", "", {"parameters.kp_1=[0, 1]"}).find("overlaps parameters.kp"), std::string::npos);
   EXPECT_NE(error("e10", "", {"scenarios[0]=missing.yaml"}).find("cannot open scenario file"), std::string::npos);
   EXPECT_NE(error("e11", "", {"parameters.kd=[-1, 1]"}).find("gains must be >= 0"), std::string::npos);
+  // Settings pagmo would crash on or silently narrow are named here.
+  EXPECT_NE(error("e12", "algorithm: {population: 4, pso: {neighbourhood_size: 10}}\n").find("algorithm.pso.neighbourhood_size: 10"),
+            std::string::npos);
+  EXPECT_NE(error("e13", "algorithm: {pso: {neighbourhood_size: 1}}\n").find("algorithm.pso.neighbourhood_size: 1"), std::string::npos);
+  EXPECT_NE(error("e14", "", {"algorithm.population=4294967300"}).find("algorithm.population: must be in"), std::string::npos);
+  EXPECT_NE(error("e15", "algorithm: {name: de, de: {variant: 11}}\n").find("algorithm.de.variant: 11"), std::string::npos);
+  EXPECT_NE(error("e16", "algorithm: {name: cmaes, cmaes: {sigma0: 0}}\n").find("algorithm.cmaes.sigma0: 0"), std::string::npos);
+  EXPECT_NE(error("e17", "algorithm: {pso: {variant: 9}}\n").find("algorithm.pso.variant: 9"), std::string::npos);
+  EXPECT_NE(error("e18", "", {"scenarios=[a.yaml, {file: a.yaml, weight: 2}]"}).find("the name 'a' is also scenarios[0]'s"),
+            std::string::npos);
+  {  // Scenarios whose controllers start from different gains cannot share one tuned set.
+    const std::string file = writeTuningFile("e19", "", "");
+    std::ofstream(fs::path(file).parent_path() / "c.yaml")
+        << "robot: dcm-cdcr\ncontroller: {preset: FOPID}\nreference: {theta: [0.01, 0]}\nduration: 0.1\n";
+    try {
+      io::loadTuningFile(file, {"scenarios=[a.yaml, c.yaml]"});
+      ADD_FAILURE() << "no error";
+    } catch (const InvalidParameter& e) {
+      EXPECT_NE(std::string(e.what()).find("scenarios[1]: its controller starts from other gains"), std::string::npos) << e.what();
+    }
+  }
 }
 
 struct CliResult {
@@ -201,17 +224,21 @@ TEST(CliTune, BadInputExitsTwoAndWritesNothing) {
   const std::string out = fs::path(file).parent_path().string() + "/out";
   const CliResult r = cdcr("tune " + file + " --out " + out);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("budget.generations: 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("tune.yaml:8: budget.generations: must be in [1, 100000000], got 0"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(CliTune, InterruptWritesTheBestSoFar) {
-  // 10 000 generations would take minutes: SIGINT after 3 s must stop it and still write.
+  // 10 000 generations would take minutes: SIGINT once generation 1 is logged must stop it
+  // and still write the best so far.
   const std::string file = writeTuningFile("cliint", "algorithm: {name: pso, population: 4}\nbudget: {generations: 10000}\n");
   const std::string out = fs::path(file).parent_path().string() + "/out";
   const std::string err = out + ".err";
-  const int status = std::system(fmt::format("{} tune {} --out {} --threads 1 >/dev/null 2>{} & pid=$!; sleep 3; kill -INT $pid; wait $pid",
-                                             CDCR_CLI_PATH, file, out, err).c_str());
+  const int status = std::system(
+      fmt::format("{} tune {} --out {} --threads 1 >/dev/null 2>{} & pid=$!; "
+                  "for i in $(seq 600); do grep -q 'gen    1/' {} && break; sleep 0.1; done; kill -INT $pid; wait $pid",
+                  CDCR_CLI_PATH, file, out, err, err)
+          .c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1) << slurp(err);
   const auto best = nlohmann::json::parse(slurp(out + "/best.json"));
@@ -220,6 +247,18 @@ TEST(CliTune, InterruptWritesTheBestSoFar) {
   EXPECT_LT(best["generations"].get<int>(), 10000);
   EXPECT_TRUE(std::isfinite(best["cost"].get<double>()));
   EXPECT_TRUE(fs::exists(out + "/tuned/a.yaml"));
+  // The reported best is the best of the history.
+  std::ifstream h(out + "/history.csv");
+  std::string line;
+  std::getline(h, line);
+  double lowest = std::numeric_limits<double>::infinity();
+  while (std::getline(h, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (int c = 0; c < 3; ++c) std::getline(ss, cell, ',');
+    lowest = std::min(lowest, std::stod(cell));
+  }
+  EXPECT_LE(best["cost"].get<double>(), lowest);
 }
 
 }  // namespace

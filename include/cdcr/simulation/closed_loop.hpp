@@ -31,7 +31,7 @@ ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& scenario);
 /// Continuous mode as an ODE in x = [q, dq, controller states] (what simulateClosedLoop
 /// integrates): right-hand side, Jacobian (the law's exact derivatives and central
 /// differences of the plant), and the model-range check. Sets x0 to the initial state.
-/// The system owns its workspace: call it from one thread at a time.
+/// The system holds a copy of the scenario and its own workspace: call it from one thread at a time.
 OdeSystem closedLoopOde(const ClosedLoopScenario& scenario, Eigen::VectorXd& x0);
 
 /// The time series of timeSeries() plus theta<k>_d [rad] and u<k> [N].

@@ -64,6 +64,10 @@ struct AlgorithmSpec {
   CmaesOptions cmaes;
   DeOptions de;
   Nsga2Options nsga2;
+  /// Checks the population and the chosen algorithm's settings against pagmo's ranges
+  /// (some bad settings crash pagmo instead of throwing); std::invalid_argument naming
+  /// `algorithm.<key>` and the value.
+  void validate() const;
 };
 
 /// The run stops at whichever limit comes first; 0 means "no limit" for evaluations and
