@@ -12,6 +12,7 @@ endif()
 option(CDCR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CDCR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CDCR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CDCR_BUILD_PYTHON "Build the Python module cdcr (pybind11) into build/python/cdcr" ON)
 
 # No -march=native: results must be bit-identical across machines of this kind.
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -58,6 +59,19 @@ set_source_files_properties(src/integration/integrator.cpp PROPERTIES COMPILE_OP
 target_include_directories(cdcr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cdcr PUBLIC Eigen3::Eigen fmt::fmt PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(cdcr PUBLIC CDCR_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The Python extension links the static library into a shared object.
+set_target_properties(cdcr PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The Python module is not built under the sanitizers (an ASan-instrumented extension
+# cannot be loaded into an uninstrumented interpreter).
+if(CDCR_BUILD_PYTHON AND CDCR_SANITIZE)
+  message(STATUS "cdcr: CDCR_SANITIZE=ON, the Python module is not built")
+  set(CDCR_WITH_PYTHON OFF)
+elseif(CDCR_BUILD_PYTHON)
+  set(CDCR_WITH_PYTHON ON)
+else()
+  set(CDCR_WITH_PYTHON OFF)
+endif()
 
 # --- the command line (thin: parsing and printing only) --------------------------------
 add_executable(cdcr_cli
@@ -69,9 +83,17 @@ add_executable(cdcr_cli
   apps/cdcr/cmd_static.cpp
   apps/cdcr/cmd_calibrate.cpp
   apps/cdcr/cmd_compare.cpp
+  apps/cdcr/cmd_plot.cpp
 )
 set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
 target_link_libraries(cdcr_cli PRIVATE cdcr CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(CDCR_WITH_PYTHON)
+  add_subdirectory(python)
+  # `cdcr plot` runs `python -m cdcr.plot` from this build's python folder.
+  target_compile_definitions(cdcr_cli PRIVATE CDCR_PYTHON_EXECUTABLE="${Python_EXECUTABLE}"
+                                              CDCR_PYTHON_DIR="${CDCR_PYTHON_DIR}")
+endif()
 
 if(CDCR_BUILD_TESTS)
   enable_testing()

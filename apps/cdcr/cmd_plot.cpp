@@ -1,0 +1,61 @@
+// cdcr plot: the figures of a run folder. Thin: the figures are drawn by the Python package
+// (python/cdcr/plot.py, matplotlib); this command runs `python3 -m cdcr.plot` with this
+// build's python folder on PYTHONPATH and passes the arguments through.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+
+namespace cdcr::cli {
+namespace {
+
+struct PlotOptions {
+  std::string run_dir, out, format, robot;
+  bool index = false;
+};
+
+int runPlot(const PlotOptions& o) {
+#if defined(CDCR_PYTHON_EXECUTABLE) && defined(CDCR_PYTHON_DIR)
+  std::string path = CDCR_PYTHON_DIR;
+  if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += std::string(":") + old;
+  ::setenv("PYTHONPATH", path.c_str(), 1);
+  ::setenv("MPLBACKEND", "Agg", 1);
+  std::vector<std::string> args = {CDCR_PYTHON_EXECUTABLE, "-m", o.index ? "cdcr.figures" : "cdcr.plot", o.run_dir};
+  if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
+  if (!o.format.empty()) args.insert(args.end(), {"--format", o.format});
+  if (!o.robot.empty()) args.insert(args.end(), {"--robot", o.robot});
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  ::execv(CDCR_PYTHON_EXECUTABLE, argv.data());
+  std::cerr << fmt::format("cdcr: plot: cannot run {}\n", CDCR_PYTHON_EXECUTABLE);
+  return kFailure;
+#else
+  (void)o;
+  std::cerr << "cdcr: plot: this build has no Python module (configure with -DCDCR_BUILD_PYTHON=ON)\n";
+  return kFailure;
+#endif
+}
+
+}  // namespace
+
+Command addPlotCommand(CLI::App& app) {
+  auto o = std::make_shared<PlotOptions>();
+  CLI::App* sub = app.add_subcommand("plot", "Figures of a run folder (matplotlib, via python3 -m cdcr.plot)");
+  sub->add_option("run_dir", o->run_dir, "A folder written by simulate, static, compare, track, tune, ...")->required();
+  sub->add_option("--out", o->out, "Folder for the figures (default RUN_DIR/figures)");
+  sub->add_option("--format", o->format, "Comma-separated image formats (default png,pdf)");
+  sub->add_option("--robot", o->robot, "Robot file for the 3D drawings (default: the preset the run names)");
+  sub->add_flag("--index", o->index, "RUN_DIR holds many runs (e.g. out/paper): all figures and an index.md");
+  return {sub, [o] { return runPlot(*o); }};
+}
+
+}  // namespace cdcr::cli

@@ -1,0 +1,52 @@
+# The Python module `cdcr`: a compiled extension `_cdcr` (pybind11, thin bindings of the
+# library) and the pure-Python package python/cdcr/ (figures, 3D drawing), both assembled
+# in ${CMAKE_BINARY_DIR}/python/cdcr so that PYTHONPATH=build/python imports it.
+#
+# Debian's interpreter, not whatever `python3` comes first on PATH: numpy, matplotlib and
+# pytest are installed for /usr/bin/python3 (scripts/install-deps.sh).
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Interpreter the Python module is built for")
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3 COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+set(CDCR_PYTHON_DIR ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
+set(pkg_dir ${CMAKE_BINARY_DIR}/python/cdcr)
+
+# Docstrings have one source: the /// comments of the public headers, extracted at build
+# time into cdcr_docstrings.hpp (macros CDCR_DOC_<Name> and CDCR_DOC_<Struct>_<field>).
+file(GLOB_RECURSE cdcr_public_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/cdcr/*.hpp)
+set(doc_header ${CMAKE_CURRENT_BINARY_DIR}/generated/cdcr_docstrings.hpp)
+add_custom_command(
+  OUTPUT ${doc_header}
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_docstrings.py ${doc_header} ${cdcr_public_headers}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen_docstrings.py ${cdcr_public_headers}
+  COMMENT "Docstrings of the Python module from the headers' doc comments"
+  VERBATIM)
+
+pybind11_add_module(_cdcr
+  src/module.cpp
+  src/bind_model.cpp
+  src/bind_kinematics.cpp
+  src/bind_dynamics.cpp
+  src/bind_simulation.cpp
+  src/bind_control.cpp
+  src/bind_statics.cpp
+  ${doc_header})
+target_include_directories(_cdcr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(_cdcr PRIVATE cdcr)
+set_target_properties(_cdcr PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
+
+# The pure-Python part, copied next to the extension (re-copied when a file changes).
+file(GLOB cdcr_py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cdcr/*.py)
+set(py_outputs)
+foreach(src ${cdcr_py_sources})
+  get_filename_component(name ${src} NAME)
+  add_custom_command(OUTPUT ${pkg_dir}/${name}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${src} ${pkg_dir}/${name}
+    DEPENDS ${src} VERBATIM)
+  list(APPEND py_outputs ${pkg_dir}/${name})
+endforeach()
+add_custom_target(cdcr_python_files ALL DEPENDS ${py_outputs})
+add_dependencies(_cdcr cdcr_python_files)
+# `python` builds everything the package needs.
+add_custom_target(python DEPENDS _cdcr cdcr_python_files)

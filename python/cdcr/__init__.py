@@ -1,0 +1,82 @@
+"""cdcr: cable-driven continuum robots from Python (SI units throughout).
+
+The compiled extension ``cdcr._cdcr`` binds the C++ library thinly (no physics here);
+this package re-exports it and adds result objects, figures (``cdcr.plot``), 3D drawings
+(``cdcr.robot3d``) and the figures index (``cdcr.figures``).
+
+    import cdcr, numpy as np
+    robot = cdcr.preset("dcm-cdcr")                  # or cdcr.load_robot("robot.yaml")
+    M, c, K = cdcr.compute_all(robot, [0.3, -0.2], [1.0, 0.5])
+    qdd = cdcr.forward_dynamics(robot, [0.3, -0.2], [1.0, 0.5], tensions=[2, 0, 0, 0])
+    run = cdcr.simulate("examples/paper/fig7a_step_cable11.yaml")
+    run["theta1"], run.summary["status"]
+
+Arrays of many states put one state per column: ``forward_dynamics_batch(robot, q, qd)``
+with q, qd of shape (N, S). Errors in a robot or scenario raise ``cdcr.InvalidParameter``
+(a ``ValueError``) with the library's message, which names the field and the value.
+See docs/python.md.
+"""
+import json as _json
+import os as _os
+
+from . import _cdcr
+from ._cdcr import *  # noqa: F401,F403  (the bound library: Robot, preset, forward_dynamics, ...)
+from ._cdcr import InvalidParameter, ScenarioFile, Scenario, ClosedLoopScenario
+
+__all__ = [n for n in dir(_cdcr) if not n.startswith("_")] + ["Run", "simulate", "simulate_closed_loop"]
+
+
+class Run:
+    """One simulated run: ``columns`` (dict name -> 1-D array, the columns of the CLI's
+    timeseries.csv in the same order and units) and ``summary`` (the dict of its summary.json).
+
+    ``run[name]`` is ``run.columns[name]``; ``run.status`` is "ok" or "diverged".
+    """
+
+    def __init__(self, columns, summary_json):
+        self.columns = columns
+        self.summary = _json.loads(summary_json)
+
+    @property
+    def status(self):
+        return self.summary["status"]
+
+    @property
+    def names(self):
+        return list(self.columns)
+
+    def __getitem__(self, name):
+        return self.columns[name]
+
+    def __contains__(self, name):
+        return name in self.columns
+
+    def __repr__(self):
+        n = len(next(iter(self.columns.values()))) if self.columns else 0
+        return f"Run({self.summary.get('scenario', '')!r}, {self.status}, {n} samples, columns={self.names})"
+
+
+def simulate(scenario, overrides=()):
+    """Simulates a scenario like ``cdcr simulate`` and returns a :class:`Run`.
+
+    ``scenario``: a scenario file path (open- or closed-loop; ``overrides`` are ``--set``
+    assignments such as ``"integrator.rtol=1e-8"``), a :class:`ScenarioFile`, a
+    :class:`Scenario` (open loop) or a :class:`ClosedLoopScenario`. Releases the GIL while
+    integrating.
+    """
+    if isinstance(scenario, (str, _os.PathLike)):
+        scenario = _cdcr.load_scenario(_os.fspath(scenario), list(overrides))
+    elif overrides:
+        raise ValueError("overrides: only with a scenario file path")
+    if isinstance(scenario, ScenarioFile):
+        scenario = scenario.closed_loop if scenario.is_closed_loop else scenario.plant
+    if isinstance(scenario, ClosedLoopScenario):
+        return Run(*_cdcr._simulate_closed_loop(scenario))
+    if isinstance(scenario, Scenario):
+        return Run(*_cdcr._simulate(scenario))
+    raise TypeError(f"simulate: expected a path, ScenarioFile, Scenario or ClosedLoopScenario, got {type(scenario).__name__}")
+
+
+def simulate_closed_loop(scenario):
+    """Simulates a :class:`ClosedLoopScenario` (see :func:`simulate`)."""
+    return Run(*_cdcr._simulate_closed_loop(scenario))
