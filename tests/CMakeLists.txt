@@ -34,3 +34,13 @@ if(NOT CDCR_SANITIZE)
   target_include_directories(cdcr_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(cdcr_alloc_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# The Python module's tests (pytest from Debian, tests/python), against this build's
+# module and CLI. Not in sanitizer builds (the module is not built there).
+if(CDCR_WITH_PYTHON)
+  add_test(NAME python.pytest
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CDCR_PYTHON_DIR};CDCR_CLI=$<TARGET_FILE:cdcr_cli>;CDCR_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg"
+    TIMEOUT 300)
+endif()

@@ -1,0 +1,36 @@
+"""Shared fixtures of the Python tests (run by ctest: tests/CMakeLists.txt sets CDCR_CLI,
+CDCR_SOURCE_DIR and PYTHONPATH=build/python)."""
+import os
+import subprocess
+
+import pytest
+
+SOURCE_DIR = os.environ.get("CDCR_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+
+
+@pytest.fixture(scope="session")
+def cli():
+    path = os.environ.get("CDCR_CLI", os.path.join(SOURCE_DIR, "build", "bin", "cdcr"))
+    if not os.path.isfile(path):
+        pytest.fail(f"the cdcr CLI is not built at {path} (set CDCR_CLI)")
+    return path
+
+
+@pytest.fixture(scope="session")
+def source_dir():
+    return SOURCE_DIR
+
+
+def run_cli(cli, *args, check=True):
+    p = subprocess.run([cli, *args], capture_output=True, text=True)
+    if check and p.returncode != 0:
+        raise AssertionError(f"cdcr {' '.join(args)} exited {p.returncode}: {p.stderr}")
+    return p
+
+
+@pytest.fixture(autouse=True)
+def close_figures():
+    yield
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
