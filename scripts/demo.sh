@@ -56,3 +56,6 @@ print()
 print("calibration: " + ", ".join(f"{p['name']} = {p['value']:.6g} +- {p['std_error']:.2g}" for p in c["parameters"]))
 print(f"\nAll outputs under {out}/")
 PYEOF
+echo
+echo "== Figures (matplotlib): every run above into $OUT/figures/, with an index page =="
+"$CDCR" plot --index "$OUT" --out "$OUT/figures"
