@@ -284,7 +284,7 @@ def fig_compare_task(runs, scenario, title=None):
         first = runs[ctrls[0]]
         ks = _excited_modules(first)
         for k in ks:
-            ax_q.plot(first["t"], first[f"theta{k}_d"], "k--", linewidth=1, label=f"θ{k},d" if g == 0 or True else None)
+            ax_q.plot(first["t"], first[f"theta{k}_d"], "k--", linewidth=1, label=f"θ{k},d")
         for i, c in enumerate(ctrls):
             ts = runs[c]
             col = COLORS[i % len(COLORS)]

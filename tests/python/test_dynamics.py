@@ -108,3 +108,31 @@ def test_docstrings_come_from_the_header_comments(source_dir):
         doc = getattr(cdcr.Module, field).__doc__
         assert doc.endswith("]") and doc[:40] in header, (field, doc)  # the unit and the header's words
     assert "M^-1 (Q - c - K - D dq)" in cdcr.forward_dynamics.__doc__
+
+
+def test_batch_call_releases_the_gil():
+    """While a long batch call runs in a thread, the main thread keeps running Python: the
+    longest pause between its loop iterations is far shorter than the call."""
+    import threading
+    import time
+
+    robot = cdcr.preset()
+    S = 300_000  # about 0.2 s
+    q = np.full((2, S), 0.3)
+    qd = np.zeros((2, S))
+    done = {}
+
+    def work():
+        t = time.perf_counter()
+        cdcr.forward_dynamics_batch(robot, q, qd)
+        done["call"] = time.perf_counter() - t
+
+    th = threading.Thread(target=work)
+    th.start()
+    last, gap = time.perf_counter(), 0.0
+    while th.is_alive():
+        now = time.perf_counter()
+        gap, last = max(gap, now - last), now
+    th.join()
+    assert done["call"] > 0.05
+    assert gap < 0.5 * done["call"], (gap, done["call"])
