@@ -23,7 +23,7 @@ from . import _cdcr
 from ._cdcr import *  # noqa: F401,F403  (the bound library: Robot, preset, forward_dynamics, ...)
 from ._cdcr import InvalidParameter, ScenarioFile, Scenario, ClosedLoopScenario
 
-__all__ = [n for n in dir(_cdcr) if not n.startswith("_")] + ["Run", "simulate", "simulate_closed_loop"]
+__all__ = [n for n in dir(_cdcr) if not n.startswith("_")] + ["Run", "simulate", "simulate_closed_loop", "compare"]
 
 
 class Run:
@@ -80,3 +80,15 @@ def simulate(scenario, overrides=()):
 def simulate_closed_loop(scenario):
     """Simulates a :class:`ClosedLoopScenario` (see :func:`simulate`)."""
     return Run(*_cdcr._simulate_closed_loop(scenario))
+
+
+def compare(path):
+    """Runs a comparison study like ``cdcr compare`` (every controller on every closed-loop
+    scenario). Returns a dict: ``name``, ``rows`` (a list of dicts with ``controller``,
+    ``scenario``, ``status``, ``metrics`` (a :class:`ControlMetrics`), ``wall_time`` [s] and
+    ``run`` (a :class:`Run`: the columns and summary the CLI writes under runs/)), and ``csv``
+    and ``markdown``, the texts of comparison.csv and comparison.md. Releases the GIL."""
+    d = _cdcr._compare(_os.fspath(path))
+    for row in d["rows"]:
+        row["run"] = Run(row.pop("columns"), row.pop("summary_json"))
+    return d

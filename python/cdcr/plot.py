@@ -137,7 +137,7 @@ def fig_tip_displacement(ts, title="End-tip displacement of each module"):
         for a in "xyz":
             col = ts[f"tip{k}_{a}"]
             ax.plot(ts["t"], (col - col[0]) * MM, label=f"Δ{a}")
-        ax.set_ylabel(f"module {k} tip [mm]")
+        ax.set_ylabel(f"module {k} end-tip Δ [mm]")
     axes[-1, 0].set_xlabel("t [s]")
     return _finish(fig)
 

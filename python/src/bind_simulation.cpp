@@ -3,6 +3,7 @@
 // summary as the text of summary.json (the same functions make both).
 #include "bindings.hpp"
 #include "cdcr/integration/integrator.hpp"
+#include "cdcr/io/comparison.hpp"
 #include "cdcr/io/results.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "cdcr/simulation/closed_loop.hpp"
@@ -38,6 +39,46 @@ py::tuple runClosedLoop(const ClosedLoopScenario& sc) {
     json = io::simulationSummaryJson(sc.plant, cl.plant, summary, &sc, cl.saturated);
   }
   return py::make_tuple(tableToDict(series), json);
+}
+
+/// One `cdcr compare` run: the study's rows, each with its metrics and its series, plus
+/// the texts of comparison.csv and comparison.md (the functions the CLI uses).
+py::dict runComparisonFile(const std::string& path) {
+  const io::ComparisonStudy study = io::loadComparisonFile(path);
+  std::vector<io::ComparisonRow> rows;
+  std::vector<Table> series;
+  std::vector<std::string> summaries;
+  std::string csv, md;
+  {
+    py::gil_scoped_release release;
+    rows = io::runComparison(study);
+    for (const io::ComparisonRow& r : rows) {
+      series.push_back(closedLoopSeries(r.setup, r.run));
+      const RunSummary s = summarize(r.setup, series.back());
+      summaries.push_back(io::simulationSummaryJson(r.setup.plant, r.run.plant, s, &r.setup, r.run.saturated));
+    }
+    csv = io::comparisonCsv(rows);
+    md = io::comparisonMarkdown(study, rows);
+  }
+  py::list out;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const io::ComparisonRow& r = rows[i];
+    py::dict row;
+    row["controller"] = r.controller;
+    row["scenario"] = r.scenario;
+    row["status"] = r.status;
+    row["metrics"] = r.metrics;
+    row["wall_time"] = r.wall_time;
+    row["columns"] = tableToDict(series[i]);
+    row["summary_json"] = summaries[i];
+    out.append(row);
+  }
+  py::dict d;
+  d["name"] = study.name;
+  d["rows"] = out;
+  d["csv"] = csv;
+  d["markdown"] = md;
+  return d;
 }
 
 }  // namespace
@@ -122,6 +163,22 @@ void bindSimulation(py::module_& m) {
 
   m.def("load_scenario", &io::loadScenario, py::arg("path"), py::arg("overrides") = std::vector<std::string>{},
         CDCR_DOC_loadScenario);
+
+  py::class_<ControlMetrics>(m, "ControlMetrics", "Metrics of a closed-loop set-point run (sums over modules).")
+      .def_readonly("iae", &ControlMetrics::iae, "IAE = sum_k int |e_k| dt [rad s]")
+      .def_readonly("ise", &ControlMetrics::ise, "ISE = sum_k int e_k^2 dt [rad^2 s]")
+      .def_readonly("itae", &ControlMetrics::itae, "ITAE = sum_k int t |e_k| dt [rad s^2]")
+      .def_readonly("overshoot", &ControlMetrics::overshoot, CDCR_DOC_ControlMetrics_overshoot)
+      .def_readonly("rise_time", &ControlMetrics::rise_time, CDCR_DOC_ControlMetrics_rise_time)
+      .def_readonly("settling_time", &ControlMetrics::settling_time, CDCR_DOC_ControlMetrics_settling_time)
+      .def_readonly("steady_state_error", &ControlMetrics::steady_state_error, CDCR_DOC_ControlMetrics_steady_state_error)
+      .def_readonly("peak_tension", &ControlMetrics::peak_tension, CDCR_DOC_ControlMetrics_peak_tension)
+      .def_readonly("control_effort", &ControlMetrics::control_effort, CDCR_DOC_ControlMetrics_control_effort);
+
+  m.def("_compare", &runComparisonFile, py::arg("path"),
+        CDCR_DOC_runComparison " From a comparison file (docs/scenario-file.md); returns a dict with name, rows "
+                               "(controller, scenario, status, metrics, wall_time, columns, summary_json), csv and "
+                               "markdown (the texts of comparison.csv and comparison.md).");
 
   m.def("_simulate", &runOpenLoop, py::arg("scenario"),
         CDCR_DOC_simulate " Returns (columns: dict name -> array, summary.json text).");

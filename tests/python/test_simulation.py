@@ -67,3 +67,29 @@ def test_static_sweep_equals_cli(cli, tmp_path):
     eq = cdcr.solve_equilibrium(cdcr.preset(), cdcr.generalized_force(cdcr.preset(), [0, 0, 10.0, 0]))
     assert eq.converged
     np.testing.assert_allclose(eq.q, [csv["theta1"][-1], csv["theta2"][-1]], rtol=0, atol=1e-12)
+
+
+def test_comparison_study_equals_cli(cli, source_dir, tmp_path):
+    study = tmp_path / "study.yaml"
+    study.write_text(f"""name: small
+scenarios:
+  - {source_dir}/examples/paper/fig15a_module1.yaml
+  - {source_dir}/examples/paper/fig15b_module2.yaml
+controllers:
+  - {{label: PID, set: [controller.preset=PID, duration=0.03]}}
+  - {{label: PID+ff, set: [controller.preset=PID, controller.feedforward=true, duration=0.03]}}
+""")
+    p = run_cli(cli, "compare", str(study), "--out", str(tmp_path / "out"), check=False)
+    assert p.returncode == 0, p.stderr
+    d = cdcr.compare(str(study))
+    assert d["name"] == "small" and len(d["rows"]) == 4
+    csv = read_csv(tmp_path / "out" / "comparison.csv")
+    for i, row in enumerate(d["rows"]):
+        assert (row["controller"], row["scenario"], row["status"]) == (csv["controller"][i], csv["scenario"][i], "ok")
+        assert row["metrics"].itae == csv["ITAE"][i]
+        ts = read_csv(tmp_path / "out" / "runs" / row["controller"] / row["scenario"] / "timeseries.csv")
+        for name in ts:
+            np.testing.assert_array_equal(row["run"][name], ts[name], err_msg=name)
+    # the texts are the CLI's files except the measured wall times
+    strip = lambda text: [line.rsplit(",", 1)[0] for line in text.splitlines()]  # noqa: E731
+    assert strip(d["csv"]) == strip((tmp_path / "out" / "comparison.csv").read_text())
