@@ -10,6 +10,7 @@ first open-loop response (or the one named by ``animate``), a GIF of the robot m
 """
 import argparse
 import os
+import re
 import sys
 
 import matplotlib.pyplot as plt
@@ -17,11 +18,18 @@ import matplotlib.pyplot as plt
 from . import plot
 
 
+def _paper_order(name):
+    """fig5_* < fig7c_* < fig13_* < ... < other names (alphabetical)."""
+    m = re.match(r"fig(\d+)([a-z]?)", name)
+    return (0, int(m.group(1)), m.group(2), name) if m else (1, 0, "", name)
+
+
 def run_folders(root):
-    """Sub-folders of root holding a plottable run, sorted by name (the figures folder and
-    hidden folders are skipped); root itself first if it is a run."""
+    """Sub-folders of root holding a plottable run, in the paper's figure order (fig5 before
+    fig13), then the others by name; the figures folder and hidden folders are skipped;
+    root itself first if it is a run."""
     found = [root] if plot.detect_kinds(root) else []
-    for name in sorted(os.listdir(root)):
+    for name in sorted(os.listdir(root), key=_paper_order):
         p = os.path.join(root, name)
         if os.path.isdir(p) and not name.startswith(".") and name != "figures" and plot.detect_kinds(p):
             found.append(p)

@@ -272,3 +272,14 @@ def test_index_of_a_folder_of_runs(tmp_path):
         assert f"]({name})" in text, name
         assert os.path.getsize(os.path.join(os.path.dirname(index), name)) > 1000
     assert Image.open(os.path.join(os.path.dirname(index), "a_response", "robot.gif")).n_frames == 3
+
+
+def test_index_lists_runs_in_the_papers_figure_order(tmp_path):
+    from cdcr import figures
+
+    for name in ("calibration", "fig13_static", "fig7b_step", "fig5_free", "fig7a_step"):
+        write_csv(str(tmp_path / name / "static.csv"), {"tension": [0.0], "theta1": [0.0], "tip_x": [0.0], "tip_y": [0.0],
+                                                        "tip_z": [0.18]})
+    os.makedirs(tmp_path / "empty")
+    got = [os.path.basename(p) for p in figures.run_folders(str(tmp_path))]
+    assert got == ["fig5_free", "fig7a_step", "fig7b_step", "fig13_static", "calibration"]
