@@ -17,6 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402
 
 from . import _cdcr  # noqa: E402
 
@@ -69,9 +70,9 @@ def draw_robot(ax, robot, q, sheets=15, alpha=1.0, cables=True):
     for k, b in enumerate(g["backbones"]):
         ax.plot(b[:, 0] * MM, b[:, 1] * MM, b[:, 2] * MM, color=colors[k % len(colors)], linewidth=2.5, alpha=alpha,
                 label=f"module {k + 1}" if alpha == 1.0 else None)
-    for arm_pair in g["sheets"]:
-        for arm in arm_pair:
-            ax.plot(arm[:, 0] * MM, arm[:, 1] * MM, arm[:, 2] * MM, color="0.45", linewidth=1.0, alpha=alpha)
+    # all sheets as one collection (one artist instead of two lines per sheet: fast to draw)
+    segments = [arm * MM for arm_pair in g["sheets"] for arm in arm_pair]
+    ax.add_collection3d(Line3DCollection(segments, colors="0.45", linewidths=1.0, alpha=alpha))
     if cables:
         for name, c in g["cables"].items():
             ax.plot(c[:, 0] * MM, c[:, 1] * MM, c[:, 2] * MM, color="tab:red" if name.endswith("_1") else "tab:purple",

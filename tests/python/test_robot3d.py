@@ -43,6 +43,12 @@ def test_drawn_backbone_equals_backbone_pose():
     for i in (0, len(s) // 2, len(s) - 1):
         p, _ = cdcr.backbone_pose(robot, q, 1, s[i])
         np.testing.assert_array_equal([x[i], y[i], z[i]], p * 1e3)
+    # the sheets: one collection of 2 arms x 15 sheets x 2 modules, the geometry's crosses
+    g = robot3d.robot_geometry(robot, q)
+    segs = np.asarray(ax.collections[0]._segments3d)
+    assert segs.shape == (60, 2, 3)
+    np.testing.assert_array_equal(segs[0], g["sheets"][0][0] * 1e3)
+    np.testing.assert_array_equal(segs[-1], g["sheets"][-1][1] * 1e3)
 
 
 def test_animation_writes_a_gif(tmp_path):
