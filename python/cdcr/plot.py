@@ -351,8 +351,9 @@ PARAMETER_PREFIXES = ("kp", "ki", "kd", "lambda", "mu", "gain", "param")
 
 
 def pareto_objectives(pareto, objectives=None):
-    """The objective columns of a pareto.csv: ``objectives`` if given, else the leading
-    columns up to the first that names a controller parameter (kp, ki, kd, lambda, mu, or a
+    """The objective columns of a pareto.csv: ``objectives`` if given (plot_run takes them
+    from best.json's ``params``: every other column), else the leading columns up to the
+    first that names a controller parameter (kp, ki, kd, lambda, mu, or a
     key path with '.' or '[')."""
     if objectives:
         return list(objectives)
@@ -497,7 +498,13 @@ def figures_for(run_dir, robot=None, draw_robot=True):
             out.append(("convergence", fig_convergence(read_csv(os.path.join(run_dir, "history.csv")), f"{name}: convergence"),
                         "best and mean cost per generation of the tuner"))
         elif kind == "pareto":
-            out.append(("pareto", fig_pareto(read_csv(os.path.join(run_dir, "pareto.csv")), title=f"{name}: Pareto front"),
+            pareto = read_csv(os.path.join(run_dir, "pareto.csv"))
+            objectives = None
+            best = os.path.join(run_dir, "best.json")
+            if os.path.isfile(best) and isinstance(read_json(best).get("params"), dict):
+                params = read_json(best)["params"]  # `cdcr tune`: the parameters by name
+                objectives = [c for c in pareto if c not in params]
+            out.append(("pareto", fig_pareto(pareto, objectives, title=f"{name}: Pareto front"),
                         "NSGA-II Pareto front of the first two objectives"))
         elif kind == "calibration":
             out.append(("calibration_residuals",

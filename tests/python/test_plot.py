@@ -283,3 +283,16 @@ def test_index_lists_runs_in_the_papers_figure_order(tmp_path):
     os.makedirs(tmp_path / "empty")
     got = [os.path.basename(p) for p in figures.run_folders(str(tmp_path))]
     assert got == ["fig5_free", "fig7a_step", "fig7b_step", "fig13_static", "calibration"]
+
+
+def test_pareto_objectives_from_best_json(tmp_path):
+    """cdcr tune's pareto.csv: objectives by name, then the parameters that best.json lists
+    (here an objective whose name the heuristic alone would take for a parameter)."""
+    pareto = {"cost": [0.1, 0.2, 0.3], "kd_effort": [3.0, 2.0, 1.0], "kp": [9.0, 8.0, 7.0]}
+    write_csv(str(tmp_path / "t" / "pareto.csv"), pareto)
+    assert plot.pareto_objectives(pareto) == ["cost"]
+    (tmp_path / "t" / "best.json").write_text(json.dumps({"params": {"kp": 7.0}, "cost": 0.1}))
+    res = plot.plot_run(str(tmp_path / "t"), str(tmp_path / "f"), ["png"])
+    x, y, _ = lines_of(res[0]["figure"].axes[0])[0]
+    np.testing.assert_array_equal(x, pareto["cost"])
+    np.testing.assert_array_equal(y, pareto["kd_effort"])
