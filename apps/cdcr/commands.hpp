@@ -20,5 +20,6 @@ Command addStaticCommand(CLI::App& app);
 Command addCalibrateCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addTuneCommand(CLI::App& app);
+Command addPlotCommand(CLI::App& app);
 
 }  // namespace cdcr::cli
