@@ -92,3 +92,33 @@ def compare(path):
     for row in d["rows"]:
         row["run"] = Run(row.pop("columns"), row.pop("summary_json"))
     return d
+
+
+def _csv_columns(text):
+    import numpy as _np
+    lines = [l for l in text.splitlines() if l]
+    if not lines:
+        return {}
+    names = lines[0].split(",")
+    rows = [[float(c) for c in l.split(",")] for l in lines[1:]]
+    data = _np.array(rows, dtype=float).reshape(len(rows), len(names))
+    return {n: data[:, j] for j, n in enumerate(names)}
+
+
+def tune(path, overrides=()):
+    """Runs a tuning file (docs/tuning-file.md) like ``cdcr tune``, without writing files.
+    Returns a dict: ``best`` (best.json parsed: ``params`` by name, ``cost``, ``gains``,
+    per-scenario metrics), ``history`` (history.csv as name -> array: generation,
+    evaluations, best_cost, mean_cost, wall_time_s), ``pareto`` (pareto.csv likewise, NSGA-II;
+    else empty) and ``wall_time`` [s]. ``overrides`` are ``key.path=value`` strings (as --set).
+    Releases the GIL while the swarm runs."""
+    d = _cdcr._tune(_os.fspath(path), list(overrides))
+    return {"best": _json.loads(d["best_json"]), "history": _csv_columns(d["history_csv"]),
+            "pareto": _csv_columns(d["pareto_csv"]), "wall_time": d["wall_time"]}
+
+
+def evaluate_candidate(path, values, overrides=()):
+    """The cost of one candidate of a tuning file: ``values`` in the order of its
+    ``parameters``. Returns ``cost``, ``parameters`` and per-scenario ``scenarios`` (status,
+    cost, ITAE, IAE, ISE, ITSE, control_effort, peak_tension). Releases the GIL."""
+    return _cdcr._evaluate_candidate(_os.fspath(path), [float(v) for v in values], list(overrides))

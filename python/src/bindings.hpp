@@ -32,6 +32,7 @@ void bindDynamics(py::module_& m);
 void bindSimulation(py::module_& m);
 void bindControl(py::module_& m);
 void bindStatics(py::module_& m);
+void bindTuning(py::module_& m);
 
 /// A Table (named columns on the output grid) as a dict name -> 1-D float64 array, in the
 /// column order of the CSV files the CLI writes.

@@ -14,6 +14,7 @@ PYBIND11_MODULE(_cdcr, m) {
   cdcr::python::bindSimulation(m);
   cdcr::python::bindControl(m);
   cdcr::python::bindStatics(m);
+  cdcr::python::bindTuning(m);
 }
 
 namespace cdcr::python {
