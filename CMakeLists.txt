@@ -34,6 +34,7 @@ add_library(cdcr
   src/model/data.cpp
   src/model/presets.cpp
   src/kinematics/kinematics.cpp
+  src/kinematics/inverse_kinematics.cpp
   src/dynamics/dynamics.cpp
   src/integration/integrator.cpp
   src/simulation/inputs.cpp
@@ -46,6 +47,8 @@ add_library(cdcr
   src/control/sampled_controller.cpp
   src/simulation/closed_loop.cpp
   src/simulation/metrics.cpp
+  src/trajectory/trajectory.cpp
+  src/trajectory/tracking.cpp
   src/io/robot_yaml.cpp
   src/io/scenario_yaml.cpp
   src/io/files.cpp

@@ -20,6 +20,9 @@ add_executable(cdcr_tests
   simulation/closed_loop_test.cpp
   simulation/metrics_test.cpp
   cli/cli_eval_test.cpp
+  kinematics/inverse_kinematics_test.cpp
+  trajectory/trajectory_test.cpp
+  trajectory/tracking_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main nlohmann_json::nlohmann_json)

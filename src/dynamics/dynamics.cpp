@@ -126,6 +126,16 @@ const Eigen::VectorXd& forwardDynamics(const Robot& robot, Data& data, Eigen::Re
   return data.qdd;
 }
 
+const Eigen::VectorXd& inverseDynamics(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q,
+                                       Eigen::Ref<const Eigen::VectorXd> dq, Eigen::Ref<const Eigen::VectorXd> ddq) {
+  detail::checkSize("ddq", ddq.size(), robot.nq());
+  computeAll(robot, data, q, dq);
+  data.tau.noalias() = data.M * ddq;
+  data.tau += data.c + data.K;
+  for (int k = 0; k < data.nq; ++k) data.tau[k] += robot.modules[k].damping * dq[k];
+  return data.tau;
+}
+
 double kineticEnergy(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q, Eigen::Ref<const Eigen::VectorXd> dq) {
   detail::checkSize("dq", dq.size(), robot.nq());
   computeJacobians(robot, data, q);

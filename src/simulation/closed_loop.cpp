@@ -122,7 +122,7 @@ namespace {
 // static feedforward tau_ff = K(theta_d) when enabled) through the allocator.
 struct Actuation {
   TensionAllocator alloc;
-  Eigen::VectorXd half_d, tau_ff, tau;
+  Eigen::VectorXd half_d, tau_ff, tau;  // tau_ff: K(theta_d), or the reference's at the current time
   bool feedforward;
   Actuation(const ClosedLoopScenario& sc)
       : alloc(sc.plant.robot, sc.controller.allocation), feedforward(sc.controller.feedforward) {
@@ -166,6 +166,7 @@ ClosedLoopTrajectory simulateSampled(const ClosedLoopScenario& sc) {
   Data data(robot);
   Actuation act(sc);
   Eigen::VectorXd F = Eigen::VectorXd::Zero(nc), Q(n), u = Eigen::VectorXd::Zero(n), raw = u;
+  ReferenceSample ref{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
 
   OdeSystem sys;  // the plant under the held tensions F
   sys.dim = 2 * n;
@@ -200,8 +201,12 @@ ClosedLoopTrajectory simulateSampled(const ClosedLoopScenario& sc) {
   for (long s = 0; s < samples; ++s) {
     const double t0 = s * Ts, t1 = std::min((s + 1) * Ts, T);
     // Controller update at t0 on the measured angles, output held over [t0, t1).
+    if (sc.reference) {
+      sc.reference(t0, data, ref);
+      if (act.feedforward) act.tau_ff = ref.tau_ff;
+    }
     for (int k = 0; k < n; ++k) {
-      const double e = sc.setpoint[k] - x[k];
+      const double e = (sc.reference ? ref.theta[k] : sc.setpoint[k]) - x[k];
       const double d = ctl.derivative_on_measurement ? -x[k] : e;
       const bool hold = raw[k] != u[k] && e * (raw[k] - u[k]) > 0;  // saturated at the last sample, pushing further
       raw[k] = step(laws[k], mods[k], e, d, hold);
@@ -283,21 +288,30 @@ ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& sc) {
   Actuation act(sc);
   Eigen::VectorXd e(n), edot(n), F(nc), Q(n);
   LawOutput lo{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd::Zero(ns)};
+  ReferenceSample ref{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
 
-  // Evaluates the controller and allocation at (q, qd, controller states): fills lo and F,
+  // Evaluates the controller and allocation at (t, q, qd, controller states): fills lo and F,
   // returns whether anything saturated.
-  auto control = [&](const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+  auto control = [&](double t, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                      const Eigen::Ref<const Eigen::VectorXd>& cs) {
-    e = sc.setpoint - q;
-    edot = -qd;  // constant set-point: derivative on measurement and on error agree
+    if (sc.reference) {
+      sc.reference(t, data, ref);
+      e = ref.theta - q;
+      if (ctl.derivative_on_measurement) edot = -qd;
+      else edot = ref.dtheta - qd;
+      if (act.feedforward) act.tau_ff = ref.tau_ff;
+    } else {
+      e = sc.setpoint - q;
+      edot = -qd;  // constant set-point: derivative on measurement and on error agree
+    }
     law(ctl, laws, e, edot, cs, lo);
     return act.apply(lo.u, F) || lo.saturated;
   };
 
   OdeSystem sys;
   sys.dim = 2 * n + ns;
-  sys.rhs = [&](double, OdeSystem::Vec x, OdeSystem::VecOut dx) {
-    control(x.head(n), x.segment(n, n), x.tail(ns));
+  sys.rhs = [&](double t, OdeSystem::Vec x, OdeSystem::VecOut dx) {
+    control(t, x.head(n), x.segment(n, n), x.tail(ns));
     Q.noalias() = act.alloc.B() * F;
     const Eigen::VectorXd& qdd = forwardDynamics(robot, data, x.head(n), x.segment(n, n), Q);
     dx.head(n) = x.segment(n, n);
@@ -316,8 +330,8 @@ ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& sc) {
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(2 * n + ns);
   x0.head(n) = sc.plant.q0;
   x0.segment(n, n) = sc.plant.qd0;
-  out.plant.integration = integrate(sys, x0, times, sc.plant.integrator, [&](std::size_t i, double, const Eigen::VectorXd& x) {
-    out.saturated = control(x.head(n), x.segment(n, n), x.tail(ns)) || out.saturated;
+  out.plant.integration = integrate(sys, x0, times, sc.plant.integrator, [&](std::size_t i, double t, const Eigen::VectorXd& x) {
+    out.saturated = control(t, x.head(n), x.segment(n, n), x.tail(ns)) || out.saturated;
     out.plant.q.row(i) = x.head(n).transpose();
     out.plant.qd.row(i) = x.segment(n, n).transpose();
     out.integral.row(i) = lo.integral.transpose();
@@ -338,6 +352,14 @@ Table closedLoopSeries(const ClosedLoopScenario& sc, const ClosedLoopTrajectory&
   for (int k = 0; k < n; ++k) {
     t.names.push_back(fmt::format("theta{}_d", k + 1));
     t.values.col(old + k).setConstant(sc.setpoint[k]);
+  }
+  if (sc.reference) {
+    Data data(sc.plant.robot);
+    ReferenceSample ref{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
+    for (Eigen::Index i = 0; i < t.values.rows(); ++i) {
+      sc.reference(tr.plant.t[static_cast<std::size_t>(i)], data, ref);
+      t.values.row(i).segment(old, n) = ref.theta.transpose();
+    }
   }
   for (int k = 0; k < n; ++k) {
     t.names.push_back(fmt::format("u{}", k + 1));

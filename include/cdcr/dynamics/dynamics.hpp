@@ -45,6 +45,12 @@ void computeAll(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd
 const Eigen::VectorXd& forwardDynamics(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q,
                                        Eigen::Ref<const Eigen::VectorXd> dq, Eigen::Ref<const Eigen::VectorXd> Q);
 
+/// Inverse dynamics: the generalized force Q = M(q) ddq + c(q, dq) + K(q) + D dq [N m] that
+/// produces the acceleration ddq (Eq. 14 solved for Q; D = diag(c_k), the viscous damping)
+/// into data.tau (also data.M, data.c, data.K). forwardDynamics(q, dq, Q) returns ddq again.
+const Eigen::VectorXd& inverseDynamics(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q,
+                                       Eigen::Ref<const Eigen::VectorXd> dq, Eigen::Ref<const Eigen::VectorXd> ddq);
+
 /// Kinetic energy T(q, dq), Eq. (10) [J].
 double kineticEnergy(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q, Eigen::Ref<const Eigen::VectorXd> dq);
 

@@ -1,18 +1,36 @@
 // Closed-loop simulation: the robot under a feedback controller holding a set-point
-// (paper Sec. 5.4, Fig. 15), controller states integrated with the plant (continuous mode).
+// (paper Sec. 5.4, Fig. 15), controller states integrated with the plant (continuous mode),
+// or following a time-varying reference theta_d(t) with its own feedforward (trajectory
+// tracking, issue 6: cdcr/trajectory/tracking.hpp builds that reference).
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 
 #include "cdcr/control/controller.hpp"
+#include "cdcr/model/data.hpp"
 #include "cdcr/simulation/simulate.hpp"
 
 namespace cdcr {
 
+/// One value of a time-varying reference.
+struct ReferenceSample {
+  Eigen::VectorXd theta;   ///< theta_d(t) [rad]
+  Eigen::VectorXd dtheta;  ///< dtheta_d(t) [rad/s]: the D term's de/dt = dtheta_d - dtheta when the
+                           ///< derivative is on the error (on the measurement it is -dtheta)
+  Eigen::VectorXd tau_ff;  ///< feedforward generalized force [N m], used when controller.feedforward
+};
+/// Fills `out` (vectors already of size N) for time t [s]. `workspace` is the loop's own Data,
+/// free to overwrite (it is recomputed afterwards). Called inside the integrator: it must be
+/// deterministic and should not allocate.
+using ReferenceFunction = std::function<void(double t, Data& workspace, ReferenceSample& out)>;
+
 struct ClosedLoopScenario {
   Scenario plant;            ///< robot, initial state, duration, output grid, integrator (no open-loop inputs)
   ControllerSpec controller;
-  Eigen::VectorXd setpoint;  ///< theta_d [rad], constant
+  Eigen::VectorXd setpoint;  ///< theta_d [rad], constant (with `reference`: its value at t = 0, for the record)
+  /// Empty: hold `setpoint`, static feedforward K(setpoint). Set: track it (replaces both).
+  ReferenceFunction reference;
   void validate() const;
 };
 
@@ -28,7 +46,7 @@ struct ClosedLoopTrajectory {
 /// tension allocation. Fractional filters make the system stiff: use rosenbrock4.
 ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& scenario);
 
-/// The time series of timeSeries() plus theta<k>_d [rad] and u<k> [N].
+/// The time series of timeSeries() plus theta<k>_d [rad] (the reference's, if any) and u<k> [N].
 Table closedLoopSeries(const ClosedLoopScenario& scenario, const ClosedLoopTrajectory& trajectory);
 
 /// summarize() of a closed loop: never `conservative` (the controller does work).
