@@ -79,9 +79,11 @@ TensionAllocator::TensionAllocator(const Robot& robot, const AllocationOptions& 
   half_d_.resize(n);
   for (int k = 0; k < n; ++k) half_d_[k] = 0.5 * robot.modules[k].cable_distance;
   decoupled_ = true;
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < n; ++j) {
     for (int c = 0; c < 2 * n; ++c)
       if (c / 2 != j && B_(j, c) != 0.0) decoupled_ = false;
+    if (!(B_(j, 2 * j) * B_(j, 2 * j + 1) < 0)) decoupled_ = false;
+  }
   tau_.resize(n);
   r_.resize(n);
   g_.resize(2 * n);
@@ -111,6 +113,23 @@ bool TensionAllocator::allocateForce(const Eigen::VectorXd& tau, Eigen::Ref<Eige
   if (tau.size() != n) throw std::invalid_argument(fmt::format("allocate: expected {} forces, got {}", n, tau.size()));
   // G = F - p >= 0 with B G = tau - B p.
   r_ = tau - B_ * Eigen::VectorXd::Constant(2 * n, opt_.pretension);
+  if (decoupled_) {
+    // Each row of B has its two non-zero entries (opposite signs) in the module's own pair:
+    // the NNLS solution is the cable whose coefficient has the sign of r_k, the other at 0.
+    // Closed form, exact residual 0, no allocation (the NNLS below allocates).
+    bool saturated = false;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double b1 = B_(k, 2 * k), b2 = B_(k, 2 * k + 1), r = r_[k];
+      double g1 = 0.0, g2 = 0.0;
+      if (r != 0.0) (r * b1 > 0 ? g1 : g2) = r / (r * b1 > 0 ? b1 : b2);
+      double f1 = opt_.pretension + g1, f2 = opt_.pretension + g2;
+      if (f1 > opt_.max_tension) f1 = opt_.max_tension, saturated = true;
+      if (f2 > opt_.max_tension) f2 = opt_.max_tension, saturated = true;
+      F[2 * k] = f1;
+      F[2 * k + 1] = f2;
+    }
+    return saturated;
+  }
   Eigen::VectorXd G;
   nonNegativeLeastSquares(B_, r_, G);
   bool saturated = (B_ * G - r_).norm() > 1e-9 * std::max(1.0, r_.norm());

@@ -63,6 +63,24 @@ TEST(Allocation, CoupledRoutingRealisesTheForceWithNonNegativeTensions) {
   }
 }
 
+TEST(Allocation, DecoupledForceAllocationEqualsTheNnlsOptimum) {
+  // The paper's crossed planes take a closed form in allocateForce; it must be the NNLS answer.
+  const Robot r = presets::dcmCdcr();
+  TensionAllocator a(r, {0.3, 100.0});
+  std::mt19937 rng(9);
+  Eigen::VectorXd F(4), G;
+  for (int t = 0; t < 50; ++t) {
+    const Eigen::VectorXd tau = test::randomVector(rng, 2, 0.5);
+    EXPECT_FALSE(a.allocateForce(tau, F));
+    nonNegativeLeastSquares(a.B(), tau - a.B() * Eigen::VectorXd::Constant(4, 0.3), G);
+    EXPECT_LT((F - (G.array() + 0.3).matrix()).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((a.B() * F - tau).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_GE(F.minCoeff(), 0.3);
+  }
+  EXPECT_TRUE(a.allocateForce(Eigen::Vector2d(5.0, 0.0), F));  // 5 N m needs 217 N > 100 N
+  EXPECT_EQ(F[0], 100.0);
+}
+
 TEST(Allocation, RejectsBadOptions) {
   EXPECT_THROW(TensionAllocator(presets::dcmCdcr(), {-1.0, 10.0}), std::invalid_argument);
   EXPECT_THROW(TensionAllocator(presets::dcmCdcr(), {5.0, 5.0}), std::invalid_argument);
