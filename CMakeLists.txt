@@ -54,6 +54,7 @@ add_library(cdcr
   src/io/files.cpp
   src/io/results.cpp
   src/io/comparison.cpp
+  src/io/track_file.cpp
 )
 # Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
 # (std::allocator::construct was removed); this one file is C++17, its interface is plain.
@@ -72,6 +73,7 @@ add_executable(cdcr_cli
   apps/cdcr/cmd_static.cpp
   apps/cdcr/cmd_calibrate.cpp
   apps/cdcr/cmd_compare.cpp
+  apps/cdcr/cmd_track.cpp
 )
 set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
 target_link_libraries(cdcr_cli PRIVATE cdcr CLI11::CLI11 nlohmann_json::nlohmann_json)

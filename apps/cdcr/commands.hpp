@@ -19,5 +19,6 @@ Command addSimulateCommand(CLI::App& app);
 Command addStaticCommand(CLI::App& app);
 Command addCalibrateCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
+Command addTrackCommand(CLI::App& app);
 
 }  // namespace cdcr::cli

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   CLI::App app{"cdcr: modelling, simulation and control of cable-driven continuum robots"};
   app.require_subcommand(1);
   const std::vector<Command> commands = {addEvalCommand(app), addInfoCommand(app), addSimulateCommand(app), addStaticCommand(app),
-                                          addCalibrateCommand(app), addCompareCommand(app)};
+                                          addCalibrateCommand(app), addCompareCommand(app),
+                                          addTrackCommand(app)};
 
   try {
     app.parse(argc, argv);

@@ -10,6 +10,7 @@
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/model/presets.hpp"
 #include "cdcr/statics/equilibrium.hpp"
+#include "scenario_parts.hpp"
 #include "yaml_util.hpp"
 
 namespace cdcr::io {
@@ -120,6 +121,10 @@ std::vector<TensionProfile> parseInput(const Ctx& ctx, const YAML::Node& n, cons
   return {p};
 }
 
+}  // namespace
+
+namespace detail {
+
 Eigen::VectorXd vectorOr(const Ctx& ctx, const YAML::Node& parent, const char* key, const std::string& path, int n) {
   if (!parent || !parent[key]) return Eigen::VectorXd::Zero(n);
   const std::vector<double> v = numbers(ctx, parent[key], join(path, key));
@@ -128,7 +133,23 @@ Eigen::VectorXd vectorOr(const Ctx& ctx, const YAML::Node& parent, const char* k
   return Eigen::Map<const Eigen::VectorXd>(v.data(), n);
 }
 
-}  // namespace
+IntegratorOptions parseIntegrator(const Ctx& ctx, const YAML::Node& ig, IntegratorOptions out) {
+  rejectUnknownKeys(ctx, ig, "integrator", {"method", "rtol", "atol", "step", "max_steps"});
+  if (ig["method"]) {
+    try {
+      out.method = parseIntegrationMethod(text(ctx, ig["method"], "integrator.method"));
+    } catch (const std::invalid_argument& e) {
+      ctx.fail(ig["method"], "integrator.method", e.what());
+    }
+  }
+  if (ig["rtol"]) out.rtol = number(ctx, ig["rtol"], "integrator.rtol");
+  if (ig["atol"]) out.atol = number(ctx, ig["atol"], "integrator.atol");
+  if (ig["step"]) out.step = number(ctx, ig["step"], "integrator.step");
+  if (ig["max_steps"]) out.max_steps = integer(ctx, ig["max_steps"], "integrator.max_steps");
+  return out;
+}
+
+}  // namespace detail
 
 Robot robotFromScenarioNode(const YAML::Node& node, const std::string& source, const std::string& base_dir,
                             const std::string& key_path) {
@@ -220,15 +241,15 @@ PidGains parseGains(const Ctx& ctx, const YAML::Node& n, const std::string& path
   return g;
 }
 
-ClosedLoopScenario parseClosedLoop(const Ctx& ctx, const YAML::Node& root, const Scenario& plant) {
-  const int n = plant.robot.nq();
-  const YAML::Node c = root["controller"];
+}  // namespace
+
+namespace detail {
+
+ControllerSpec parseController(const Ctx& ctx, const YAML::Node& c, int n) {
   rejectUnknownKeys(ctx, c, "controller",
                     {"preset", "gains", "derivative_on", "u_min", "u_max", "feedforward", "pretension", "max_tension",
                      "sample_time", "gl_memory", "derivative_filter", "sampled_fractional"});
-  ClosedLoopScenario cl;
-  cl.plant = plant;
-  ControllerSpec& spec = cl.controller;
+  ControllerSpec spec;
   spec.modules.assign(n, PidGains{});
   if (c["preset"]) {
     try {
@@ -273,6 +294,19 @@ ClosedLoopScenario parseClosedLoop(const Ctx& ctx, const YAML::Node& root, const
   if (c["pretension"]) spec.allocation.pretension = number(ctx, c["pretension"], "controller.pretension");
   if (c["max_tension"]) spec.allocation.max_tension = number(ctx, c["max_tension"], "controller.max_tension");
 
+  return spec;
+}
+
+}  // namespace detail
+
+namespace {
+
+ClosedLoopScenario parseClosedLoop(const Ctx& ctx, const YAML::Node& root, const Scenario& plant) {
+  const int n = plant.robot.nq();
+  const YAML::Node c = root["controller"];
+  ClosedLoopScenario cl;
+  cl.plant = plant;
+  cl.controller = parseController(ctx, c, n);
   const YAML::Node r = root["reference"];
   if (!r) ctx.fail(root, "reference", "missing (theta: [...] or equilibrium_of: {1_1: 2.0})");
   rejectUnknownKeys(ctx, r, "reference", {"theta", "equilibrium_of"});
@@ -356,20 +390,7 @@ ScenarioFile parseScenarioFileYaml(const std::string& text_in, const std::string
   }
   if (!(sc.dt_out > 0)) ctx.fail(root["output"]["dt"], "output.dt", fmt::format("must be > 0 [s], got {}", sc.dt_out));
 
-  if (const YAML::Node ig = root["integrator"]) {
-    rejectUnknownKeys(ctx, ig, "integrator", {"method", "rtol", "atol", "step", "max_steps"});
-    if (ig["method"]) {
-      try {
-        sc.integrator.method = parseIntegrationMethod(text(ctx, ig["method"], "integrator.method"));
-      } catch (const std::invalid_argument& e) {
-        ctx.fail(ig["method"], "integrator.method", e.what());
-      }
-    }
-    if (ig["rtol"]) sc.integrator.rtol = number(ctx, ig["rtol"], "integrator.rtol");
-    if (ig["atol"]) sc.integrator.atol = number(ctx, ig["atol"], "integrator.atol");
-    if (ig["step"]) sc.integrator.step = number(ctx, ig["step"], "integrator.step");
-    if (ig["max_steps"]) sc.integrator.max_steps = integer(ctx, ig["max_steps"], "integrator.max_steps");
-  }
+  if (const YAML::Node ig = root["integrator"]) sc.integrator = parseIntegrator(ctx, ig, sc.integrator);
   try {
     sc.validate();
   } catch (const std::invalid_argument& e) {
