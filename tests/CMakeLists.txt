@@ -23,6 +23,8 @@ add_executable(cdcr_tests
   kinematics/inverse_kinematics_test.cpp
   trajectory/trajectory_test.cpp
   trajectory/tracking_test.cpp
+  io/track_file_test.cpp
+  cli/cli_track_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main nlohmann_json::nlohmann_json)

@@ -25,6 +25,19 @@ std::string resolve(const std::string& base_dir, const std::string& file) {
   return p.is_absolute() || base_dir.empty() ? file : (fs::path(base_dir) / p).string();
 }
 
+// A validate() message "<prefix>.<key>[i]: what" located at map[key] (and honouring --set).
+[[noreturn]] void failValidation(const Ctx& ctx, const YAML::Node& map, const std::string& prefix, const std::string& message) {
+  const auto colon = message.find(": ");
+  const std::string path = colon == std::string::npos ? prefix : message.substr(0, colon);
+  const std::string what = colon == std::string::npos ? message : message.substr(colon + 2);
+  if (path.rfind(prefix + ".", 0) == 0 && map.IsMap()) {
+    const std::string key = path.substr(prefix.size() + 1, path.find('[') == std::string::npos ? std::string::npos
+                                                                                              : path.find('[') - prefix.size() - 1);
+    if (map[key]) ctx.fail(map[key], path, what);
+  }
+  ctx.fail(map, path, what);
+}
+
 bool boolean(const Ctx& ctx, const YAML::Node& n, const std::string& path) {
   bool b = false;
   if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b)) ctx.fail(n, path, fmt::format("expected true or false, got {}", describe(n)));
@@ -50,7 +63,7 @@ IkOptions parseIk(const Ctx& ctx, const YAML::Node& n, int nq, IkOptions o) {
   try {
     o.validate(nq);
   } catch (const std::invalid_argument& e) {
-    ctx.failAt(n, e.what());
+    failValidation(ctx, n, "ik", e.what());
   }
   return o;
 }
@@ -141,7 +154,7 @@ PathShape parsePath(const Ctx& ctx, const YAML::Node& tr, double default_height,
   try {
     s.validate();
   } catch (const std::invalid_argument& e) {
-    ctx.failAt(tr, e.what());
+    failValidation(ctx, tr, "trajectory", e.what());
   }
   return s;
 }
@@ -201,7 +214,7 @@ TrackFile parseTrackYaml(const std::string& text_in, const std::string& source, 
     throw;
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    ctx.failAt(tr, what.rfind("trajectory", 0) == 0 ? what : "trajectory: " + what);
+    failValidation(ctx, tr, "trajectory", what.rfind("trajectory", 0) == 0 ? what : "trajectory: " + what);
   }
   file.build_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
