@@ -37,6 +37,7 @@ bench: build
 	$(BUILD)/bin/cdcr_bench_simulation
 	$(BUILD)/bin/cdcr_bench_fractional
 	$(BUILD)/bin/cdcr_bench_controller
+	$(BUILD)/bin/cdcr_bench_tracking
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
