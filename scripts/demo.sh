@@ -26,6 +26,10 @@ echo "== Controllers on the Fig. 15 set-point tasks (continuous, sampled at 1 ms
 "$CDCR" compare examples/paper/fig15_compare.yaml --out "$OUT/fig15_compare" ||
   echo "(the diverged runs are marked in the table; see README.md)"
 echo
+echo "== Trajectory tracking (Sec. 5.2, Figs. 8-11): tip waypoints point-to-point, and a figure-eight on the workspace =="
+"$CDCR" track examples/paper/track_p2p.yaml --out "$OUT/track_p2p"
+"$CDCR" track examples/paper/track_spatial.yaml --out "$OUT/track_spatial" --workspace
+echo
 echo "== Calibration on synthetic bench data (known answer: E I_b = 0.179953 N m^2, m = 0.023589 kg, offset (2, -1, 3) mm) =="
 "$CDCR" calibrate --data examples/calibration/bench_synthetic.csv --fit bending_stiffness,mass,offset \
   --out "$OUT/calibration"
@@ -51,6 +55,12 @@ for name in ["fig13_static_module1", "fig14_static_module2"]:
         if float(r["tension"]) in (2.0, 10.0, 20.0, 40.0):
             print(f"{name:<22}{float(r['tension']):>8.1f}{float(r['theta1']):>11.5f}{float(r['theta2']):>11.5f}"
                   f"{float(r['tip_x'])*1e3:>12.3f}{float(r['tip_y'])*1e3:>12.3f}{float(r['tip_z'])*1e3:>12.3f}{r['status']:>8}")
+print()
+print(f"{'tracking run':<22}{'status':>9}{'mode':>22}{'tip rms [mm]':>14}{'tip max [mm]':>14}{'peak F [N]':>12}{'min L [mm]':>12}{'ms':>8}")
+for name in ["track_p2p", "track_spatial"]:
+    s = json.load(open(os.path.join(out, name, "summary.json")))
+    print(f"{name:<22}{s['status']:>9}{s['mode']:>22}{s['tip_rms_error']*1e3:>14.3g}{s['tip_max_error']*1e3:>14.3g}"
+          f"{s['peak_tension']:>12.2f}{min(s['cable_length_min'])*1e3:>12.2f}{s['wall_time']*1e3:>8.0f}")
 c = json.load(open(os.path.join(out, "calibration", "calibration.json")))
 print()
 print("calibration: " + ", ".join(f"{p['name']} = {p['value']:.6g} +- {p['std_error']:.2g}" for p in c["parameters"]))
