@@ -45,8 +45,11 @@ double maxJointError(const Table& t) {
 }
 
 TEST(Tracking, FeedforwardAloneReproducesTheModelsOwnTrajectoryToTheIntegratorTolerance) {
+  // Open loop: the tensions of the inverse dynamics, fed to the forward dynamics from the
+  // reference's initial state, must give the reference back; any inconsistency between
+  // inverse and forward dynamics (a missing Coriolis or damping term, a wrong sign) or
+  // between theta_d and its rates shows as an error of order 1e-3 rad here.
   const JointTrajectory ref = circle(2.0);
-  double previous = 1.0;
   for (double rtol : {1e-8, 1e-10, 1e-12}) {
     TrackingScenario s = scenario(ref, TrackingMode::Feedforward, 2.5);
     s.plant.integrator.rtol = rtol;
@@ -55,15 +58,18 @@ TEST(Tracking, FeedforwardAloneReproducesTheModelsOwnTrajectoryToTheIntegratorTo
     ASSERT_EQ(run.status(), IntegrationStatus::Ok) << run.run.plant.integration.message;
     const Table t = trackingSeries(s, run);
     const TrackingSummary sum = summarizeTracking(s, t);
-    const double err = maxJointError(t);
-    EXPECT_LT(err, 1e3 * rtol) << "rtol " << rtol;
-    EXPECT_LT(sum.tip_max_error, 0.2 * 1e3 * rtol) << "rtol " << rtol;
-    EXPECT_LT(err, previous) << "rtol " << rtol;  // and it shrinks with the tolerance: integration error, not model error
-    previous = err;
+    EXPECT_LT(maxJointError(t), std::min(1e3 * rtol, 1e-9)) << "rtol " << rtol;
+    EXPECT_LT(sum.tip_max_error, 1e-10) << "rtol " << rtol;
     EXPECT_GE(sum.min_tension, 0.0);
     // Feedforward only: the applied tensions are the required ones.
     EXPECT_LT((t.values.middleCols(t.column("F1_1"), 4) - t.values.middleCols(t.column("F1_1_d"), 4)).cwiseAbs().maxCoeff(), 1e-12);
   }
+  // The same run started 1e-5 rad/s off the reference's rate stays off by ~1e-7 rad: the
+  // bound above is not met by accident.
+  TrackingScenario s = scenario(ref, TrackingMode::Feedforward, 2.5);
+  s.plant.qd0[0] += 1e-5;
+  const TrackingRun run = simulateTracking(s);
+  EXPECT_GT(maxJointError(trackingSeries(s, run)), 1e-8);
 }
 
 TEST(Tracking, FeedbackRemovesAnInitialErrorThatFeedforwardAloneKeeps) {
