@@ -180,18 +180,38 @@ IkResult solveIk(const Robot& robot, Data& data, const Eigen::Vector3d& target, 
   Descent d(robot, data, target, options, b);
   IkResult best = d.run(guess);
   if (best.status == IkStatus::Converged || !options.multi_start) return best;
+  // The starts: a grid of g^N points (g odd >= 3) when it fits in max_starts, else the first
+  // max_starts points of a Halton sequence over the box (low discrepancy, deterministic).
   int g = 1;
   while (std::pow(g + 2, n) <= options.max_starts) g += 2;
-  long total = 1;
-  for (int k = 0; k < n; ++k) total *= g;
+  const bool grid = g >= 3;
+  long total = options.max_starts;
+  if (grid) {
+    total = 1;
+    for (int k = 0; k < n; ++k) total *= g;
+  }
+  static constexpr int kPrimes[] = {2,  3,  5,  7,  11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53,
+                                    59, 61, 67, 71, 73, 79, 83, 89, 97, 101, 103, 107, 109, 113, 127, 131};
   int iterations = best.iterations, starts = 1;
   Eigen::VectorXd start(n);
   for (long s = 0; s < total; ++s) {
-    long idx = s;
-    for (int k = n - 1; k >= 0; --k) {
-      const long i = idx % g;
-      idx /= g;
-      start[k] = b[k] * static_cast<double>(2 * i - (g - 1)) / g;
+    if (grid) {
+      long idx = s;
+      for (int k = n - 1; k >= 0; --k) {
+        const long i = idx % g;
+        idx /= g;
+        start[k] = b[k] * static_cast<double>(2 * i - (g - 1)) / g;
+      }
+    } else {
+      for (int k = 0; k < n; ++k) {  // radical inverse of s + 1 in base p_k
+        const int base = kPrimes[k % 32] + (k / 32) * 2;  // beyond 32 modules: a shifted base (still deterministic)
+        double f = 1.0, u = 0.0;
+        for (long i = s + 1; i > 0; i /= base) {
+          f /= base;
+          u += f * static_cast<double>(i % base);
+        }
+        start[k] = b[k] * (2.0 * u - 1.0);
+      }
     }
     IkResult r = d.run(start);
     iterations += r.iterations;

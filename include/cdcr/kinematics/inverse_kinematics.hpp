@@ -11,7 +11,7 @@
 // The 2-module robot has 2 angles for 3 coordinates: its reachable tip positions form a
 // surface. A target off it gets the closest reachable point (a stationary point of the
 // distance: J^T W^2 r = 0 on the free variables) and the distance, status NearestPoint.
-// Local minima are avoided by restarting from a fixed grid of starts inside the box when
+// Local minima are avoided by restarting from a fixed set of starts inside the box when
 // the warm start does not reach the target (deterministic: same input, same answer).
 #pragma once
 
@@ -43,7 +43,9 @@ struct IkOptions {
   int max_iterations = 200;  ///< per start
   /// Restart from a grid of starts when the warm start does not reach the target.
   bool multi_start = true;
-  int max_starts = 125;  ///< the grid has g^N points, g the largest odd number with g^N <= max_starts
+  /// starts tried after the first: a grid of g^N points (g the largest odd number with
+  /// g^N <= max_starts) if g >= 3, else max_starts points of a Halton sequence in the box
+  int max_starts = 125;
   /// Throws std::invalid_argument naming the field (e.g. "ik.limits[1]").
   void validate(int nq) const;
 };
