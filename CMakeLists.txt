@@ -37,6 +37,7 @@ add_library(cdcr
   src/model/data.cpp
   src/model/presets.cpp
   src/kinematics/kinematics.cpp
+  src/kinematics/inverse_kinematics.cpp
   src/dynamics/dynamics.cpp
   src/integration/integrator.cpp
   src/simulation/inputs.cpp
@@ -49,6 +50,8 @@ add_library(cdcr
   src/control/sampled_controller.cpp
   src/simulation/closed_loop.cpp
   src/simulation/metrics.cpp
+  src/trajectory/trajectory.cpp
+  src/trajectory/tracking.cpp
   src/io/robot_yaml.cpp
   src/io/scenario_yaml.cpp
   src/io/files.cpp
@@ -57,6 +60,7 @@ add_library(cdcr
   src/tuning/optimizer.cpp
   src/tuning/tuning.cpp
   src/io/tuning_yaml.cpp
+  src/io/track_file.cpp
 )
 # Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
 # (std::allocator::construct was removed); this one file is C++17, its interface is plain.
@@ -90,6 +94,7 @@ add_executable(cdcr_cli
   apps/cdcr/cmd_compare.cpp
   apps/cdcr/cmd_tune.cpp
   apps/cdcr/cmd_plot.cpp
+  apps/cdcr/cmd_track.cpp
 )
 set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
 target_link_libraries(cdcr_cli PRIVATE cdcr CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -44,6 +44,7 @@ bench: build
 bench-tune: build
 	$(BUILD)/bin/cdcr tune examples/paper/tune_fopid.yaml --out out/bench/tune_fopid
 	@cat out/bench/tune_fopid/run.json
+	$(BUILD)/bin/cdcr_bench_tracking
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

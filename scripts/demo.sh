@@ -33,6 +33,9 @@ for c in opid fopid; do
 done
 echo "-- beyond the paper: ITAE against control effort for the OPID, a Pareto front by NSGA-II --"
 "$CDCR" tune examples/paper/tune_opid_pareto.yaml --out "$OUT/tune_opid_pareto"
+echo "== Trajectory tracking (Sec. 5.2, Figs. 8-11): tip waypoints point-to-point, and a figure-eight on the workspace =="
+"$CDCR" track examples/paper/track_p2p.yaml --out "$OUT/track_p2p"
+"$CDCR" track examples/paper/track_spatial.yaml --out "$OUT/track_spatial" --workspace
 echo
 echo "== Calibration on synthetic bench data (known answer: E I_b = 0.179953 N m^2, m = 0.023589 kg, offset (2, -1, 3) mm) =="
 "$CDCR" calibrate --data examples/calibration/bench_synthetic.csv --fit bending_stiffness,mass,offset \
@@ -67,6 +70,11 @@ for name in ["opid", "fopid"]:
     start = sum(float(r["ITAE"]) for r in rows if not r["controller"].endswith("-tuned"))
     gains = ", ".join(f"{k} {v:.4g}" for k, v in b["params"].items())
     print(f"{name.upper():<24}{start:>13.5f}{b['cost']:>12.5f}  {gains}")
+print(f"{'tracking run':<22}{'status':>9}{'mode':>22}{'tip rms [mm]':>14}{'tip max [mm]':>14}{'peak F [N]':>12}{'min L [mm]':>12}{'ms':>8}")
+for name in ["track_p2p", "track_spatial"]:
+    s = json.load(open(os.path.join(out, name, "summary.json")))
+    print(f"{name:<22}{s['status']:>9}{s['mode']:>22}{s['tip_rms_error']*1e3:>14.3g}{s['tip_max_error']*1e3:>14.3g}"
+          f"{s['peak_tension']:>12.2f}{min(s['cable_length_min'])*1e3:>12.2f}{s['wall_time']*1e3:>8.0f}")
 c = json.load(open(os.path.join(out, "calibration", "calibration.json")))
 print()
 print("calibration: " + ", ".join(f"{p['name']} = {p['value']:.6g} +- {p['std_error']:.2g}" for p in c["parameters"]))

@@ -21,5 +21,6 @@ Command addCalibrateCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addTuneCommand(CLI::App& app);
 Command addPlotCommand(CLI::App& app);
+Command addTrackCommand(CLI::App& app);
 
 }  // namespace cdcr::cli

@@ -189,7 +189,7 @@ namespace {
 // static feedforward tau_ff = K(theta_d) when enabled) through the allocator.
 struct Actuation {
   TensionAllocator alloc;
-  Eigen::VectorXd half_d, tau_ff, tau;
+  Eigen::VectorXd half_d, tau_ff, tau;  // tau_ff: K(theta_d), or the reference's at the current time
   bool feedforward;
   Actuation(const ClosedLoopScenario& sc)
       : alloc(sc.plant.robot, sc.controller.allocation), feedforward(sc.controller.feedforward) {
@@ -246,6 +246,7 @@ ClosedLoopTrajectory simulateSampled(const ClosedLoopScenario& sc) {
   Data data(robot);
   Actuation act(sc);
   Eigen::VectorXd F = Eigen::VectorXd::Zero(nc), Q(n), u = Eigen::VectorXd::Zero(n), raw = u;
+  ReferenceSample ref{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
 
   OdeSystem sys;  // the plant under the held tensions F
   sys.dim = 2 * n;
@@ -280,8 +281,12 @@ ClosedLoopTrajectory simulateSampled(const ClosedLoopScenario& sc) {
   for (long s = 0; s < samples; ++s) {
     const double t0 = s * Ts, t1 = std::min((s + 1) * Ts, T);
     // Controller update at t0 on the measured angles, output held over [t0, t1).
+    if (sc.reference) {
+      sc.reference(t0, data, ref);
+      if (act.feedforward) act.tau_ff = ref.tau_ff;
+    }
     for (int k = 0; k < n; ++k) {
-      const double e = sc.setpoint[k] - x[k];
+      const double e = (sc.reference ? ref.theta[k] : sc.setpoint[k]) - x[k];
       const double d = ctl.derivative_on_measurement ? -x[k] : e;
       const bool hold = raw[k] != u[k] && e * (raw[k] - u[k]) > 0;  // saturated at the last sample, pushing further
       raw[k] = step(laws[k], mods[k], e, d, hold);
@@ -359,6 +364,7 @@ struct ContinuousLoop {
   Actuation act;
   Eigen::VectorXd e, edot, F, Q, qdd, fp, fm, up;
   LawOutput lo;
+  ReferenceSample ref;  // the time-varying reference at the current t (tracking)
   Eigen::MatrixXd du, dc, Pq, Pu;  // law derivatives; plant derivatives in (q, dq) and u
 
   explicit ContinuousLoop(const ClosedLoopScenario& s)
@@ -369,14 +375,28 @@ struct ContinuousLoop {
     lo = LawOutput{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd::Zero(ns), false,
                    std::vector<char>(static_cast<std::size_t>(n)), std::vector<char>(static_cast<std::size_t>(n))};
     du.resize(n, 2 * n + ns), dc.resize(ns, 2 * n + ns), Pq.resize(n, 2 * n), Pu.resize(n, n);
+    ref = ReferenceSample{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
   }
   int dim() const { return 2 * n + ns; }
 
-  // The controller and allocation at (q, dq, controller states): fills lo and F; true if
-  // anything saturated.
-  bool control(const Eigen::Ref<const Eigen::VectorXd>& x) {
-    e = sc.setpoint - x.head(n);
-    edot = -x.segment(n, n);  // constant set-point: derivative on measurement and on error agree
+  // The controller and allocation at (t, q, dq, controller states): fills lo and F; true if
+  // anything saturated. With a time-varying reference, e = theta_d(t) - q and the D term's
+  // de/dt = dtheta_d(t) - dq (on the error) or -dq (on the measurement): in either case
+  // d e/d q = d edot/d dq = -I, so the Jacobian below holds unchanged (the reference depends on
+  // t only; Rosenbrock's df/dt is taken numerically).
+  bool control(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+    if (sc.reference) {
+      sc.reference(t, data, ref);  // may use `data` as scratch: plant() recomputes it
+      e = ref.theta - x.head(n);
+      if (ctl.derivative_on_measurement)
+        edot = -x.segment(n, n);
+      else
+        edot = ref.dtheta - x.segment(n, n);
+      if (act.feedforward) act.tau_ff = ref.tau_ff;
+    } else {
+      e = sc.setpoint - x.head(n);
+      edot = -x.segment(n, n);  // constant set-point: derivative on measurement and on error agree
+    }
     law(ctl, laws, e, edot, x.tail(ns), lo);
     return act.apply(lo.u, F) || lo.saturated;
   }
@@ -385,14 +405,14 @@ struct ContinuousLoop {
     Q.noalias() = act.alloc.B() * tensions;
     return forwardDynamics(robot, data, q, qd, Q);
   }
-  void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> dx) {
-    control(x);
+  void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> dx) {
+    control(t, x);
     dx.segment(n, n) = plant(x.head(n), x.segment(n, n), F);
     dx.head(n) = x.segment(n, n);
     dx.tail(ns) = lo.cdot;
   }
-  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> J) {
-    control(x);  // the point's u, F and clip/hold flags
+  void jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> J) {
+    control(t, x);  // the point's u, F, clip/hold flags (and the reference's feedforward at t)
     lawJacobian(laws, lo, du, dc);
     const Eigen::VectorXd u0 = lo.u, F0 = F;
     Eigen::VectorXd xs = x.head(2 * n);
@@ -436,8 +456,8 @@ OdeSystem closedLoopOde(const ClosedLoopScenario& sc, Eigen::VectorXd& x0) {
   auto loop = std::make_shared<ContinuousLoop>(sc);
   OdeSystem sys;
   sys.dim = loop->dim();
-  sys.rhs = [loop](double, OdeSystem::Vec x, OdeSystem::VecOut dx) { loop->rhs(x, dx); };
-  sys.jacobian = [loop](double, OdeSystem::Vec x, Eigen::Ref<Eigen::MatrixXd> J) { loop->jacobian(x, J); };
+  sys.rhs = [loop](double t, OdeSystem::Vec x, OdeSystem::VecOut dx) { loop->rhs(t, x, dx); };
+  sys.jacobian = [loop](double t, OdeSystem::Vec x, Eigen::Ref<Eigen::MatrixXd> J) { loop->jacobian(t, x, J); };
   sys.check = [loop](double t, OdeSystem::Vec x) { return outOfRange(loop->robot, x.head(loop->n), t); };
   x0 = Eigen::VectorXd::Zero(loop->dim());
   x0.head(loop->n) = sc.plant.q0;
@@ -461,8 +481,8 @@ ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& sc) {
   out.plant.F.resize(rows, nc);
   out.integral.resize(rows, n);
   out.u.resize(rows, n);
-  out.plant.integration = integrate(sys, x0, times, sc.plant.integrator, [&](std::size_t i, double, const Eigen::VectorXd& x) {
-    out.saturated = probe.control(x) || out.saturated;
+  out.plant.integration = integrate(sys, x0, times, sc.plant.integrator, [&](std::size_t i, double t, const Eigen::VectorXd& x) {
+    out.saturated = probe.control(t, x) || out.saturated;
     out.plant.q.row(i) = x.head(n).transpose();
     out.plant.qd.row(i) = x.segment(n, n).transpose();
     out.integral.row(i) = probe.lo.integral.transpose();
@@ -483,6 +503,14 @@ Table closedLoopSeries(const ClosedLoopScenario& sc, const ClosedLoopTrajectory&
   for (int k = 0; k < n; ++k) {
     t.names.push_back(fmt::format("theta{}_d", k + 1));
     t.values.col(old + k).setConstant(sc.setpoint[k]);
+  }
+  if (sc.reference) {
+    Data data(sc.plant.robot);
+    ReferenceSample ref{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
+    for (Eigen::Index i = 0; i < t.values.rows(); ++i) {
+      sc.reference(tr.plant.t[static_cast<std::size_t>(i)], data, ref);
+      t.values.row(i).segment(old, n) = ref.theta.transpose();
+    }
   }
   for (int k = 0; k < n; ++k) {
     t.names.push_back(fmt::format("u{}", k + 1));
