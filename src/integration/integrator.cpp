@@ -113,6 +113,16 @@ struct JacobianOf {
   }
 };
 
+// Boost 1.74's default_rosenbrock_coefficients (Hairer & Wanner's RODAS) carry d4 = +0.0362;
+// RODAS has gamma_4 = -0.0362 (rodas.f: D4 = -0.3620000000000023D-01). d_i multiplies
+// df/dt, so autonomous problems never notice; with time-dependent forcing the wrong sign
+// costs an order: on x'' = -100 x - 2 x' + sin 30t + t^2 over 0.2 s at rtol 1e-6 odeint's
+// coefficients take 388 steps and miss by 1.7e-6, these take 64 and miss by 4.5e-11
+// (tests/integration/integrator_test.cpp). The other coefficients are odeint's.
+struct RodasCoefficients : odeint::default_rosenbrock_coefficients<double> {
+  const double d4 = -0.3620000000000023e-01;
+};
+
 struct Grid {
   const std::vector<double>& times;
   const std::function<void(std::size_t, double, const Eigen::VectorXd&)>& observer;
@@ -269,7 +279,7 @@ IntegrationResult integrate(const OdeSystem& system, const Eigen::VectorXd& x0, 
         break;
       }
       case IntegrationMethod::Rosenbrock4: {
-        auto stepper = odeint::make_dense_output(options.atol, options.rtol, odeint::rosenbrock4<double>());
+        auto stepper = odeint::make_dense_output(options.atol, options.rtol, odeint::rosenbrock4<double, RodasCoefficients>());
         ok = runDense(stepper, std::make_pair(counter, JacobianOf{system, result.stats, ta, tb}), xu, ta, tb, options,
                       result.stats, grid, t_fail, result.message);
         break;

@@ -200,3 +200,38 @@ TEST(Integrator, SystemCheckEndsTheRun) {
 
 }  // namespace
 }  // namespace cdcr
+
+namespace cdcr {
+namespace {
+
+// Time-dependent forcing exercises the Rosenbrock stages' df/dt terms (autonomous problems
+// never do): a damped oscillator driven by sin 30t + t^2, against a tight dopri5 reference.
+// With Boost 1.74's RODAS coefficient d4 (wrong sign) Rosenbrock took 388 steps and missed
+// by 1.7e-6; the corrected coefficient takes ~64 and meets the tolerance.
+TEST(Integrator, RosenbrockIsAccurateWithTimeDependentForcing) {
+  OdeSystem s;
+  s.dim = 2;
+  s.rhs = [](double t, OdeSystem::Vec x, OdeSystem::VecOut dx) {
+    dx[0] = x[1];
+    dx[1] = -100 * x[0] - 2 * x[1] + std::sin(30 * t) + t * t;
+  };
+  const std::vector<double> times = {0.0, 0.1, 0.2};
+  auto run = [&](IntegrationMethod m, double rtol, double atol, Eigen::VectorXd& end) {
+    IntegratorOptions o;
+    o.method = m;
+    o.rtol = rtol;
+    o.atol = atol;
+    return integrate(s, Eigen::VectorXd::Zero(2), times, o, [&](std::size_t i, double, const Eigen::VectorXd& x) {
+      if (i == 2) end = x;
+    });
+  };
+  Eigen::VectorXd ref, got;
+  run(IntegrationMethod::Dopri5, 1e-13, 1e-15, ref);
+  const IntegrationResult r = run(IntegrationMethod::Rosenbrock4, 1e-6, 1e-8, got);
+  EXPECT_LT(std::abs(got[0] - ref[0]), 1e-8);
+  EXPECT_LT(std::abs(got[1] - ref[1]), 1e-6);
+  EXPECT_LT(r.stats.steps, 120);
+}
+
+}  // namespace
+}  // namespace cdcr
