@@ -122,3 +122,10 @@ def evaluate_candidate(path, values, overrides=()):
     ``parameters``. Returns ``cost``, ``parameters`` and per-scenario ``scenarios`` (status,
     cost, ITAE, IAE, ISE, ITSE, control_effort, peak_tension). Releases the GIL."""
     return _cdcr._evaluate_candidate(_os.fspath(path), [float(v) for v in values], list(overrides))
+
+
+def track(path, overrides=()):
+    """Runs a tracking file (docs/scenario-file.md, "Tracking files") like ``cdcr track``.
+    Returns a :class:`Run`: the columns of timeseries.csv (theta<k>_d, theta<k>, tip_x_d...,
+    tip_x..., F<k>_<j>, L<k>_<j>, tip_error, ...) and the parsed summary.json. Releases the GIL."""
+    return Run(*_cdcr._track(_os.fspath(path), list(overrides)))

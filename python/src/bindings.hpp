@@ -13,6 +13,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,7 @@ void bindSimulation(py::module_& m);
 void bindControl(py::module_& m);
 void bindStatics(py::module_& m);
 void bindTuning(py::module_& m);
+void bindTrajectory(py::module_& m);
 
 /// A Table (named columns on the output grid) as a dict name -> 1-D float64 array, in the
 /// column order of the CSV files the CLI writes.

@@ -15,6 +15,7 @@ PYBIND11_MODULE(_cdcr, m) {
   cdcr::python::bindControl(m);
   cdcr::python::bindStatics(m);
   cdcr::python::bindTuning(m);
+  cdcr::python::bindTrajectory(m);
 }
 
 namespace cdcr::python {
