@@ -17,6 +17,11 @@ option(CDCR_BUILD_PYTHON "Build the Python module cdcr (pybind11) into build/pyt
 # No -march=native: results must be bit-identical across machines of this kind.
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CDCR_SANITIZE)
+  # Eigen assumes glibc's malloc is not 16-byte aligned under ASan and switches to its own
+  # aligned allocator, while libpagmo (built without ASan) frees its Eigen members with
+  # plain free(): a false heap-buffer-overflow in pagmo::cmaes. ASan's malloc is 16-byte
+  # aligned on x86-64, so keep Eigen's usual (matching) choice.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
