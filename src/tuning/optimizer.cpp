@@ -88,6 +88,13 @@ void AlgorithmSpec::validate() const {
   }
 }
 
+void Budget::validate() const {
+  if (generations < 1) throw std::invalid_argument(fmt::format("budget.generations: {} (need >= 1)", generations));
+  if (evaluations < 0) throw std::invalid_argument(fmt::format("budget.evaluations: {} (need >= 0; 0: no limit)", evaluations));
+  if (!(wall_time >= 0) || !std::isfinite(wall_time))
+    throw std::invalid_argument(fmt::format("budget.wall_time: {} s (need >= 0; 0: no limit)", wall_time));
+}
+
 void Objective::validate() const {
   if (lower.empty() || lower.size() != upper.size())
     throw std::invalid_argument(fmt::format("objective: {} lower and {} upper bounds", lower.size(), upper.size()));
@@ -252,27 +259,21 @@ pagmo::algorithm makeAlgorithm(const AlgorithmSpec& a, int nobj, unsigned gens, 
   if (multi != (a.kind == Algorithm::Nsga2))
     throw std::invalid_argument(multi ? fmt::format("algorithm.name: {} objectives need nsga2, not {}", nobj, algorithmName(a.kind))
                                       : "algorithm.name: nsga2 needs two or more objectives");
-  a.validate();
-  const int np = a.population;
+  a.validate();  // population and settings; pagmo checks only some and crashes on others
   try {
     switch (a.kind) {
       case Algorithm::Pso: {
-        if (np < 2) throw std::invalid_argument(fmt::format("algorithm.population: {} (PSO needs >= 2)", np));
         pagmo::pso_gen p(gens, a.pso.omega, a.pso.eta1, a.pso.eta2, a.pso.max_vel, a.pso.variant, a.pso.neighbourhood,
                          a.pso.neighbourhood_size, false, seed);
         p.set_bfe(bfe);
         return pagmo::algorithm{p};
       }
       case Algorithm::Cmaes:
-        if (np < 5) throw std::invalid_argument(fmt::format("algorithm.population: {} (CMA-ES needs >= 5)", np));
         // ftol = xtol = 0: the budget, not pagmo's convergence test, ends the run.
         return pagmo::algorithm{pagmo::cmaes(gens, -1, -1, -1, -1, a.cmaes.sigma0, 0.0, 0.0, false, /*force_bounds=*/true, seed)};
       case Algorithm::De:
-        if (np < 5) throw std::invalid_argument(fmt::format("algorithm.population: {} (DE needs >= 5)", np));
         return pagmo::algorithm{pagmo::de(gens, a.de.F, a.de.CR, a.de.variant, 0.0, 0.0, seed)};
       case Algorithm::Nsga2: {
-        if (np < 8 || np % 4 != 0)
-          throw std::invalid_argument(fmt::format("algorithm.population: {} (NSGA-II needs a multiple of 4, >= 8)", np));
         pagmo::nsga2 g(gens, a.nsga2.cr, a.nsga2.eta_c, a.nsga2.m, a.nsga2.eta_m, seed);
         g.set_bfe(bfe);
         return pagmo::algorithm{g};
@@ -291,10 +292,7 @@ pagmo::algorithm makeAlgorithm(const AlgorithmSpec& a, int nobj, unsigned gens, 
 OptimizeResult optimize(const Objective& objective, const OptimizeOptions& options) {
   objective.validate();
   const Budget& b = options.budget;
-  if (b.generations < 1) throw std::invalid_argument(fmt::format("budget.generations: {} (need >= 1)", b.generations));
-  if (b.evaluations < 0) throw std::invalid_argument(fmt::format("budget.evaluations: {} (need >= 0; 0: no limit)", b.evaluations));
-  if (!(b.wall_time >= 0) || !std::isfinite(b.wall_time))
-    throw std::invalid_argument(fmt::format("budget.wall_time: {} s (need >= 0; 0: no limit)", b.wall_time));
+  b.validate();
   if (options.threads < 0) throw std::invalid_argument(fmt::format("threads: {} (need >= 0; 0: every core)", options.threads));
   const int nobj = objective.objectives;
   auto shared = std::make_shared<Shared>();

@@ -153,11 +153,7 @@ void TuningSpec::validate() const {
   if (algorithm.kind == Algorithm::Nsga2 && objectives.size() == 1)
     throw std::invalid_argument("objectives: nsga2 needs two or more");
   if (threads < 0) throw std::invalid_argument(fmt::format("threads: {} (need >= 0; 0: every core)", threads));
-  if (budget.generations < 1) throw std::invalid_argument(fmt::format("budget.generations: {} (need >= 1)", budget.generations));
-  if (budget.evaluations < 0)
-    throw std::invalid_argument(fmt::format("budget.evaluations: {} (need >= 0; 0: no limit)", budget.evaluations));
-  if (!(budget.wall_time >= 0) || !std::isfinite(budget.wall_time))
-    throw std::invalid_argument(fmt::format("budget.wall_time: {} s (need >= 0; 0: no limit)", budget.wall_time));
+  budget.validate();
   for (const TuningScenario& s : scenarios) s.scenario.validate();
 }
 

@@ -78,6 +78,8 @@ struct Budget {
   int generations = 50;
   long evaluations = 0;
   double wall_time = 0.0;  ///< [s]
+  /// Throws std::invalid_argument naming `budget.<key>` and the value.
+  void validate() const;
 };
 
 /// A cost over the box [lower, upper]: f(x) returns `objectives` values, all minimised.
