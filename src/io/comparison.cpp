@@ -35,7 +35,7 @@ ComparisonStudy loadComparisonFile(const std::string& path) {
     if (!sc || !sc.IsSequence() || sc.size() == 0) ctx.fail(sc ? sc : root, "scenarios", "expected a non-empty list of scenario files");
     for (std::size_t i = 0; i < sc.size(); ++i) {
       const std::string f = text(ctx, sc[i], fmt::format("scenarios[{}]", i));
-      study.scenarios.push_back(fs::path(f).is_absolute() || base.empty() ? f : (fs::path(base) / f).string());
+      study.scenarios.push_back(resolvePath(base, f));
     }
     const YAML::Node cs = root["controllers"];
     if (!cs || !cs.IsSequence() || cs.size() == 0) ctx.fail(cs ? cs : root, "controllers", "expected a non-empty list of {label, set}");

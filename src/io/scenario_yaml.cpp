@@ -23,10 +23,6 @@ const std::vector<std::string> kScenarioKeys = {"name",     "description", "robo
                                                 "duration", "output",      "integrator", "controller", "reference"};
 const std::vector<std::string> kGainKeys = {"kp", "ki", "kd", "lambda", "mu"};
 
-std::string resolve(const std::string& base_dir, const std::string& file) {
-  const fs::path p(file);
-  return p.is_absolute() || base_dir.empty() ? file : (fs::path(base_dir) / p).string();
-}
 
 int cableIndex(const Ctx& ctx, const YAML::Node& n, const std::string& path, int ncables) {
   const std::string s = text(ctx, n, path);
@@ -84,7 +80,7 @@ std::vector<TensionProfile> parseInput(const Ctx& ctx, const YAML::Node& n, cons
   } else if (type == "csv") {
     rejectUnknownKeys(ctx, n, path, {"type", "file"});
     if (!n["file"]) ctx.fail(n, path + ".file", "missing (a CSV file with columns t, F1_1, ...)");
-    const std::string file = resolve(base_dir, text(ctx, n["file"], path + ".file"));
+    const std::string file = resolvePath(base_dir, text(ctx, n["file"], path + ".file"));
     CsvData csv;
     try {
       csv = readCsv(file);
@@ -162,7 +158,7 @@ Robot robotFromScenarioNode(const YAML::Node& node, const std::string& source, c
     }
     if (node.IsMap() && node["file"]) {
       rejectUnknownKeys(ctx, node, key_path, {"file"});
-      return loadRobotFile(resolve(base_dir, text(ctx, node["file"], key_path + ".file")));
+      return loadRobotFile(resolvePath(base_dir, text(ctx, node["file"], key_path + ".file")));
     }
   } catch (const InvalidParameter& e) {
     if (std::string(e.what()).rfind(source, 0) == 0) throw;  // already located

@@ -20,10 +20,6 @@ const std::vector<std::string> kTrackKeys = {"name",       "description", "robot
 const std::vector<std::string> kPathKeys = {"type",  "shape", "center",   "height", "radius",       "radius_start",
                                             "turns", "phase", "duration", "timing", "knot_spacing"};
 
-std::string resolve(const std::string& base_dir, const std::string& file) {
-  const fs::path p(file);
-  return p.is_absolute() || base_dir.empty() ? file : (fs::path(base_dir) / p).string();
-}
 
 // A validate() message "<prefix>.<key>[i]: what" located at map[key] (and honouring --set).
 [[noreturn]] void failValidation(const Ctx& ctx, const YAML::Node& map, const std::string& prefix, const std::string& message) {
@@ -101,7 +97,7 @@ Waypoints parseWaypoints(const Ctx& ctx, const YAML::Node& tr, int nq, const std
     return w;
   }
   if (!tr["file"]) ctx.fail(tr, "trajectory.points", "missing (a list of {t, theta} or {t, tip} waypoints, or file: CSV)");
-  const std::string file = resolve(base_dir, text(ctx, tr["file"], "trajectory.file"));
+  const std::string file = resolvePath(base_dir, text(ctx, tr["file"], "trajectory.file"));
   CsvData csv;
   try {
     csv = readCsv(file);

@@ -13,9 +13,6 @@ namespace {
 using namespace detail;
 namespace fs = std::filesystem;
 
-std::string resolve(const std::string& base, const std::string& f) {
-  return fs::path(f).is_absolute() || base.empty() ? f : (fs::path(base) / f).string();
-}
 
 std::string g17(double v) { return fmt::format("{:.17g}", v); }
 
@@ -95,7 +92,7 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
       } else {
         file = text(ctx, sc[i], p);
       }
-      file = resolve(base, file);
+      file = resolvePath(base, file);
       ScenarioFile loaded;
       try {
         loaded = loadScenario(file, f.set);
@@ -293,7 +290,7 @@ std::string tunedScenarioYaml(const TuningFile& file, std::size_t i, const Contr
   applyOverride(root, gainsOverride(tuned));
   const std::string base = fs::path(src).parent_path().string();
   if (root["robot"] && root["robot"].IsMap() && root["robot"]["file"])
-    root["robot"]["file"] = fs::absolute(resolve(base, root["robot"]["file"].Scalar())).lexically_normal().string();
+    root["robot"]["file"] = fs::absolute(resolvePath(base, root["robot"]["file"].Scalar())).lexically_normal().string();
   root["name"] = file.spec.scenarios[i].name + "_tuned";
   YAML::Emitter em;
   em.SetDoublePrecision(17);

@@ -100,6 +100,12 @@ inline std::string readTextFile(const std::string& path, const char* what) {
   return ss.str();
 }
 
+/// A file named inside a YAML file: relative names are relative to that file's folder.
+inline std::string resolvePath(const std::string& base_dir, const std::string& file) {
+  const std::filesystem::path p(file);
+  return p.is_absolute() || base_dir.empty() ? file : (std::filesystem::path(base_dir) / p).string();
+}
+
 /// Parses YAML text into a non-empty document; syntax errors are located InvalidParameters.
 inline YAML::Node loadDocument(const std::string& text, const std::string& source, const char* what) {
   YAML::Node root;
