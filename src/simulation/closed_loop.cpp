@@ -450,28 +450,39 @@ struct ContinuousLoop {
 
 }  // namespace
 
-OdeSystem closedLoopOde(const ClosedLoopScenario& sc, Eigen::VectorXd& x0) {
-  sc.validate();
-  if (sc.controller.sample_time > 0) throw std::invalid_argument("closedLoopOde: a sampled loop is not an ODE (controller.sample_time > 0)");
-  auto loop = std::make_shared<ContinuousLoop>(sc);
+namespace {
+
+// The loop as an OdeSystem (sharing `loop`) and its initial state.
+OdeSystem odeOf(const std::shared_ptr<ContinuousLoop>& loop, Eigen::VectorXd& x0) {
   OdeSystem sys;
   sys.dim = loop->dim();
   sys.rhs = [loop](double t, OdeSystem::Vec x, OdeSystem::VecOut dx) { loop->rhs(t, x, dx); };
   sys.jacobian = [loop](double t, OdeSystem::Vec x, Eigen::Ref<Eigen::MatrixXd> J) { loop->jacobian(t, x, J); };
   sys.check = [loop](double t, OdeSystem::Vec x) { return outOfRange(loop->robot, x.head(loop->n), t); };
   x0 = Eigen::VectorXd::Zero(loop->dim());
-  x0.head(loop->n) = sc.plant.q0;
-  x0.segment(loop->n, loop->n) = sc.plant.qd0;
+  x0.head(loop->n) = loop->sc.plant.q0;
+  x0.segment(loop->n, loop->n) = loop->sc.plant.qd0;
   return sys;
+}
+
+}  // namespace
+
+OdeSystem closedLoopOde(const ClosedLoopScenario& sc, Eigen::VectorXd& x0) {
+  sc.validate();
+  if (sc.controller.sample_time > 0) throw std::invalid_argument("closedLoopOde: a sampled loop is not an ODE (controller.sample_time > 0)");
+  return odeOf(std::make_shared<ContinuousLoop>(sc), x0);
 }
 
 ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& sc) {
   sc.validate();
   if (sc.controller.sample_time > 0) return simulateSampled(sc);
   const int n = sc.plant.robot.nq(), nc = sc.plant.robot.ncables();
+  // One loop serves the integrator and, between its steps, the observer (u, F and the
+  // integral term at the output samples): every evaluation recomputes all of its scratch.
+  const auto loop = std::make_shared<ContinuousLoop>(sc);
+  ContinuousLoop& probe = *loop;
   Eigen::VectorXd x0;
-  const OdeSystem sys = closedLoopOde(sc, x0);
-  ContinuousLoop probe(sc);  // evaluates u, F and the integral term at the output samples
+  const OdeSystem sys = odeOf(loop, x0);
 
   const std::vector<double> times = sc.plant.outputTimes();
   const auto rows = static_cast<Eigen::Index>(times.size());
