@@ -2,42 +2,19 @@
 // prints finite numbers, bad input exits 2 with one line.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
-#include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
 #include "cdcr/model/presets.hpp"
+#include "support/cli.hpp"
 
 namespace cdcr {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun run(const std::string& args) {
-  // One file per call and process: ctest runs the tests of this file in parallel.
-  static int calls = 0;
-  const std::string errfile = fmt::format("{}cdcr_stderr_{}_{}.txt", ::testing::TempDir(), ::getpid(), ++calls);
-  const std::string cmd = std::string(CDCR_CLI_PATH) + " " + args + " 2>" + errfile;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  std::ifstream e(errfile);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, ss.str()};
-}
+using test::CliRun;
+using test::runCli;
 
 Eigen::VectorXd vec(const nlohmann::json& j) {
   Eigen::VectorXd v(j.size());
@@ -46,7 +23,7 @@ Eigen::VectorXd vec(const nlohmann::json& j) {
 }
 
 TEST(CliEval, JsonEqualsTheLibrary) {
-  const CliRun r = run("eval --q 0.3,-0.2 --qd 1.0,0.5 --tensions 2,0,0.5,1 --json");
+  const CliRun r = runCli("eval --q 0.3,-0.2 --qd 1.0,0.5 --tensions 2,0,0.5,1 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"M", "c", "K", "Q", "qdd", "T", "U", "tip", "cable_lengths"}) EXPECT_TRUE(j.contains(key)) << key;
@@ -70,7 +47,7 @@ TEST(CliEval, JsonEqualsTheLibrary) {
 
 TEST(CliEval, FiniteNumbersForEveryStateIncludingExactlyZero) {
   for (const char* q : {"0,0", "0,0.5", "-0.7,0", "1e-12,-1e-12", "3.1,-3.1", "6.3,0"}) {
-    const CliRun r = run(std::string("eval --q ") + q + " --qd 2,-3 --json");
+    const CliRun r = runCli(std::string("eval --q ") + q + " --qd 2,-3 --json");
     ASSERT_EQ(r.code, 0) << q << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out);  // NaN/inf would not even be valid JSON numbers here
     for (const char* key : {"c", "K", "qdd", "tip", "cable_lengths"})
@@ -81,21 +58,21 @@ TEST(CliEval, FiniteNumbersForEveryStateIncludingExactlyZero) {
 }
 
 TEST(CliEval, RobotFileGivesTheSameNumbersAsThePreset) {
-  const CliRun a = run("eval --q 0.4,0.1 --json");
-  const CliRun b = run(std::string("eval --robot ") + CDCR_SOURCE_DIR + "/examples/robots/dcm_cdcr.yaml --q 0.4,0.1 --json");
+  const CliRun a = runCli("eval --q 0.4,0.1 --json");
+  const CliRun b = runCli(std::string("eval --robot ") + CDCR_SOURCE_DIR + "/examples/robots/dcm_cdcr.yaml --q 0.4,0.1 --json");
   ASSERT_EQ(b.code, 0) << b.err;
   EXPECT_EQ(a.out, b.out);
 }
 
 TEST(CliEval, TableOutputWithoutJson) {
-  const CliRun r = run("eval --q 0.3,-0.2");
+  const CliRun r = runCli("eval --q 0.3,-0.2");
   ASSERT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("qdd [rad/s^2]"), std::string::npos);
   EXPECT_NE(r.out.find("cable lengths [m]"), std::string::npos);
 }
 
 void expectUsageError(const std::string& args, const std::string& message) {
-  const CliRun r = run(args);
+  const CliRun r = runCli(args);
   EXPECT_EQ(r.code, 2) << args;
   EXPECT_EQ(r.out, "") << args;
   EXPECT_EQ(r.err, message + "\n") << args;
@@ -113,17 +90,17 @@ TEST(CliEval, BadInputExitsTwoWithOneLine) {
                    "cdcr: --tensions: cable 1_2 has -2 N, but cables can only pull (>= 0)");
   expectUsageError("eval --q 0,0 --robot /nonexistent.yaml", "cdcr: /nonexistent.yaml: cannot open robot file");
   expectUsageError("eval --q 0,0 --preset nope", "cdcr: robot preset: unknown name 'nope' (known: dcm-cdcr)");
-  const CliRun missing = run("eval");
+  const CliRun missing = runCli("eval");
   EXPECT_EQ(missing.code, 2);
   EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
 }
 
 TEST(CliInfo, PrintsTheNaturalFrequencies) {
-  const CliRun r = run("info");
+  const CliRun r = runCli("info");
   ASSERT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("14.43"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("87.98"), std::string::npos) << r.out;
-  const CliRun y = run("info --yaml");
+  const CliRun y = runCli("info --yaml");
   ASSERT_EQ(y.code, 0);
   EXPECT_NE(y.out.find("bending_stiffness: 0.163594"), std::string::npos) << y.out;
 }

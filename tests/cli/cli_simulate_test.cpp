@@ -2,40 +2,20 @@
 // finite files on divergence.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int code;
-  std::string err;
-};
-
-Result cdcr(const std::string& args) {
-  // One file per call and process: ctest runs the tests of this file in parallel.
-  static int calls = 0;
-  const std::string errfile = fmt::format("{}cdcr_stderr_{}_{}.txt", ::testing::TempDir(), ::getpid(), ++calls);
-  const int status = std::system((std::string(CDCR_CLI_PATH) + " " + args + " >/dev/null 2>" + errfile).c_str());
-  std::ifstream e(errfile);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cdcr::test::CliRun;
+using cdcr::test::runCli;
+using cdcr::test::slurp;
 
 const std::string kPaper = std::string(CDCR_SOURCE_DIR) + "/examples/paper/";
 
@@ -47,7 +27,7 @@ std::string freshDir(const std::string& name) {
 
 TEST(CliSimulate, WritesTimeSeriesAndSummary) {
   const std::string out = freshDir("fig7a");
-  const Result r = cdcr("simulate " + kPaper + "fig7a_step_cable11.yaml --out " + out + " --duration 0.05 --dt-out 1e-3");
+  const CliRun r = runCli("simulate " + kPaper + "fig7a_step_cable11.yaml --out " + out + " --duration 0.05 --dt-out 1e-3");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(out + "/timeseries.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
@@ -82,19 +62,19 @@ TEST(CliSimulate, BadInputExitsTwoAndWritesNothing) {
       {"nan", "initial.q[0]: expected a finite number, got .nan"}};
   for (const auto& [f, message] : cases) {
     const std::string out = freshDir(std::string("bad_") + f);
-    const Result r = cdcr(std::string("simulate ") + dir + f + ".yaml --out " + out);
+    const CliRun r = runCli(std::string("simulate ") + dir + f + ".yaml --out " + out);
     EXPECT_EQ(r.code, 2) << f;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << f << ": " << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << f << ": " << r.err;
     EXPECT_FALSE(fs::exists(out)) << f;
   }
-  EXPECT_EQ(cdcr("simulate /nonexistent.yaml --out " + freshDir("none")).code, 2);
-  EXPECT_EQ(cdcr("simulate " + kPaper + "fig7a_step_cable11.yaml --out " + freshDir("set") + " --set integrator.rtol=abc").code, 2);
+  EXPECT_EQ(runCli("simulate /nonexistent.yaml --out " + freshDir("none")).code, 2);
+  EXPECT_EQ(runCli("simulate " + kPaper + "fig7a_step_cable11.yaml --out " + freshDir("set") + " --set integrator.rtol=abc").code, 2);
 }
 
 TEST(CliSimulate, DivergedRunExitsOneWithFiniteFilesAndStatus) {
   const std::string out = freshDir("diverge");
-  const Result r = cdcr("simulate " + kPaper + "fig7b_step_cable21.yaml --out " + out +
+  const CliRun r = runCli("simulate " + kPaper + "fig7b_step_cable21.yaml --out " + out +
                         " --set integrator.method=rk4 --set integrator.step=0.01 --dt-out 0.01 --duration 5");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
@@ -108,15 +88,15 @@ TEST(CliSimulate, DivergedRunExitsOneWithFiniteFilesAndStatus) {
 
 TEST(CliStatic, SweepWritesEquilibria) {
   const std::string out = freshDir("static");
-  const Result r = cdcr("static --cables 1_1,2_1 --tension 0:10:2.5 --out " + out);
+  const CliRun r = runCli("static --cables 1_1,2_1 --tension 0:10:2.5 --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(out + "/static.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "tension,theta1,theta2,tip_x,tip_y,tip_z,residual,iterations,stable,status");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), 'k'), 5);  // five ",ok" rows
-  EXPECT_EQ(cdcr("static --cables 3_1 --tension 1 --out " + freshDir("s2")).code, 2);
-  EXPECT_EQ(cdcr("static --cables 1_1 --tension 5:1:1 --out " + freshDir("s3")).code, 2);
-  EXPECT_EQ(cdcr("static --cables 1_1 --tension -1 --out " + freshDir("s4")).code, 2);
+  EXPECT_EQ(runCli("static --cables 3_1 --tension 1 --out " + freshDir("s2")).code, 2);
+  EXPECT_EQ(runCli("static --cables 1_1 --tension 5:1:1 --out " + freshDir("s3")).code, 2);
+  EXPECT_EQ(runCli("static --cables 1_1 --tension -1 --out " + freshDir("s4")).code, 2);
 }
 
 }  // namespace
@@ -125,7 +105,7 @@ namespace {
 
 TEST(CliCalibrate, FitsTheShippedSyntheticBench) {
   const std::string out = freshDir("calibrate");
-  const Result r = cdcr("calibrate --data " + std::string(CDCR_SOURCE_DIR) +
+  const CliRun r = runCli("calibrate --data " + std::string(CDCR_SOURCE_DIR) +
                         "/examples/calibration/bench_synthetic.csv --fit bending_stiffness,offset --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(out + "/calibration.json"));
@@ -134,8 +114,8 @@ TEST(CliCalibrate, FitsTheShippedSyntheticBench) {
   EXPECT_LT(std::abs(ei - 0.1799534), 4 * se);  // examples/calibration/true_robot.yaml
   EXPECT_TRUE(fs::exists(out + "/robot.yaml"));
   EXPECT_TRUE(fs::exists(out + "/residuals.csv"));
-  EXPECT_EQ(cdcr("calibrate --data /nonexistent.csv --out " + freshDir("c2")).code, 2);
-  EXPECT_EQ(cdcr("calibrate --data " + std::string(CDCR_SOURCE_DIR) + "/examples/calibration/bench_synthetic.csv --fit nope --out " +
+  EXPECT_EQ(runCli("calibrate --data /nonexistent.csv --out " + freshDir("c2")).code, 2);
+  EXPECT_EQ(runCli("calibrate --data " + std::string(CDCR_SOURCE_DIR) + "/examples/calibration/bench_synthetic.csv --fit nope --out " +
                  freshDir("c3")).code, 2);
   EXPECT_FALSE(fs::exists(::testing::TempDir() + "cdcr_cli_c3"));
 }
@@ -146,7 +126,7 @@ namespace {
 
 TEST(CliSimulate, ClosedLoopAddsSetpointAndOutputColumns) {
   const std::string out = freshDir("fig15a");
-  const Result r = cdcr("simulate " + kPaper + "fig15a_module1.yaml --out " + out + " --duration 0.2");
+  const CliRun r = runCli("simulate " + kPaper + "fig15a_module1.yaml --out " + out + " --duration 0.2");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(out + "/timeseries.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
@@ -165,13 +145,13 @@ TEST(CliCompare, WritesTablesAndRuns) {
   std::ofstream(dir + "cli_cmp.yaml") << "scenarios: [" << kPaper << "fig15a_module1.yaml]\ncontrollers:\n"
                                       << "  - {label: PID, set: [duration=0.05]}\n";
   const std::string out = freshDir("compare");
-  const Result r = cdcr("compare " + dir + "cli_cmp.yaml --out " + out);
+  const CliRun r = runCli("compare " + dir + "cli_cmp.yaml --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"/comparison.csv", "/comparison.md", "/comparison.json", "/runs/PID/fig15a_module1/timeseries.csv"})
     EXPECT_TRUE(fs::exists(out + f)) << f;
   const auto j = nlohmann::json::parse(slurp(out + "/comparison.json"));
   EXPECT_EQ(j["rows"].size(), 1u);
-  EXPECT_EQ(cdcr("compare /nonexistent.yaml --out " + freshDir("compare2")).code, 2);
+  EXPECT_EQ(runCli("compare /nonexistent.yaml --out " + freshDir("compare2")).code, 2);
 }
 
 }  // namespace

@@ -2,39 +2,20 @@
 // nothing written on bad input, finite files and exit 1 when the loop diverges.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int code;
-  std::string err;
-};
-
-Result cdcr(const std::string& args) {
-  static int calls = 0;
-  const std::string errfile = fmt::format("{}cdcr_track_stderr_{}_{}.txt", ::testing::TempDir(), ::getpid(), ++calls);
-  const int status = std::system((std::string(CDCR_CLI_PATH) + " " + args + " >/dev/null 2>" + errfile).c_str());
-  std::ifstream e(errfile);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cdcr::test::CliRun;
+using cdcr::test::runCli;
+using cdcr::test::slurp;
 
 const std::string kPaper = std::string(CDCR_SOURCE_DIR) + "/examples/paper/";
 
@@ -46,7 +27,7 @@ std::string freshDir(const std::string& name) {
 
 TEST(CliTrack, WritesTimeSeriesSummaryAndWorkspace) {
   const std::string out = freshDir("spatial");
-  const Result r = cdcr("track " + kPaper + "track_spatial.yaml --out " + out +
+  const CliRun r = runCli("track " + kPaper + "track_spatial.yaml --out " + out +
                         " --workspace --set duration=0.5 --set workspace.samples=5");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(out + "/timeseries.csv");
@@ -72,8 +53,8 @@ TEST(CliTrack, WritesTimeSeriesSummaryAndWorkspace) {
 
 TEST(CliTrack, FeedbackOnlyHasALargerErrorThanWithFeedforward) {
   const std::string a = freshDir("p2p_fb"), b = freshDir("p2p_fffb");
-  ASSERT_EQ(cdcr("track " + kPaper + "track_p2p.yaml --out " + a + " --set mode=feedback --set duration=1.5").code, 0);
-  ASSERT_EQ(cdcr("track " + kPaper + "track_p2p.yaml --out " + b + " --set duration=1.5").code, 0);
+  ASSERT_EQ(runCli("track " + kPaper + "track_p2p.yaml --out " + a + " --set mode=feedback --set duration=1.5").code, 0);
+  ASSERT_EQ(runCli("track " + kPaper + "track_p2p.yaml --out " + b + " --set duration=1.5").code, 0);
   const auto ja = nlohmann::json::parse(slurp(a + "/summary.json")), jb = nlohmann::json::parse(slurp(b + "/summary.json"));
   EXPECT_GT(ja["tip_rms_error"].get<double>(), 1e3 * jb["tip_rms_error"].get<double>());
   EXPECT_GT(ja["tip_rms_error"].get<double>(), 1e-3);
@@ -89,22 +70,22 @@ TEST(CliTrack, BadInputExitsTwoAndWritesNothing) {
                                                        {"trk_missing", "trajectory: missing"}};
   for (const auto& [f, message] : cases) {
     const std::string out = freshDir(std::string("bad_") + f);
-    const Result r = cdcr(std::string("track ") + dir + f + ".yaml --out " + out + " --workspace");
+    const CliRun r = runCli(std::string("track ") + dir + f + ".yaml --out " + out + " --workspace");
     EXPECT_EQ(r.code, 2) << f;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << f << ": " << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << f << ": " << r.err;
     EXPECT_FALSE(fs::exists(out)) << f;
   }
   const std::string out = freshDir("bad_set");
-  EXPECT_EQ(cdcr("track " + kPaper + "track_p2p.yaml --out " + out + " --set ik.tolerance=-1").code, 2);
+  EXPECT_EQ(runCli("track " + kPaper + "track_p2p.yaml --out " + out + " --set ik.tolerance=-1").code, 2);
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_EQ(cdcr("track /nonexistent.yaml --out " + freshDir("none")).code, 2);
+  EXPECT_EQ(runCli("track /nonexistent.yaml --out " + freshDir("none")).code, 2);
 }
 
 TEST(CliTrack, DivergedLoopExitsOneWithFiniteFilesAndStatus) {
   // Table 2's PID sampled at 1 ms is unstable on module 2 (README, Fig. 15 study).
   const std::string out = freshDir("diverge");
-  const Result r = cdcr("track " + kPaper + "track_spatial.yaml --out " + out + " --set controller.sample_time=1e-3");
+  const CliRun r = runCli("track " + kPaper + "track_spatial.yaml --out " + out + " --set controller.sample_time=1e-3");
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
   const auto j = nlohmann::json::parse(slurp(out + "/summary.json"));

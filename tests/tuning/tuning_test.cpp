@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <filesystem>
 #include <fstream>
@@ -15,11 +14,13 @@
 
 #include "cdcr/io/tuning_yaml.hpp"
 #include "cdcr/model/presets.hpp"
+#include "support/cli.hpp"
 
 namespace cdcr::tuning {
 namespace {
 
 namespace fs = std::filesystem;
+using test::slurp;
 
 // A short version of the Fig. 15 tasks: 0.3 s, Rosenbrock (high gains make the loop stiff).
 std::string writeTuningFile(const std::string& name, const std::string& extra, const std::string& set = "controller.preset=OPID") {
@@ -161,35 +162,10 @@ TEST(TuningFile, ErrorsNameTheKey) {
   }
 }
 
-struct CliResult {
-  int code;
-  std::string out, err;
-};
-
-CliResult cdcr(const std::string& args) {
-  static int calls = 0;
-  const std::string base = fmt::format("{}cdcr_tune_cli_{}_{}", ::testing::TempDir(), ::getpid(), ++calls);
-  const int status = std::system((std::string(CDCR_CLI_PATH) + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(base + ".out"), slurp(base + ".err")};
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(CliTune, WritesResultsThatSimulateReproduces) {
   const std::string file = writeTuningFile("cli", "algorithm: {name: pso, population: 6}\nbudget: {generations: 2}\n");
   const std::string out = fs::path(file).parent_path().string() + "/out";
-  const CliResult r = cdcr("tune " + file + " --out " + out + " --seed 3 --threads 2");
+  const test::CliRun r = test::runCli("tune " + file + " --out " + out + " --seed 3 --threads 2");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("gen    2/2"), std::string::npos) << r.err;  // a log line per generation when not a terminal
   const auto best = nlohmann::json::parse(slurp(out + "/best.json"));
@@ -203,16 +179,16 @@ TEST(CliTune, WritesResultsThatSimulateReproduces) {
   EXPECT_FALSE(fs::exists(out + "/pareto.csv"));
   // The tuned scenario file runs in `cdcr simulate` to the metrics best.json reports.
   const std::string sim = out + "/sim_b";
-  const CliResult s = cdcr("simulate " + out + "/tuned/b.yaml --out " + sim);
+  const test::CliRun s = test::runCli("simulate " + out + "/tuned/b.yaml --out " + sim);
   ASSERT_EQ(s.code, 0) << s.err;
   const auto summary = nlohmann::json::parse(slurp(sim + "/summary.json"));
   EXPECT_EQ(summary["controller"]["gains"][0]["kp"].get<double>(), best["params"]["kp"].get<double>());
   // The same run again, with one thread: identical best.json.
-  const CliResult again = cdcr("tune " + file + " --out " + out + "2 --seed 3 --threads 1");
+  const test::CliRun again = test::runCli("tune " + file + " --out " + out + "2 --seed 3 --threads 1");
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(slurp(out + "/best.json"), slurp(out + "2/best.json"));
   // And the comparison file runs in `cdcr compare`: the tuned row has the tuned cost.
-  const CliResult c = cdcr("compare " + out + "/tuned_compare.yaml --out " + out + "/cmp");
+  const test::CliRun c = test::runCli("compare " + out + "/tuned_compare.yaml --out " + out + "/cmp");
   ASSERT_EQ(c.code, 0) << c.err;
   const auto cmp = nlohmann::json::parse(slurp(out + "/cmp/comparison.json"));
   ASSERT_EQ(cmp["rows"].size(), 4u);
@@ -222,7 +198,7 @@ TEST(CliTune, WritesResultsThatSimulateReproduces) {
 TEST(CliTune, BadInputExitsTwoAndWritesNothing) {
   const std::string file = writeTuningFile("clibad", "budget: {generations: 0}\n");
   const std::string out = fs::path(file).parent_path().string() + "/out";
-  const CliResult r = cdcr("tune " + file + " --out " + out);
+  const test::CliRun r = test::runCli("tune " + file + " --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("tune.yaml:8: budget.generations: must be in [1, 100000000], got 0"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
