@@ -7,6 +7,7 @@
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "scenario_parts.hpp"
+#include "summary_json.hpp"
 #include "yaml_util.hpp"
 
 namespace cdcr::io {
@@ -278,14 +279,8 @@ std::string trackingSummaryJson(const TrackFile& f, const TrackingRun& run, cons
   const TrackingScenario& ts = f.scenario;
   const Scenario& sc = ts.plant;
   const Trajectory& tr = run.run.plant;
-  const IntegrationResult& ig = tr.integration;
-  const bool ok = ig.status == IntegrationStatus::Ok;
   json j;
-  j["scenario"] = sc.name;
-  j["robot"] = sc.robot.name;
-  j["status"] = ok ? "ok" : "diverged";
-  j["diverged_at"] = ok ? json(nullptr) : json(ig.end_time);
-  j["message"] = ig.message;
+  detail::putRunStatus(j, sc, tr.integration);
   j["mode"] = toString(ts.mode);
   j["tip_rms_error"] = s.tip_rms_error;
   j["tip_max_error"] = s.tip_max_error;
@@ -309,9 +304,7 @@ std::string trackingSummaryJson(const TrackFile& f, const TrackingRun& run, cons
                        {"nearest_points", f.ik_report.nearest_points},
                        {"iterations", f.ik_report.iterations},
                        {"weights", {f.ik.weights.x(), f.ik.weights.y(), f.ik.weights.z()}}}}};
-  json gains = json::array();
-  for (const PidGains& g : ts.controller.modules)
-    gains.push_back({{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"lambda", g.lambda}, {"mu", g.mu}});
+  const json gains = detail::gainsJson(ts.controller);
   j["controller"] = {{"name", ts.mode == TrackingMode::Feedforward ? "none" : ts.controller.name},
                      {"mode", ts.controller.sample_time > 0 ? "sampled" : "continuous"},
                      {"sample_time", ts.controller.sample_time},
@@ -319,15 +312,7 @@ std::string trackingSummaryJson(const TrackFile& f, const TrackingRun& run, cons
                      {"gains", gains},
                      {"pretension", ts.controller.allocation.pretension},
                      {"max_tension", ts.controller.allocation.max_tension}};
-  j["duration"] = sc.duration;
-  j["end_time"] = tr.t.empty() ? 0.0 : tr.t.back();
-  j["samples"] = tr.t.size();
-  j["dt_out"] = sc.dt_out;
-  j["integrator"] = {{"method", toString(sc.integrator.method)}, {"rtol", sc.integrator.rtol},
-                     {"atol", sc.integrator.atol},           {"step", sc.integrator.step},
-                     {"steps", ig.stats.steps},              {"rhs_evaluations", ig.stats.rhs_evaluations},
-                     {"jacobian_evaluations", ig.stats.jacobian_evaluations}};
-  j["wall_time"] = ig.stats.wall_time;
+  detail::putRunStats(j, sc, tr);
   return j.dump(2) + "\n";
 }
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cdcr/io/scenario_yaml.hpp"
+#include "summary_json.hpp"
 #include "yaml_util.hpp"
 
 namespace cdcr::io {
@@ -40,12 +41,6 @@ nlohmann::ordered_json outcomeJson(const tuning::CandidateOutcome& o, const std:
     if (s.status == "ok") j["metrics"] = metricsJson(s.metrics);
     arr.push_back(j);
   }
-  return arr;
-}
-
-nlohmann::ordered_json gainsJson(const ControllerSpec& c) {
-  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
-  for (const PidGains& g : c.modules) arr.push_back({{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"lambda", g.lambda}, {"mu", g.mu}});
   return arr;
 }
 

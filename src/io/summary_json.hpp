@@ -1,0 +1,45 @@
+// Internal: the pieces that every run summary (summary.json of cdcr simulate and cdcr track,
+// best.json of cdcr tune) writes the same way.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "cdcr/control/controller.hpp"
+#include "cdcr/simulation/simulate.hpp"
+
+namespace cdcr::io::detail {
+
+using ojson = nlohmann::ordered_json;
+
+/// scenario, robot, status ("ok" / "diverged"), diverged_at [s] (null when ok), message.
+inline void putRunStatus(ojson& j, const Scenario& sc, const IntegrationResult& ig) {
+  const bool ok = ig.status == IntegrationStatus::Ok;
+  j["scenario"] = sc.name;
+  j["robot"] = sc.robot.name;
+  j["status"] = ok ? "ok" : "diverged";
+  j["diverged_at"] = ok ? ojson(nullptr) : ojson(ig.end_time);
+  j["message"] = ig.message;
+}
+
+/// duration, end_time, samples, dt_out [s], the integrator's settings and statistics, wall_time [s].
+inline void putRunStats(ojson& j, const Scenario& sc, const Trajectory& tr) {
+  const IntegrationResult& ig = tr.integration;
+  j["duration"] = sc.duration;
+  j["end_time"] = tr.t.empty() ? 0.0 : tr.t.back();
+  j["samples"] = tr.t.size();
+  j["dt_out"] = sc.dt_out;
+  j["integrator"] = {{"method", toString(sc.integrator.method)}, {"rtol", sc.integrator.rtol},
+                     {"atol", sc.integrator.atol},           {"step", sc.integrator.step},
+                     {"steps", ig.stats.steps},              {"rhs_evaluations", ig.stats.rhs_evaluations},
+                     {"jacobian_evaluations", ig.stats.jacobian_evaluations}};
+  j["wall_time"] = ig.stats.wall_time;
+}
+
+/// [{kp, ki, kd, lambda, mu}] per module.
+inline ojson gainsJson(const ControllerSpec& c) {
+  ojson gains = ojson::array();
+  for (const PidGains& g : c.modules) gains.push_back({{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"lambda", g.lambda}, {"mu", g.mu}});
+  return gains;
+}
+
+}  // namespace cdcr::io::detail
