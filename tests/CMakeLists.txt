@@ -26,6 +26,7 @@ add_executable(cdcr_tests
   control/fractional_test.cpp
   control/features_both_modes_test.cpp
   simulation/closed_loop_test.cpp
+  simulation/closed_loop_models_test.cpp
   simulation/metrics_test.cpp
   simulation/metrics_cases_test.cpp
   cli/cli_eval_test.cpp

@@ -25,6 +25,7 @@ class CcPlant final : public Plant {
  public:
   explicit CcPlant(const Robot& robot) : Plant(robot), data_(robot_) {
     input_matrix_ = -cableLengthJacobian(robot_).transpose();
+    angle_matrix_ = Eigen::MatrixXd::Identity(robot_.nq(), robot_.nq());
   }
   std::unique_ptr<Plant> clone() const override { return std::make_unique<CcPlant>(robot_); }
   int nq() const override { return robot_.nq(); }
@@ -94,6 +95,7 @@ class PccPlant final : public Plant {
  public:
   explicit PccPlant(const Robot& robot) : Plant(robot), model_(robot_), data_(model_) {
     input_matrix_ = -model_.cableJacobian().transpose();
+    angle_matrix_ = model_.moduleMap();
   }
   std::unique_ptr<Plant> clone() const override { return std::make_unique<PccPlant>(robot_); }
   int nq() const override { return model_.nq(); }

@@ -12,16 +12,13 @@
 #include "cdcr/control/continuous_controller.hpp"
 #include "cdcr/control/sampled_controller.hpp"
 #include "cdcr/dynamics/dynamics.hpp"
+#include "cdcr/plant/plant.hpp"
+#include "cdcr/statics/equilibrium.hpp"
 
 namespace cdcr {
 
 void ClosedLoopScenario::validate() const {
   plant.validate();
-  // The closed loops, and tracking and tuning on them, run the cc model; a pcc robot must not
-  // be run with the cc model silently.
-  if (plant.robot.model.type != ModelType::cc)
-    throw InvalidParameter("model.type: closed-loop runs (controllers, tracking, tuning) use the cc model in this "
-                           "version, got pcc (open-loop simulate, static, info and verify run every model)");
   if (!plant.inputs.profiles.empty()) throw std::invalid_argument("inputs: a closed-loop scenario takes its tensions from the controller");
   controller.validate(plant.robot.nq());
   validateGlMemory(controller, plant.duration);
@@ -32,20 +29,31 @@ void ClosedLoopScenario::validate() const {
 
 namespace {
 
+// The static feedforward: the module torques that hold the plant at rest at theta_d (for cc,
+// K(theta_d); for a resolved model, the multipliers of holdingTorques).
+Eigen::VectorXd staticFeedforward(Plant& plant, const Eigen::VectorXd& theta_d) {
+  const HoldingTorques h = holdingTorques(plant, theta_d, EquilibriumOptions{1e-10, 50});
+  if (!h.converged)
+    throw InvalidParameter(fmt::format("controller.feedforward: no equilibrium of the {} model holds reference.theta (residual {:.3g} "
+                                       "after {} Newton iterations)", plant.modelName(), h.residual, h.iterations));
+  return h.tau;
+}
+
 // The path from controller output to cable tensions, shared by both modes: u [N] (plus the
-// static feedforward tau_ff = K(theta_d) when enabled) through the allocator.
+// static feedforward tau_ff, the torques holding theta_d, when enabled) through the allocator.
+// The allocator works in module torques; the plant turns the tensions into its own
+// generalized forces (B = A^T B_cc, plant.hpp).
 struct Actuation {
   TensionAllocator alloc;
-  Eigen::VectorXd half_d, tau_ff, tau;  // tau_ff: K(theta_d), or the reference's at the current time
+  Eigen::VectorXd half_d, tau_ff, tau;  // tau_ff: holding torques of theta_d, or the reference's at the current time
   bool feedforward;
-  Actuation(const ClosedLoopScenario& sc)
+  Actuation(const ClosedLoopScenario& sc, Plant& plant)
       : alloc(sc.plant.robot, sc.controller.allocation), feedforward(sc.controller.feedforward) {
     const Robot& robot = sc.plant.robot;
     const int n = robot.nq();
     half_d.resize(n);
     for (int k = 0; k < n; ++k) half_d[k] = 0.5 * robot.modules[k].cable_distance;
-    Data ffdata(robot);
-    tau_ff = feedforward ? Eigen::VectorXd(computePotentialForces(robot, ffdata, sc.setpoint)) : Eigen::VectorXd::Zero(n);
+    tau_ff = feedforward && !sc.reference ? staticFeedforward(plant, sc.setpoint) : Eigen::VectorXd::Zero(n);
     tau.resize(n);
   }
   /// Tensions for u into F; true if the allocation clipped.
@@ -73,10 +81,60 @@ std::string outOfRange(const Robot& robot, const Eigen::Ref<const Eigen::VectorX
 void truncate(ClosedLoopTrajectory& out, Eigen::Index m) {
   out.plant.q.conservativeResize(m, Eigen::NoChange);
   out.plant.qd.conservativeResize(m, Eigen::NoChange);
+  if (out.plant.x.size()) {
+    out.plant.x.conservativeResize(m, Eigen::NoChange);
+    out.plant.xd.conservativeResize(m, Eigen::NoChange);
+  }
   out.plant.F.conservativeResize(m, Eigen::NoChange);
   out.integral.conservativeResize(m, Eigen::NoChange);
   out.u.conservativeResize(m, Eigen::NoChange);
 }
+
+// The plant of a closed loop and its measured outputs. The loops integrate the model's own
+// coordinates q (nq of them) and measure the module angles theta = A q; the recorded
+// Trajectory holds theta in q and, for a resolved model (nq > N), the coordinates in x.
+struct LoopPlant {
+  std::unique_ptr<Plant> plant;
+  int nx, n;            // model coordinates, modules
+  bool resolved;        // nx != n
+  Eigen::MatrixXd B, A;  // Q = B F; theta = A q
+  Eigen::VectorXd theta, dtheta;
+  explicit LoopPlant(const Robot& robot)
+      : plant(makePlant(robot)), nx(plant->nq()), n(plant->nmodules()), resolved(nx != n), B(plant->inputMatrix()),
+        A(plant->angleMatrix()), theta(n), dtheta(n) {}
+  /// theta and dtheta at the state (q, qd).
+  void measure(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) {
+    plant->moduleAngles(q, theta);
+    plant->moduleRates(q, qd, dtheta);
+  }
+  void size(Trajectory& tr, Eigen::Index rows) const {
+    tr.q.resize(rows, n);
+    tr.qd.resize(rows, n);
+    if (resolved) {
+      tr.x.resize(rows, nx);
+      tr.xd.resize(rows, nx);
+    }
+  }
+  /// Records the state (q, qd) in row i.
+  void record(Trajectory& tr, Eigen::Index i, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) {
+    if (!resolved) {
+      tr.q.row(i) = q.transpose();
+      tr.qd.row(i) = qd.transpose();
+      return;
+    }
+    tr.x.row(i) = q.transpose();
+    tr.xd.row(i) = qd.transpose();
+    measure(q, qd);
+    tr.q.row(i) = theta.transpose();
+    tr.qd.row(i) = dtheta.transpose();
+  }
+  /// The initial state [q0, qd0] of a scenario given in module angles.
+  Eigen::VectorXd initial(const Scenario& sc) const {
+    Eigen::VectorXd x0(2 * nx);
+    x0 << plant->coordinatesOf(sc.q0), plant->ratesOf(sc.qd0);
+    return x0;
+  }
+};
 
 // Sampled mode: the controller runs every T_s on the measured angles and its output is held
 // (zero-order hold) while the plant alone is integrated to the next sample. One SampledLoop
@@ -86,9 +144,9 @@ class SampledLoop {
  public:
   explicit SampledLoop(const ClosedLoopScenario& s)
       : sc(s), robot(sc.plant.robot), ctl(sc.controller), n(robot.nq()), nc(robot.ncables()), laws(buildSampledLaws(ctl, sc.plant.duration)),
-        data(robot), act(sc), F(Eigen::VectorXd::Zero(nc)), Q(n), u(Eigen::VectorXd::Zero(n)), raw(u),
-        ref{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)}, x(2 * n), x1(2 * n),
-        sys{2 * n, [this](double, OdeSystem::Vec xs, OdeSystem::VecOut dx) { plant(xs, dx); }, {}, {}},
+        lp(robot), nx(lp.nx), data(robot), act(sc, *lp.plant), F(Eigen::VectorXd::Zero(nc)), Q(nx), u(Eigen::VectorXd::Zero(n)), raw(u),
+        ref{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)}, x(2 * nx), x1(2 * nx),
+        sys{2 * nx, [this](double, OdeSystem::Vec xs, OdeSystem::VecOut dx) { plant(xs, dx); }, {}, {}},
         integrator(sys, sc.plant.integrator) {
     for (const SampledLaw& l : laws) mods.emplace_back(l);
     observer = [this](std::size_t i, double t, const Eigen::VectorXd& xs) { observe(i, t, xs); };
@@ -100,12 +158,11 @@ class SampledLoop {
     const std::vector<double> grid = sc.plant.outputTimes();
     const double T = sc.plant.duration, Ts = ctl.sample_time;
     const auto rows = static_cast<Eigen::Index>(grid.size());
-    out.plant.q.resize(rows, n);
-    out.plant.qd.resize(rows, n);
+    lp.size(out.plant, rows);
     out.plant.F.resize(rows, nc);
     out.integral = Eigen::MatrixXd::Constant(rows, n, std::numeric_limits<double>::quiet_NaN());  // not recorded
     out.u.resize(rows, n);
-    x << sc.plant.q0, sc.plant.qd0;
+    x = lp.initial(sc.plant);
     std::size_t g = 0;  // next grid point to record
     IntegrationResult& total = out.plant.integration;
     const long samples = static_cast<long>(std::ceil(T / Ts * (1 - 1e-12)));
@@ -143,7 +200,8 @@ class SampledLoop {
         break;
       }
       x = x1;
-      if (std::string why = outOfRange(robot, x.head(n), t1); !why.empty()) {
+      lp.plant->moduleAngles(x.head(nx), lp.theta);
+      if (std::string why = outOfRange(robot, lp.theta, t1); !why.empty()) {
         total.status = IntegrationStatus::Diverged;
         total.end_time = t1;
         total.message = why;
@@ -171,9 +229,11 @@ class SampledLoop {
       sc.reference(t0, data, ref);
       if (act.feedforward) act.tau_ff = ref.tau_ff;
     }
+    lp.plant->moduleAngles(x.head(nx), lp.theta);
+    const Eigen::VectorXd& theta = lp.theta;
     for (int k = 0; k < n; ++k) {
-      const double e = (sc.reference ? ref.theta[k] : sc.setpoint[k]) - x[k];
-      const double d = ctl.derivative_on_measurement ? -x[k] : e;
+      const double e = (sc.reference ? ref.theta[k] : sc.setpoint[k]) - theta[k];
+      const double d = ctl.derivative_on_measurement ? -theta[k] : e;
       const bool hold = raw[k] != u[k] && e * (raw[k] - u[k]) > 0;  // saturated at the last sample, pushing further
       raw[k] = step(laws[k], mods[k], e, d, hold);
       u[k] = std::clamp(raw[k], ctl.u_min, ctl.u_max);
@@ -183,9 +243,9 @@ class SampledLoop {
   }
   // The plant under the held tensions F.
   void plant(OdeSystem::Vec xs, OdeSystem::VecOut dx) {
-    Q.noalias() = act.alloc.B() * F;
-    dx.head(n) = xs.tail(n);
-    dx.tail(n) = forwardDynamics(robot, data, xs.head(n), xs.tail(n), Q);
+    Q.noalias() = lp.B * F;
+    dx.head(nx) = xs.tail(nx);
+    dx.tail(nx) = lp.plant->forwardDynamics(xs.head(nx), xs.tail(nx), Q);
   }
   // The integrator's output within one sample: the grid points inside it, and its end state.
   void observe(std::size_t i, double t, const Eigen::VectorXd& xs) {
@@ -200,8 +260,7 @@ class SampledLoop {
   void record(double t, const Eigen::VectorXd& s) {
     out.plant.t.push_back(t);
     const auto i = static_cast<Eigen::Index>(out.plant.t.size() - 1);
-    out.plant.q.row(i) = s.head(n).transpose();
-    out.plant.qd.row(i) = s.tail(n).transpose();
+    lp.record(out.plant, i, s.head(nx), s.tail(nx));
     out.plant.F.row(i) = F.transpose();
     out.u.row(i) = u.transpose();
   }
@@ -212,7 +271,9 @@ class SampledLoop {
   const int n, nc;
   const std::vector<SampledLaw> laws;
   std::vector<SampledLawState> mods;
-  Data data;
+  LoopPlant lp;
+  const int nx;
+  Data data;  // the reference's workspace (cc model)
   Actuation act;
   Eigen::VectorXd F, Q, u, raw;
   ReferenceSample ref;
@@ -231,13 +292,19 @@ class SampledLoop {
 // central differences of the plant alone in (q, dq) and in u (3n plant evaluations instead
 // of 2 (2n + ns) full ones: the Oustaloup filters bring ns to 44 for the paper's FOPID).
 // Not copyable: it holds references into its own copy of the scenario.
+//
+// On a resolved model (coordinates q of size nx, module angles theta = A q) the state is
+// [q, qd, controller states], e = theta_d - A q and edot = -A qd: the law's (e, edot)
+// columns enter through -A.
 struct ContinuousLoop {
   const ClosedLoopScenario sc;  // a copy: closedLoopOde's system outlives its argument
   const Robot& robot;
   const ControllerSpec& ctl;
   int n, nc, ns;
   std::vector<ModuleLaw> laws;
-  Data data;
+  LoopPlant lp;
+  int nx;
+  Data data;  // the reference's workspace (cc model)
   Actuation act;
   Eigen::VectorXd e, edot, F, Q, qdd, fp, fm, up;
   LawOutput lo;
@@ -246,16 +313,16 @@ struct ContinuousLoop {
 
   explicit ContinuousLoop(const ClosedLoopScenario& s)
       : sc(s), robot(sc.plant.robot), ctl(sc.controller), n(robot.nq()), nc(robot.ncables()), laws(buildLaws(ctl)),
-        data(robot), act(sc) {
+        lp(robot), nx(lp.nx), data(robot), act(sc, *lp.plant) {
     ns = controllerStates(laws);
-    e.resize(n), edot.resize(n), F.resize(nc), Q.resize(n), qdd.resize(n), fp.resize(n), fm.resize(n), up.resize(n);
+    e.resize(n), edot.resize(n), F.resize(nc), Q.resize(nx), qdd.resize(nx), fp.resize(nx), fm.resize(nx), up.resize(n);
     lo = LawOutput(n, ns);
-    du.resize(n, 2 * n + ns), dc.resize(ns, 2 * n + ns), Pq.resize(n, 2 * n), Pu.resize(n, n);
+    du.resize(n, 2 * n + ns), dc.resize(ns, 2 * n + ns), Pq.resize(nx, 2 * nx), Pu.resize(nx, n);
     ref = ReferenceSample{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
   }
   ContinuousLoop(const ContinuousLoop&) = delete;
   ContinuousLoop& operator=(const ContinuousLoop&) = delete;
-  int dim() const { return 2 * n + ns; }
+  int dim() const { return 2 * nx + ns; }
 
   // The controller and allocation at (t, q, dq, controller states): fills lo and F; true if
   // anything saturated. With a time-varying reference, e = theta_d(t) - q and the D term's
@@ -263,43 +330,53 @@ struct ContinuousLoop {
   // d e/d q = d edot/d dq = -I, so the Jacobian below holds unchanged (the reference depends on
   // t only; Rosenbrock's df/dt is taken numerically).
   bool control(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
-    if (sc.reference) {
-      sc.reference(t, data, ref);  // may use `data` as scratch: plant() recomputes it
-      e = ref.theta - x.head(n);
-      if (ctl.derivative_on_measurement)
-        edot = -x.segment(n, n);
-      else
-        edot = ref.dtheta - x.segment(n, n);
-      if (act.feedforward) act.tau_ff = ref.tau_ff;
+    if (lp.resolved) {
+      lp.measure(x.head(nx), x.segment(nx, nx));
+      errors(t, lp.theta, lp.dtheta);
     } else {
-      e = sc.setpoint - x.head(n);
-      edot = -x.segment(n, n);  // constant set-point: derivative on measurement and on error agree
+      errors(t, x.head(n), x.segment(n, n));
     }
     law(ctl, laws, e, edot, x.tail(ns), lo);
     return act.apply(lo.u, F) || lo.saturated;
   }
+  // e and edot at the measured angles and rates.
+  template <class Theta, class Rates>
+  void errors(double t, const Theta& theta, const Rates& dtheta) {
+    if (sc.reference) {
+      sc.reference(t, data, ref);
+      e = ref.theta - theta;
+      if (ctl.derivative_on_measurement)
+        edot = -dtheta;
+      else
+        edot = ref.dtheta - dtheta;
+      if (act.feedforward) act.tau_ff = ref.tau_ff;
+    } else {
+      e = sc.setpoint - theta;
+      edot = -dtheta;  // constant set-point: derivative on measurement and on error agree
+    }
+  }
   const Eigen::VectorXd& plant(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                                const Eigen::VectorXd& tensions) {
-    Q.noalias() = act.alloc.B() * tensions;
-    return forwardDynamics(robot, data, q, qd, Q);
+    Q.noalias() = lp.B * tensions;
+    return lp.plant->forwardDynamics(q, qd, Q);
   }
   void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> dx) {
     control(t, x);
-    dx.segment(n, n) = plant(x.head(n), x.segment(n, n), F);
-    dx.head(n) = x.segment(n, n);
+    dx.segment(nx, nx) = plant(x.head(nx), x.segment(nx, nx), F);
+    dx.head(nx) = x.segment(nx, nx);
     dx.tail(ns) = lo.cdot;
   }
   void jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> J) {
     control(t, x);  // the point's u, F, clip/hold flags (and the reference's feedforward at t)
     lawJacobian(laws, lo, du, dc);
     const Eigen::VectorXd u0 = lo.u, F0 = F;
-    Eigen::VectorXd xs = x.head(2 * n);
-    for (int j = 0; j < 2 * n; ++j) {  // plant in (q, dq) at fixed tensions
+    Eigen::VectorXd xs = x.head(2 * nx);
+    for (int j = 0; j < 2 * nx; ++j) {  // plant in (q, dq) at fixed tensions
       const double h = 1e-6 * std::max(1.0, std::abs(xs[j]));
       xs[j] = x[j] + h;
-      fp = plant(xs.head(n), xs.tail(n), F0);
+      fp = plant(xs.head(nx), xs.tail(nx), F0);
       xs[j] = x[j] - h;
-      fm = plant(xs.head(n), xs.tail(n), F0);
+      fm = plant(xs.head(nx), xs.tail(nx), F0);
       xs[j] = x[j];
       Pq.col(j) = (fp - fm) / (2 * h);
     }
@@ -308,13 +385,24 @@ struct ContinuousLoop {
       up = u0;
       up[j] = u0[j] + h;
       act.apply(up, F);
-      fp = plant(x.head(n), x.segment(n, n), F);
+      fp = plant(x.head(nx), x.segment(nx, nx), F);
       up[j] = u0[j] - h;
       act.apply(up, F);
-      fm = plant(x.head(n), x.segment(n, n), F);
+      fm = plant(x.head(nx), x.segment(nx, nx), F);
       Pu.col(j) = (fp - fm) / (2 * h);
     }
     J.setZero();
+    if (lp.resolved) {
+      const Eigen::MatrixXd& A = lp.A;
+      J.block(0, nx, nx, nx).setIdentity();
+      J.block(nx, 0, nx, nx) = Pq.leftCols(nx) - (Pu * du.leftCols(n)) * A;
+      J.block(nx, nx, nx, nx) = Pq.rightCols(nx) - (Pu * du.middleCols(n, n)) * A;
+      J.block(nx, 2 * nx, nx, ns) = Pu * du.rightCols(ns);
+      J.block(2 * nx, 0, ns, nx) = -dc.leftCols(n) * A;
+      J.block(2 * nx, nx, ns, nx) = -dc.middleCols(n, n) * A;
+      J.block(2 * nx, 2 * nx, ns, ns) = dc.rightCols(ns);
+      return;
+    }
     J.block(0, n, n, n).setIdentity();
     // e = theta_d - q and edot = -dq: the law's (e, edot) columns enter with a minus sign.
     J.block(n, 0, n, 2 * n) = Pq - Pu * du.leftCols(2 * n);
@@ -330,10 +418,13 @@ OdeSystem odeOf(const std::shared_ptr<ContinuousLoop>& loop, Eigen::VectorXd& x0
   sys.dim = loop->dim();
   sys.rhs = [loop](double t, OdeSystem::Vec x, OdeSystem::VecOut dx) { loop->rhs(t, x, dx); };
   sys.jacobian = [loop](double t, OdeSystem::Vec x, Eigen::Ref<Eigen::MatrixXd> J) { loop->jacobian(t, x, J); };
-  sys.check = [loop](double t, OdeSystem::Vec x) { return outOfRange(loop->robot, x.head(loop->n), t); };
+  sys.check = [loop](double t, OdeSystem::Vec x) {
+    if (!loop->lp.resolved) return outOfRange(loop->robot, x.head(loop->n), t);
+    loop->lp.plant->moduleAngles(x.head(loop->nx), loop->lp.theta);
+    return outOfRange(loop->robot, loop->lp.theta, t);
+  };
   x0 = Eigen::VectorXd::Zero(loop->dim());
-  x0.head(loop->n) = loop->sc.plant.q0;
-  x0.segment(loop->n, loop->n) = loop->sc.plant.qd0;
+  x0.head(2 * loop->nx) = loop->lp.initial(loop->sc.plant);
   return sys;
 }
 
@@ -359,15 +450,13 @@ ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& sc) {
   const std::vector<double> times = sc.plant.outputTimes();
   const auto rows = static_cast<Eigen::Index>(times.size());
   ClosedLoopTrajectory out;
-  out.plant.q.resize(rows, n);
-  out.plant.qd.resize(rows, n);
+  probe.lp.size(out.plant, rows);
   out.plant.F.resize(rows, nc);
   out.integral.resize(rows, n);
   out.u.resize(rows, n);
   out.plant.integration = integrate(sys, x0, times, sc.plant.integrator, [&](std::size_t i, double t, const Eigen::VectorXd& x) {
     out.saturated = probe.control(t, x) || out.saturated;
-    out.plant.q.row(i) = x.head(n).transpose();
-    out.plant.qd.row(i) = x.segment(n, n).transpose();
+    probe.lp.record(out.plant, static_cast<Eigen::Index>(i), x.head(probe.nx), x.segment(probe.nx, probe.nx));
     out.integral.row(i) = probe.lo.integral.transpose();
     out.u.row(i) = probe.lo.u.transpose();
     out.plant.F.row(i) = probe.F.transpose();

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 
@@ -85,6 +86,45 @@ Equilibrium solveEquilibrium(Plant& plant, const Eigen::VectorXd& Q, const Eigen
   return newtonEquilibrium(
       [&](const Eigen::VectorXd& q) -> Eigen::VectorXd { return plant.potentialForces(q, tip_force) - Q; },
       [&](const Eigen::VectorXd& q) -> Eigen::MatrixXd { return plant.stiffnessMatrix(q, tip_force); }, guess, tol, opt);
+}
+
+HoldingTorques holdingTorques(Plant& plant, const Eigen::VectorXd& theta, const EquilibriumOptions& opt) {
+  const int n = plant.nq(), N = plant.nmodules();
+  if (theta.size() != N) throw std::invalid_argument(fmt::format("holdingTorques: expected {} module angles, got {}", N, theta.size()));
+  HoldingTorques h;
+  h.q = plant.coordinatesOf(theta);
+  const Eigen::Vector3d none = Eigen::Vector3d::Zero();
+  if (n == N) {  // cc: the pose is theta itself
+    h.tau = plant.potentialForces(h.q, none);
+    h.converged = h.tau.allFinite();
+    return h;
+  }
+  const Eigen::MatrixXd& A = plant.angleMatrix();
+  // Start from the least-squares multipliers at the uniform-arc pose.
+  h.tau = (A * A.transpose()).ldlt().solve(A * plant.potentialForces(h.q, none));
+  Eigen::VectorXd r(n + N);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n + N, n + N);
+  J.topRightCorner(n, N) = -A.transpose();
+  J.bottomLeftCorner(N, n) = A;
+  const auto residual = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& tau) {
+    r.head(n) = plant.potentialForces(q, none) - A.transpose() * tau;
+    r.tail(N) = A * q - theta;
+    return r.cwiseAbs().maxCoeff();
+  };
+  double scale = 1.0;
+  for (const Module& m : plant.robot().modules) scale = std::max(scale, m.bending_stiffness / m.length);
+  const double tol = opt.tolerance * std::max(1.0, scale * theta.cwiseAbs().maxCoeff());
+  h.residual = residual(h.q, h.tau);
+  for (h.iterations = 0; h.iterations < opt.max_iterations && std::isfinite(h.residual) && h.residual > tol; ++h.iterations) {
+    J.topLeftCorner(n, n) = plant.stiffnessMatrix(h.q, none);
+    const Eigen::VectorXd step = -J.partialPivLu().solve(r);
+    if (!step.allFinite()) break;
+    h.q += step.head(n);
+    h.tau += step.tail(N);
+    h.residual = residual(h.q, h.tau);
+  }
+  h.converged = std::isfinite(h.residual) && h.residual <= tol;
+  return h;
 }
 
 std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& cables, const std::vector<double>& tensions,

@@ -7,6 +7,7 @@
 
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
+#include "cdcr/plant/plant.hpp"
 
 namespace cdcr {
 
@@ -112,14 +113,26 @@ Table trackingSeries(const TrackingScenario& sc, const TrackingRun& tr) {
   const auto rows = static_cast<Eigen::Index>(p.t.size());
   table.values.resize(rows, static_cast<Eigen::Index>(table.names.size()));
   Data data(robot);
+  // The reference is a pose of uniform arcs (the cc model's); the robot's tip comes from its
+  // own model (for a resolved model, from the recorded coordinates). The cable lengths depend
+  // on the module angles alone (plant.hpp).
+  const std::unique_ptr<Plant> plant = makePlant(robot);
+  const bool resolved = plant->nq() != n;
+  if (resolved && p.x.rows() != rows)
+    throw std::invalid_argument(fmt::format("trackingSeries: the {} model needs the run's coordinates", plant->modelName()));
   Eigen::VectorXd qd(n), dqd(n), ddqd(n);
   for (Eigen::Index i = 0; i < rows; ++i) {
     sc.reference.evaluate(p.t[static_cast<std::size_t>(i)], qd, dqd, ddqd);
     const Eigen::VectorXd q = p.q.row(i).transpose();
     forwardKinematics(robot, data, qd);
     const Eigen::Vector3d tip_d = data.tip_position[n - 1];
-    forwardKinematics(robot, data, q);
-    const Eigen::Vector3d tip = data.tip_position[n - 1];
+    Eigen::Vector3d tip;
+    if (resolved) {
+      tip = plant->tipPosition(p.x.row(i).transpose());
+    } else {
+      forwardKinematics(robot, data, q);
+      tip = data.tip_position[n - 1];
+    }
     const Eigen::VectorXd L = cableLengths(robot, q);
     Eigen::Index c = 0;
     auto put = [&](double v) { table.values(i, c++) = v; };

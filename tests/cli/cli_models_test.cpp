@@ -100,12 +100,17 @@ modules:
   const auto r = runCli("info --robot " + heavy);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("sheets"), std::string::npos) << r.err;
-  // A closed loop on the pcc model is refused with the key, not run on the cc model silently.
+}
+
+TEST(CliModels, ClosedLoopRunsOnThePccModel) {
+  // The controllers measure the module angles of whatever model the robot uses.
   const std::string out = tempDir("pcc_closed");
-  const auto c = runCli("simulate " + kPaper + "fig15a_module1.yaml --set model.type=pcc --out " + out);
-  EXPECT_EQ(c.code, 2) << c.err;
-  EXPECT_NE(c.err.find("model.type"), std::string::npos) << c.err;
-  EXPECT_FALSE(fs::exists(out));
+  const auto c = runCli("simulate " + kPaper + "fig15a_module1.yaml --duration 0.02 --set model.type=pcc --set model.segments=3 --out " + out);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const std::string series = slurp(out + "/timeseries.csv");
+  EXPECT_NE(series.find("theta1_d"), std::string::npos);
+  EXPECT_NE(series.find("u1"), std::string::npos);
+  EXPECT_EQ(series.find("nan"), std::string::npos);
 }
 
 }  // namespace

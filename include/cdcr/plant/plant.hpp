@@ -43,6 +43,11 @@ class Plant {
   // --- outputs ---------------------------------------------------------------------------
   /// theta_k of every module (N) [rad].
   virtual void moduleAngles(Vec q, VecOut theta) const = 0;
+  /// The module angles are linear in the coordinates for every model: theta = A q, with the
+  /// constant N x nq matrix A (identity for cc; for pcc, row k sums module k's segment angles).
+  /// The cables act through the module angles alone, B = A^T B_cc, so a module torque tau
+  /// [N m] (the controllers' and the allocator's currency) is the generalized force A^T tau.
+  const Eigen::MatrixXd& angleMatrix() const { return angle_matrix_; }
   /// d theta_k / dt (N) [rad/s].
   virtual void moduleRates(Vec q, Vec qd, VecOut dtheta) const = 0;
   /// The coordinates of the pose in which every module is one constant-curvature arc of
@@ -78,6 +83,7 @@ class Plant {
   explicit Plant(Robot robot) : robot_(std::move(robot)) {}
   Robot robot_;
   Eigen::MatrixXd input_matrix_;
+  Eigen::MatrixXd angle_matrix_;
 };
 
 /// The plant of `robot.model` (validates the robot; throws InvalidParameter naming the key).

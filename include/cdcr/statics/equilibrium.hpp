@@ -37,6 +37,22 @@ class Plant;
 Equilibrium solveEquilibrium(Plant& plant, const Eigen::VectorXd& Q, const Eigen::Vector3d& tip_force,
                              const Eigen::VectorXd& guess, const EquilibriumOptions& options = {});
 
+/// The module torques that hold a robot at rest with given module bending angles.
+struct HoldingTorques {
+  Eigen::VectorXd tau;      ///< module torques (N) [N m]: the generalized force A^T tau on the plant
+  Eigen::VectorXd q;        ///< the equilibrium in the model's coordinates [rad]
+  double residual = 0.0;    ///< max |K(q) - A^T tau|, |A q - theta| of the last iterate
+  int iterations = 0;
+  bool converged = false;
+};
+
+/// The torques tau with K(q) = A^T tau at a pose q with module angles A q = theta (A: the
+/// plant's angleMatrix): the Lagrange multipliers of  min U(q)  subject to  A q = theta.
+/// Newton's method on that KKT system with the analytic stiffness, from the uniform-arc pose
+/// coordinatesOf(theta). For cc (A = I) it is K(theta) itself, with no iteration. This is the
+/// static feedforward of the closed loops.
+HoldingTorques holdingTorques(Plant& plant, const Eigen::VectorXd& theta, const EquilibriumOptions& options = {});
+
 /// One point of a tension sweep.
 struct SweepPoint {
   double tension = 0.0;     ///< tension on every swept cable [N]
