@@ -17,6 +17,7 @@ add_executable(cdcr_tests
   io/comparison_test.cpp
   io/unknown_keys_test.cpp
   integration/integrator_test.cpp
+  integration/generalized_alpha_test.cpp
   integration/divergence_bounds_test.cpp
   simulation/simulate_test.cpp
   statics/equilibrium_test.cpp

@@ -89,6 +89,7 @@ void bindSimulation(py::module_& m) {
       .value("dopri5", IntegrationMethod::Dopri5)
       .value("rk4", IntegrationMethod::Rk4)
       .value("rosenbrock4", IntegrationMethod::Rosenbrock4)
+      .value("generalized_alpha", IntegrationMethod::GeneralizedAlpha)
       .value("bulirsch_stoer", IntegrationMethod::BulirschStoer);
 
   py::class_<IntegratorOptions>(m, "IntegratorOptions")
@@ -98,6 +99,7 @@ void bindSimulation(py::module_& m) {
       .def_readwrite("atol", &IntegratorOptions::atol, CDCR_DOC_IntegratorOptions_atol)
       .def_readwrite("step", &IntegratorOptions::step, CDCR_DOC_IntegratorOptions_step)
       .def_readwrite("max_steps", &IntegratorOptions::max_steps, CDCR_DOC_IntegratorOptions_max_steps)
+      .def_readwrite("rho_inf", &IntegratorOptions::rho_inf, CDCR_DOC_IntegratorOptions_rho_inf)
       .def("validate", &IntegratorOptions::validate, CDCR_DOC_IntegratorOptions_validate);
 
   py::class_<TensionProfile> tp(m, "TensionProfile", CDCR_DOC_TensionProfile);

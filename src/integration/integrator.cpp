@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 // Before odeint: the Eigen LU behind its Rosenbrock stepper.
 #include "ublas_lu_eigen.hpp"
@@ -25,6 +26,7 @@ std::string toString(IntegrationMethod m) {
     case IntegrationMethod::Rk4: return "rk4";
     case IntegrationMethod::Rosenbrock4: return "rosenbrock4";
     case IntegrationMethod::BulirschStoer: return "bulirsch_stoer";
+    case IntegrationMethod::GeneralizedAlpha: return "generalized_alpha";
   }
   return "?";
 }
@@ -34,8 +36,9 @@ IntegrationMethod parseIntegrationMethod(const std::string& name) {
   if (name == "rk4") return IntegrationMethod::Rk4;
   if (name == "rosenbrock4") return IntegrationMethod::Rosenbrock4;
   if (name == "bulirsch_stoer") return IntegrationMethod::BulirschStoer;
-  throw std::invalid_argument(
-      fmt::format("unknown integration method '{}' (expected dopri5, rk4, bulirsch_stoer or rosenbrock4)", name));
+  if (name == "generalized_alpha") return IntegrationMethod::GeneralizedAlpha;
+  throw std::invalid_argument(fmt::format(
+      "unknown integration method '{}' (expected dopri5, rk4, bulirsch_stoer, rosenbrock4 or generalized_alpha)", name));
 }
 
 void IntegratorOptions::validate() const {
@@ -46,6 +49,7 @@ void IntegratorOptions::validate() const {
   positive("atol", atol);
   positive("step", step);
   if (max_steps < 1) throw std::invalid_argument(fmt::format("max_steps: must be >= 1, got {}", max_steps));
+  if (!(rho_inf >= 0 && rho_inf <= 1)) throw std::invalid_argument(fmt::format("rho_inf: must be in [0, 1], got {}", rho_inf));
 }
 
 namespace {
@@ -75,6 +79,28 @@ struct Counter {
     sys.rhs(std::min(t, t_max), Eigen::Map<const Eigen::VectorXd>(&x[0], sys.dim), Eigen::Map<Eigen::VectorXd>(&dx[0], sys.dim));
   }
 };
+
+// df/dx of the system at (t, x): analytic when it has one, else central differences.
+void systemJacobian(const OdeSystem& sys, IntegrationStats& stats, double t, Eigen::VectorXd& x, Eigen::VectorXd& fp,
+                    Eigen::VectorXd& fm, Eigen::MatrixXd& J) {
+  ++stats.jacobian_evaluations;
+  if (sys.jacobian) {
+    sys.jacobian(t, x, J);
+    return;
+  }
+  for (int j = 0; j < sys.dim; ++j) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
+    const double xj = x[j];
+    x[j] = xj + h;
+    ++stats.rhs_evaluations;
+    sys.rhs(t, x, fp);
+    x[j] = xj - h;
+    ++stats.rhs_evaluations;
+    sys.rhs(t, x, fm);
+    x[j] = xj;
+    J.col(j) = (fp - fm) / (2 * h);
+  }
+}
 
 // df/dx and df/dt for Rosenbrock: analytic df/dx when the system has one, else central
 // differences; df/dt always by central differences (the system is smooth inside a segment).
@@ -249,6 +275,141 @@ bool runRk4(odeint::runge_kutta4<std::vector<double>>& rk4, const Counter& sys, 
   return true;
 }
 
+// The first-order generalized-alpha method (Jansen, Whiting & Hulbert 2000, Eqs. 2.1-2.3, with
+// the parameters of their Eq. 2.20 from the spectral radius at infinity rho_inf):
+//   x_{n+1}    = x_n + h [(1 - gamma) v_n + gamma v_{n+1}]
+//   v_{n+a_m}  = v_n + a_m (v_{n+1} - v_n),   x_{n+a_f} = x_n + a_f (x_{n+1} - x_n)
+//   v_{n+a_m}  = f(t_n + a_f h, x_{n+a_f})
+//   a_m = (3 - rho_inf) / (2 (1 + rho_inf)),  a_f = 1 / (1 + rho_inf),  gamma = 1/2 + a_m - a_f,
+// second order and unconditionally stable for linear systems; v is the scheme's own rate
+// variable, v_0 = f(t_0, x_0). Applied to a mechanical system in first-order form it has the
+// accuracy and dissipation of the structural generalized-alpha (Kadapa, Dettmer & Peric 2017).
+// The implicit equation for v_{n+1} is solved by a modified Newton method whose iteration
+// matrix a_m I - a_f gamma h df/dx is factored once and kept while it converges; a step whose
+// iteration fails with a fresh Jacobian is halved.
+struct GeneralizedAlpha {
+  Eigen::VectorXd x, v, a, xn, xaf, fv, r, da, fp, fm;
+  Eigen::MatrixXd J, W;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  double h_lu = -1;           // the step the factorization is for (< 0: none)
+  bool fresh = false;         // J was evaluated at the current step's start
+  void resize(int n) {
+    for (Eigen::VectorXd* w : {&x, &v, &a, &xn, &xaf, &fv, &r, &da, &fp, &fm}) w->resize(n);
+    J.resize(n, n);
+    W.resize(n, n);
+  }
+};
+
+bool runGeneralizedAlpha(GeneralizedAlpha& ga, const OdeSystem& sys, const Counter& counter, std::vector<double>& xs,
+                         double ta, double tb, const IntegratorOptions& opt, IntegrationStats& stats, Grid& grid,
+                         double& t_fail, std::string& why) {
+  const int n = sys.dim;
+  const double rho = opt.rho_inf;
+  const double am = 0.5 * (3 - rho) / (1 + rho), af = 1 / (1 + rho), gm = 0.5 + am - af;
+  ga.resize(n);
+  ga.x = Eigen::Map<const Eigen::VectorXd>(xs.data(), n);
+  const auto f = [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd& out) {
+    ++stats.rhs_evaluations;
+    sys.rhs(std::min(t, counter.t_max), x, out);
+  };
+  f(ta, ga.x, ga.v);  // a fresh start at every segment, as the other steppers
+  ga.h_lu = -1;
+  ga.fresh = false;
+  const auto factor = [&](double t, double h, bool new_jacobian) {
+    if (new_jacobian) {
+      ga.xaf = ga.x;
+      systemJacobian(sys, stats, std::min(t, counter.t_max), ga.xaf, ga.fp, ga.fm, ga.J);
+      ga.fresh = true;
+    }
+    ga.W = -(af * gm * h) * ga.J;
+    ga.W.diagonal().array() += am;
+    ga.lu.compute(ga.W);
+    ga.h_lu = h;
+  };
+  // One step from (t, x, v) of size h: true and the new x, v if the iteration converged.
+  const auto attempt = [&](double t, double h) {
+    ga.a = ga.v;  // predictor: the rate held
+    double previous = std::numeric_limits<double>::infinity();
+    for (int it = 0; it < 12; ++it) {
+      ga.xn = ga.x + h * ((1 - gm) * ga.v + gm * ga.a);
+      ga.xaf = ga.x + af * (ga.xn - ga.x);
+      f(t + af * h, ga.xaf, ga.fv);
+      ga.r = (1 - am) * ga.v + am * ga.a - ga.fv;
+      ga.da = -ga.lu.solve(ga.r);
+      ga.a += ga.da;
+      double err = 0;
+      for (int i = 0; i < n; ++i)
+        err = std::max(err, std::abs(h * gm * ga.da[i]) / (opt.atol + opt.rtol * std::max(std::abs(ga.x[i]), std::abs(ga.xn[i]))));
+      if (!std::isfinite(err)) return false;
+      if (err <= 1) {
+        ga.x += h * ((1 - gm) * ga.v + gm * ga.a);
+        ga.v = ga.a;
+        ga.fresh = false;
+        return true;
+      }
+      if (it > 1 && err > 0.5 * previous) return false;  // not contracting: a new matrix is due
+      previous = err;
+    }
+    return false;
+  };
+  // Advances from t by H, halving the step where the iteration fails with a fresh Jacobian.
+  const auto advance = [&](double t, double H) {
+    double done = 0, h = H;
+    while (done < H) {
+      h = std::min(h, H - done);
+      const double tt = t + done;
+      if (h != ga.h_lu) factor(tt, h, !ga.fresh && ga.h_lu < 0);
+      bool ok = attempt(tt, h);
+      if (!ok && !ga.fresh) {
+        factor(tt, h, true);
+        ok = attempt(tt, h);
+      }
+      if (ok) {
+        done += h;
+        continue;
+      }
+      h *= 0.5;
+      if (h < 1e-14 * std::max(1.0, std::abs(tt))) {
+        t_fail = tt;
+        why = fmt::format("the implicit iteration failed to converge at t = {} s, down to a step of {} s", tt, 2 * h);
+        return false;
+      }
+    }
+    return true;
+  };
+  double t = ta;
+  while (t < tb) {
+    double stop = tb;
+    if (grid.next < grid.times.size()) stop = std::min(stop, grid.times[grid.next]);
+    const long m = std::max(1L, static_cast<long>(std::ceil((stop - t) / opt.step - 1e-9)));
+    const double h = (stop - t) / m;
+    for (long i = 0; i < m; ++i) {
+      const double t_next = (i + 1 == m) ? stop : t + h;
+      if (!advance(t, t_next - t)) return false;
+      t = t_next;
+      ++stats.steps;
+      if (!finite(ga.x.data(), static_cast<std::size_t>(n))) {
+        t_fail = t;
+        why = fmt::format("state became non-finite at t = {} s", t);
+        return false;
+      }
+      if (!grid.valid(t, ga.x.data(), static_cast<std::size_t>(n), t_fail, why)) return false;
+      if (stats.steps > opt.max_steps) {
+        t_fail = t;
+        why = fmt::format("step limit of {} steps reached at t = {} s", opt.max_steps, t);
+        return false;
+      }
+    }
+    if (grid.next < grid.times.size() && grid.times[grid.next] == stop) {
+      grid.buffer = ga.x;
+      grid.observer(grid.next, stop, grid.buffer);
+      ++grid.next;
+    }
+  }
+  xs.assign(ga.x.data(), ga.x.data() + n);
+  return true;
+}
+
 }  // namespace
 
 // The steppers and state buffers of one Integrator, kept between runs.
@@ -268,6 +429,7 @@ struct Integrator::Steppers {
         break;
       case IntegrationMethod::Rosenbrock4: rosenbrock.emplace(std::ref(rosenbrock_controller)); break;
       case IntegrationMethod::BulirschStoer:
+      case IntegrationMethod::GeneralizedAlpha:
       case IntegrationMethod::Rk4: break;
     }
   }
@@ -276,6 +438,7 @@ struct Integrator::Steppers {
   std::optional<Rosenbrock> rosenbrock;
   std::optional<BulirschStoer> bulirsch_stoer;  // rebuilt for every segment
   odeint::runge_kutta4<std::vector<double>> rk4;
+  GeneralizedAlpha generalized_alpha;
   std::vector<double> xs, sorted, ends;
   ublas::vector<double> xu;
   Eigen::VectorXd buffer;  // the observer's argument
@@ -349,6 +512,10 @@ IntegrationResult Integrator::run(const Eigen::VectorXd& x0, const std::vector<d
         break;
       case IntegrationMethod::Rk4:
         ok = runRk4(st.rk4, counter, xs, ta, tb, options, result.stats, grid, t_fail, result.message);
+        break;
+      case IntegrationMethod::GeneralizedAlpha:
+        ok = runGeneralizedAlpha(st.generalized_alpha, system, counter, xs, ta, tb, options, result.stats, grid, t_fail,
+                                 result.message);
         break;
     }
     ta = tb;

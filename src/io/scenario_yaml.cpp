@@ -130,7 +130,7 @@ Eigen::VectorXd vectorOr(const Ctx& ctx, const YAML::Node& parent, const char* k
 }
 
 IntegratorOptions parseIntegrator(const Ctx& ctx, const YAML::Node& ig, IntegratorOptions out) {
-  rejectUnknownKeys(ctx, ig, "integrator", {"method", "rtol", "atol", "step", "max_steps"});
+  rejectUnknownKeys(ctx, ig, "integrator", {"method", "rtol", "atol", "step", "max_steps", "rho_inf"});
   if (ig["method"]) {
     try {
       out.method = parseIntegrationMethod(text(ctx, ig["method"], "integrator.method"));
@@ -142,6 +142,7 @@ IntegratorOptions parseIntegrator(const Ctx& ctx, const YAML::Node& ig, Integrat
   if (ig["atol"]) out.atol = number(ctx, ig["atol"], "integrator.atol");
   if (ig["step"]) out.step = number(ctx, ig["step"], "integrator.step");
   if (ig["max_steps"]) out.max_steps = integer(ctx, ig["max_steps"], "integrator.max_steps");
+  if (ig["rho_inf"]) out.rho_inf = number(ctx, ig["rho_inf"], "integrator.rho_inf");
   return out;
 }
 

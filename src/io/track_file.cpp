@@ -6,6 +6,7 @@
 
 #include "cdcr/control/sampled_controller.hpp"
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/robot_yaml.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "scenario_parts.hpp"
 #include "summary_json.hpp"
@@ -18,7 +19,7 @@ using namespace detail;
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kTrackKeys = {"name",       "description", "robot",    "trajectory", "ik",     "mode",
-                                             "controller", "initial",     "duration", "output",     "integrator", "workspace"};
+                                             "controller", "initial",     "duration", "output",     "integrator", "workspace", "model"};
 const std::vector<std::string> kPathKeys = {"type",  "shape", "center",   "height", "radius",       "radius_start",
                                             "turns", "phase", "duration", "timing", "knot_spacing"};
 
@@ -174,6 +175,15 @@ TrackFile parseTrackYaml(const std::string& text_in, const std::string& source, 
   sc.name = root["name"] ? text(ctx, root["name"], "name") : fs::path(source).stem().string();
   if (!root["robot"]) ctx.fail(root, "robot", "missing (a preset name such as dcm-cdcr, {file: PATH} or a robot mapping)");
   sc.robot = robotFromScenarioNode(root["robot"], source, base_dir, "robot");
+  // `model:` chooses the plant's model, as in a scenario file (the reference is planned on cc).
+  if (const YAML::Node mdl = root["model"]) {
+    sc.robot.model = modelFromYaml(mdl, source, "model", sc.robot.model);
+    try {
+      sc.robot.validate();
+    } catch (const InvalidParameter& e) {
+      ctx.fail(mdl, "model", e.what());
+    }
+  }
   const int n = sc.robot.nq();
   sc.inputs.ncables = sc.robot.ncables();
 

@@ -107,7 +107,8 @@ TEST(Integrator, RestartsAtBreakpoints) {
   OdeSystem s;
   s.dim = 1;
   s.rhs = [tb](double t, OdeSystem::Vec, OdeSystem::VecOut dx) { dx[0] = t < tb ? 0.0 : 1.0; };
-  for (IntegrationMethod m : {IntegrationMethod::Dopri5, IntegrationMethod::Rk4, IntegrationMethod::BulirschStoer}) {
+  for (IntegrationMethod m : {IntegrationMethod::Dopri5, IntegrationMethod::Rk4, IntegrationMethod::BulirschStoer,
+                              IntegrationMethod::GeneralizedAlpha}) {
     IntegratorOptions opt;
     opt.method = m;
     double err = 0;
@@ -183,7 +184,7 @@ TEST(Integrator, SystemCheckEndsTheRun) {
   std::vector<double> times;
   for (int i = 0; i <= 100; ++i) times.push_back(0.01 * i);
   for (IntegrationMethod m : {IntegrationMethod::Dopri5, IntegrationMethod::Rk4, IntegrationMethod::BulirschStoer,
-                              IntegrationMethod::Rosenbrock4}) {
+                              IntegrationMethod::Rosenbrock4, IntegrationMethod::GeneralizedAlpha}) {
     IntegratorOptions o;
     o.method = m;
     o.step = 1e-3;

@@ -9,6 +9,12 @@
 //   rosenbrock4  adaptive linearly implicit Rosenbrock 4(3) with dense output, for stiff
 //                systems (e.g. the paper's stiff closed loops); Jacobian analytic if given,
 //                else by central finite differences
+//   generalized_alpha  implicit first-order generalized-alpha (Jansen, Whiting & Hulbert 2000),
+//                second order, unconditionally stable, with numerical damping of the modes a
+//                step cannot resolve (spectral radius rho_inf at infinite step); fixed steps
+//                that divide the output interval, as rk4. For structures discretised finely
+//                (the pcc model at many segments), whose highest modes are artefacts of the
+//                resolution and would force any accurate explicit method to steps below 1e-6 s
 //
 // A step that produces a non-finite state, or an integrator that cannot make progress,
 // ends the run with status Diverged and the time it happened; it never throws or writes NaN.
@@ -22,7 +28,7 @@
 
 namespace cdcr {
 
-enum class IntegrationMethod { Dopri5, Rk4, Rosenbrock4, BulirschStoer };
+enum class IntegrationMethod { Dopri5, Rk4, Rosenbrock4, BulirschStoer, GeneralizedAlpha };
 
 /// "dopri5" etc. <-> enum; parseIntegrationMethod throws std::invalid_argument listing the names.
 std::string toString(IntegrationMethod m);
@@ -31,8 +37,11 @@ IntegrationMethod parseIntegrationMethod(const std::string& name);
 struct IntegratorOptions {
   IntegrationMethod method = IntegrationMethod::Dopri5;
   double rtol = 1e-10;       ///< relative tolerance of the adaptive methods [-]
-  double atol = 1e-12;       ///< absolute tolerance of the adaptive methods [state units]
-  double step = 1e-5;        ///< rk4: maximum fixed step; adaptive: initial step [s]
+  double atol = 1e-12;       ///< absolute tolerance of the adaptive methods, and of generalized_alpha's Newton iteration [state units]
+  double step = 1e-5;        ///< rk4, generalized_alpha: maximum fixed step; adaptive: initial step [s]
+  /// generalized_alpha: spectral radius at infinite step, in [0, 1]: 1 keeps every mode
+  /// (no numerical damping, the trapezoidal rule), 0 annihilates unresolved modes in one step [-]
+  double rho_inf = 0.5;
   long max_steps = 20'000'000;  ///< a run that needs more steps ends as Diverged
   /// Throws std::invalid_argument naming the bad option and value.
   void validate() const;
