@@ -40,7 +40,9 @@ void BM_PccForwardDynamics(benchmark::State& state) {
 BENCHMARK(BM_PccForwardDynamics)->Arg(2)->Arg(8)->Arg(32)->Arg(128);
 
 // The Fig. 7c run (2 N steps on cables 1_1 and 2_1, 0.3 s, output every 0.1 ms) with 15
-// segments per module: the whole simulation, without file output.
+// segments per module: the whole simulation, without file output. Second argument: 0 dopri5
+// at rtol 1e-6 (resolving every sub-segment mode), 1 and 2 generalized_alpha with steps of
+// 1e-4 s and 5e-5 s (damping the modes the step cannot resolve; docs/models.md).
 void BM_Fig7cPcc15(benchmark::State& state) {
   cdcr::Scenario sc;
   sc.robot = paper(static_cast<int>(state.range(0)));
@@ -56,6 +58,15 @@ void BM_Fig7cPcc15(benchmark::State& state) {
   }
   sc.duration = 0.3;
   sc.dt_out = 1e-4;
+  if (state.range(1) == 0) {
+    sc.integrator.rtol = 1e-6;
+    sc.integrator.atol = 1e-9;
+  } else {
+    sc.integrator.method = cdcr::IntegrationMethod::GeneralizedAlpha;
+    sc.integrator.step = state.range(1) == 1 ? 1e-4 : 5e-5;
+    sc.integrator.rtol = 1e-8;
+    sc.integrator.atol = 1e-10;
+  }
   long steps = 0;
   for (auto _ : state) {
     const cdcr::Trajectory tr = cdcr::simulate(sc);
@@ -64,7 +75,8 @@ void BM_Fig7cPcc15(benchmark::State& state) {
   }
   state.counters["steps"] = static_cast<double>(steps);
 }
-BENCHMARK(BM_Fig7cPcc15)->Arg(15)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Fig7cPcc15)->Args({15, 0})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Fig7cPcc15)->Args({15, 1})->Args({15, 2})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

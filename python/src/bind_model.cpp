@@ -17,6 +17,7 @@ void bindModel(py::module_& m) {
       .def_readwrite("bending_stiffness", &Module::bending_stiffness, CDCR_DOC_Module_bending_stiffness)
       .def_readwrite("damping", &Module::damping, CDCR_DOC_Module_damping)
       .def_readwrite("cable_distance", &Module::cable_distance, CDCR_DOC_Module_cable_distance)
+      .def_readwrite("sheets", &Module::sheets, "the rigid sheets the backbone carries (SheetSpec, bound with the plant)")
       .def("__repr__", [](const Module& mo) {
         return "Module(length=" + std::to_string(mo.length) + ", plane_angle=" + std::to_string(mo.plane_angle) +
                ", mass=" + std::to_string(mo.mass) + ")";
@@ -30,6 +31,7 @@ void bindModel(py::module_& m) {
       .def_readwrite("name", &Robot::name, CDCR_DOC_Robot_name)
       .def_readwrite("modules", &Robot::modules, CDCR_DOC_Robot_modules)
       .def_readwrite("gravity", &Robot::gravity, CDCR_DOC_Robot_gravity)
+      .def_readwrite("model", &Robot::model, "the mechanics model (ModelSpec: type cc or pcc, segments, mass_distribution)")
       .def_property_readonly("nq", &Robot::nq, CDCR_DOC_Robot_nq)
       .def_property_readonly("ncables", &Robot::ncables, CDCR_DOC_Robot_ncables)
       .def("validate", &Robot::validate,

@@ -16,6 +16,7 @@ PYBIND11_MODULE(_cdcr, m) {
   cdcr::python::bindStatics(m);
   cdcr::python::bindTuning(m);
   cdcr::python::bindTrajectory(m);
+  cdcr::python::bindPlant(m);
 }
 
 namespace cdcr::python {

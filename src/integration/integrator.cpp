@@ -295,8 +295,11 @@ struct GeneralizedAlpha {
   bool fresh = false;         // J was evaluated at the current step's start
   void resize(int n) {
     for (Eigen::VectorXd* w : {&x, &v, &a, &xn, &xaf, &fv, &r, &da, &fp, &fm}) w->resize(n);
-    J.resize(n, n);
-    W.resize(n, n);
+    if (J.rows() != n) {
+      J.resize(n, n);
+      W.resize(n, n);
+      h_lu = -1;
+    }
   }
 };
 
@@ -312,8 +315,11 @@ bool runGeneralizedAlpha(GeneralizedAlpha& ga, const OdeSystem& sys, const Count
     ++stats.rhs_evaluations;
     sys.rhs(std::min(t, counter.t_max), x, out);
   };
-  f(ta, ga.x, ga.v);  // a fresh start at every segment, as the other steppers
-  ga.h_lu = -1;
+  // A fresh start at every segment, as the other steppers: the rate variable from f. The
+  // iteration matrix is kept from the last segment or run (it only steers the Newton
+  // iteration: the step's solution is the same to the iteration's tolerance), so that a loop
+  // restarted at every sample does not pay a Jacobian per sample.
+  f(ta, ga.x, ga.v);
   ga.fresh = false;
   const auto factor = [&](double t, double h, bool new_jacobian) {
     if (new_jacobian) {

@@ -92,7 +92,9 @@ IntegrationResult integrate(const OdeSystem& system, const Eigen::VectorXd& x0, 
 /// callers that integrate one system over many short intervals (the sampled closed loop
 /// restarts at every sample). Every run() and every segment between breakpoints starts the
 /// stepper exactly as a freshly built one (Bulirsch-Stoer: a fresh one, its order control
-/// cannot be reset), so the numbers are those of integrate(). Holds a reference to `system`.
+/// cannot be reset), so the numbers are those of integrate(); generalized_alpha alone keeps
+/// its Newton iteration matrix, so its numbers agree with integrate()'s to the iteration's
+/// tolerance (rtol, atol). Holds a reference to `system`.
 class Integrator {
  public:
   /// Throws std::invalid_argument for invalid options (IntegratorOptions::validate).

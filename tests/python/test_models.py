@@ -1,0 +1,60 @@
+"""The model choice from Python: Robot.model, the plant interface, and closed loops on pcc."""
+import os
+
+import numpy as np
+import pytest
+
+import cdcr
+
+
+def pcc_robot(n):
+    r = cdcr.preset("dcm-cdcr")
+    r.model.type = cdcr.ModelType.pcc
+    r.model.segments = n
+    return r
+
+
+def test_the_model_is_part_of_the_robot_and_of_its_file():
+    r = pcc_robot(4)
+    assert r.model.segments == 4
+    assert r.modules[0].sheets.count == 15
+    text = r.to_yaml()
+    assert "pcc" in text
+    back = cdcr.parse_robot_yaml(text)
+    assert back.model.type == cdcr.ModelType.pcc and back.model.segments == 4
+
+
+def test_the_plant_measures_module_angles_linearly():
+    p = cdcr.make_plant(pcc_robot(3))
+    assert p.nq == 6 and p.model_name == "pcc"
+    A = p.angle_matrix
+    q = np.linspace(-0.2, 0.3, 6)
+    np.testing.assert_allclose(p.module_angles(q), A @ q, atol=1e-15)
+    # The cables act through the module angles: B = A^T B_cc.
+    B_cc = cdcr.make_plant(cdcr.preset("dcm-cdcr")).input_matrix
+    np.testing.assert_allclose(p.input_matrix, A.T @ B_cc, atol=1e-15)
+
+
+def test_holding_torques_without_gravity_are_those_of_one_arc():
+    r = pcc_robot(5)
+    r.gravity = np.zeros(3)
+    p = cdcr.make_plant(r)
+    theta = np.array([0.4, -0.25])
+    h = cdcr.holding_torques(p, theta)
+    assert h.converged
+    expected = [m.bending_stiffness * t / m.length for m, t in zip(r.modules, theta)]
+    np.testing.assert_allclose(h.tau, expected, rtol=1e-12)
+
+
+def test_bad_model_settings_name_the_key():
+    r = pcc_robot(0)
+    with pytest.raises(cdcr.InvalidParameter, match="model.segments"):
+        cdcr.make_plant(r)
+
+
+def test_a_closed_loop_runs_on_pcc_through_overrides(source_dir):
+    run = cdcr.simulate(os.path.join(source_dir, "examples", "paper", "fig15a_module1.yaml"),
+                        overrides=["model.type=pcc", "model.segments=2", "duration=0.02"])
+    assert run.status == "ok"
+    assert np.all(np.isfinite(run["theta1"]))
+    assert "u1" in run
