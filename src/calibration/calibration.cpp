@@ -153,6 +153,10 @@ std::vector<std::string> calibrationParameterNames() {
 CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement>& data,
                             const std::vector<std::string>& names) {
   robot.validate();
+  // The fit's exact Jacobian is the cc model's (its parameters enter K in closed form); the cc
+  // and pcc statics agree to 0.06 mm on the paper's robot at 40 N (README).
+  if (robot.model.type != ModelType::cc)
+    throw InvalidParameter("model.type: calibration fits the cc model's parameters; got pcc (fit with model.type cc)");
   const std::vector<Param> params = parseParams(robot, names);
   const int p = static_cast<int>(params.size()), m = 3 * static_cast<int>(data.size());
   if (m <= p) throw std::invalid_argument(fmt::format("data: {} measurements give {} residuals, need more than {} parameters", data.size(), m, p));

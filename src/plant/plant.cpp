@@ -46,6 +46,7 @@ class CcPlant final : public Plant {
     return cdcr::forwardDynamics(robot_, data_, q, qd, Q);
   }
   const Eigen::MatrixXd& massMatrix(Vec q) override { return computeMassMatrix(robot_, data_, q); }
+  const Eigen::VectorXd& coriolisForces(Vec q, Vec qd) override { return computeCoriolis(robot_, data_, q, qd); }
 
   // With a tip load f the potential gains -f . p_tip: K -= J_tip^T f, where column l of J_tip
   // is u_l + w_l x (p_tip - r_l,tip) (module l turns the distal chain about its bending axis).
@@ -128,6 +129,7 @@ class PccPlant final : public Plant {
     return pccForwardDynamics(model_, data_, q, qd, Q);
   }
   const Eigen::MatrixXd& massMatrix(Vec q) override { return pccMassMatrix(model_, data_, q); }
+  const Eigen::VectorXd& coriolisForces(Vec q, Vec qd) override { return pccCoriolis(model_, data_, q, qd); }
   const Eigen::VectorXd& potentialForces(Vec q, const Eigen::Vector3d& f) override {
     return pccPotentialForces(model_, data_, q, f);
   }

@@ -115,3 +115,48 @@ TEST(CliModels, ClosedLoopRunsOnThePccModel) {
 
 }  // namespace
 }  // namespace cdcr
+
+namespace cdcr {
+namespace {
+
+TEST(CliModels, EvalGivesAnyModelsQuantitiesFromModuleAnglesOrCoordinates) {
+  const std::string pcc = writeFile("eval_pcc", slurp(kRobot) + "model: {type: pcc, segments: 3}\n");
+  const auto a = runCli("eval --robot " + pcc + " --q 0.3,-0.2 --qd 1,2 --tensions 2,0,0,1 --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  const nlohmann::json ja = nlohmann::json::parse(a.out);
+  EXPECT_EQ(ja["model"], "pcc");
+  ASSERT_EQ(ja["q"].size(), 6u);
+  EXPECT_NEAR(ja["theta"][0].get<double>(), 0.3, 1e-15);
+  // The same state given as the six segment angles of the uniform arcs.
+  const auto c = runCli("eval --robot " + pcc + " --q 0.1,0.1,0.1,-0.0666666666666666657,-0.0666666666666666657,-0.0666666666666666657 "
+                        "--qd 0.3333333333333333,0.3333333333333333,0.3333333333333333,0.6666666666666666,0.6666666666666666,"
+                        "0.6666666666666666 --tensions 2,0,0,1 --json");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const nlohmann::json jc = nlohmann::json::parse(c.out);
+  for (const char* k : {"tip", "qdd", "K"})
+    for (std::size_t i = 0; i < ja[k].size(); ++i) EXPECT_NEAR(ja[k][i].get<double>(), jc[k][i].get<double>(), 1e-9) << k << i;
+  // The printed quantities satisfy the equations of motion: M qdd = Q - c - K (no damping).
+  for (std::size_t i = 0; i < 6; ++i) {
+    double lhs = 0;
+    for (std::size_t j = 0; j < 6; ++j) lhs += ja["M"][i][j].get<double>() * ja["qdd"][j].get<double>();
+    const double rhs = ja["Q"][i].get<double>() - ja["c"][i].get<double>() - ja["K"][i].get<double>();
+    EXPECT_NEAR(lhs, rhs, 1e-9 * (1 + std::abs(rhs))) << i;
+  }
+  // A wrong count names both accepted sizes.
+  const auto d = runCli("eval --robot " + pcc + " --q 0.1,0.2,0.3");
+  EXPECT_EQ(d.code, 2);
+  EXPECT_NE(d.err.find("6 coordinates"), std::string::npos) << d.err;
+}
+
+TEST(CliModels, CalibrationRefusesThePccModelNamingTheKey) {
+  const std::string out = tempDir("calib_pcc");
+  const auto r = runCli("calibrate --data " + std::string(CDCR_SOURCE_DIR) + "/examples/calibration/bench_synthetic.csv " +
+                        "--robot " + writeFile("calib_pcc_robot", slurp(kRobot) + "model: {type: pcc, segments: 3}\n") +
+                        " --fit bending_stiffness --out " + out);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("model.type"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace cdcr

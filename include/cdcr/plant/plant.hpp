@@ -65,6 +65,8 @@ class Plant {
   virtual const Eigen::VectorXd& forwardDynamics(Vec q, Vec qd, Vec Q) = 0;
   /// M(q), nq x nq.
   virtual const Eigen::MatrixXd& massMatrix(Vec q) = 0;
+  /// c(q, qd) = C(q, qd) qd: Coriolis and centripetal forces [N m].
+  virtual const Eigen::VectorXd& coriolisForces(Vec q, Vec qd) = 0;
   /// K(q) = dU/dq, with a dead load f [N, base frame] at the robot's tip (K gains -J_tip^T f).
   virtual const Eigen::VectorXd& potentialForces(Vec q, const Eigen::Vector3d& tip_force) = 0;
   /// dK/dq with the same tip load (symmetric).
