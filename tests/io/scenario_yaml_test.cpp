@@ -80,7 +80,7 @@ TEST(ScenarioYaml, BadFilesNameTheKey) {
   EXPECT_EQ(errorOf("robot: dcm-cdcr\nduration: 1\ninputs:\n  - {type: csv, file: missing.csv}\n"),
             "s.yaml:4: inputs[0].file: " + ::testing::TempDir() + "missing.csv: cannot open CSV file");
   EXPECT_EQ(errorOf("robot: dcm-cdcr\nduration: 1\nintegrator: {method: euler}\n"),
-            "s.yaml:3: integrator.method: unknown integration method 'euler' (expected dopri5, rk4, bulirsch_stoer or rosenbrock4)");
+            "s.yaml:3: integrator.method: unknown integration method 'euler' (expected dopri5, rk4, bulirsch_stoer, rosenbrock4 or generalized_alpha)");
   EXPECT_EQ(errorOf("robot: dcm-cdcr\nduration: 1\nintegrator: {rtol: 0}\n"),
             "s.yaml: integrator.rtol: must be a finite number > 0, got 0");
 }

@@ -291,7 +291,7 @@ std::vector<Kind> kinds() {
                  " multi_start: false, max_starts: 4}\n"
                  "mode: feedforward_feedback\ncontroller: {preset: PID, gains: {kp: 5}}\n"
                  "initial: {q: [0.0, 0.0], qd: [0.0, 0.0]}\nduration: 0.1\noutput: {dt: 0.01}\nintegrator: {method: dopri5}\n"
-                 "workspace: {samples: 5}\n"},
+                 "workspace: {samples: 5}\nmodel: {type: pcc, segments: 2, mass_distribution: uniform}\n"},
                 {"joint.yaml",
                  "robot: {file: robot.yaml}\n"
                  "trajectory: {type: waypoints, points: [{t: 0.0, theta: [0.0, 0.0]}, {t: 0.1, theta: [0.02, 0.01]}]}\n"
