@@ -8,6 +8,7 @@
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/geometry_json.hpp"
 #include "cdcr/statics/equilibrium.hpp"
+#include "cdcr/plant/plant.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
 
@@ -58,15 +59,24 @@ int runStatic(const StaticOptions& o) {
   const std::vector<SweepPoint> sweep = staticSweep(robot, cables, tensions, {}, tip_force);
 
   const int n = robot.nq();
+  // A resolved model's coordinates follow the status column (q<k>_<j>, the shape).
+  const std::vector<std::string> coords = makePlant(robot)->stateColumns();
+  const bool resolved = static_cast<int>(coords.size()) != n;
   std::string csv = "tension";
   for (int k = 1; k <= n; ++k) csv += fmt::format(",theta{}", k);
-  csv += ",tip_x,tip_y,tip_z,residual,iterations,stable,status\n";
+  csv += ",tip_x,tip_y,tip_z,residual,iterations,stable,status";
+  if (resolved)
+    for (const std::string& c : coords) csv += "," + c;
+  csv += "\n";
   int flagged = 0;
   for (const SweepPoint& p : sweep) {
     csv += fmt::format("{:.17g}", p.tension);
     for (int k = 0; k < n; ++k) csv += fmt::format(",{:.17g}", p.theta[k]);
-    csv += fmt::format(",{:.17g},{:.17g},{:.17g},{:.3g},{},{},{}\n", p.tip.x(), p.tip.y(), p.tip.z(), p.equilibrium.residual,
+    csv += fmt::format(",{:.17g},{:.17g},{:.17g},{:.3g},{},{},{}", p.tip.x(), p.tip.y(), p.tip.z(), p.equilibrium.residual,
                        p.equilibrium.iterations, p.equilibrium.stable ? 1 : 0, p.status);
+    if (resolved)
+      for (Eigen::Index j = 0; j < p.equilibrium.q.size(); ++j) csv += fmt::format(",{:.17g}", p.equilibrium.q[j]);
+    csv += "\n";
     if (p.status != "ok") {
       ++flagged;
       std::cerr << fmt::format("cdcr: tension {} N: {}\n", p.tension, p.status);

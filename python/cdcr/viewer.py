@@ -36,6 +36,7 @@ from . import _cdcr
 
 FORMAT = "cdcr-geometry"
 VERSION = 1
+SHAPE_MODELS = ("constant-curvature", "piecewise-constant-curvature")
 DEFAULT_MAX_FRAMES = 12000
 BUNDLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "viewer.js")
 
@@ -130,9 +131,10 @@ def read_geometry(path):
         raise ViewError(f"{path}: not a {FORMAT} file (format: {json.dumps(g.get('format') if isinstance(g, dict) else g)})")
     if g.get("version") != VERSION:
         raise ViewError(f"{path}: version {json.dumps(g.get('version'))} (this viewer reads version {VERSION})")
-    if g.get("model", "constant-curvature") != "constant-curvature":
-        raise ViewError(f"{path}: model {json.dumps(g.get('model'))}: this viewer draws runs of the cc model "
-                        "(constant-curvature) only; the run's own files hold its angles and tips")
+    shape = g.get("model", "constant-curvature")
+    if shape not in SHAPE_MODELS:
+        raise ViewError(f"{path}: model {json.dumps(shape)}: this viewer draws the shape models "
+                        f"{', '.join(SHAPE_MODELS)}")
     r = _field(g, "robot", path, "dict")
     robot = _cdcr.Robot()
     robot.name = str(r.get("name", ""))
@@ -145,6 +147,13 @@ def read_geometry(path):
             setattr(mo, name, float(_field(m, name, f"{path}: {key}", "number")))
         mo.inertia = _vec3(_field(m, "inertia", f"{path}: {key}", "list"), path, key + ".inertia")
         robot.modules.append(mo)
+    if shape == "piecewise-constant-curvature":
+        m = _field(r, "model", path, "dict")
+        n = _field(m, "segments", f"{path}: robot.model", "number")
+        if n != int(n):
+            raise ViewError(f"{path}: robot.model.segments: {n} is not a whole number")
+        robot.model.type = _cdcr.ModelType.pcc
+        robot.model.segments = int(n)
     try:
         robot.validate()
     except ValueError as e:
@@ -158,8 +167,9 @@ def read_geometry(path):
         if k != int(k) or not 1 <= k <= robot.nq or not 0 <= s <= robot.modules[int(k) - 1].length * (1 + 1e-12):
             raise ViewError(f"{path}: nodes[{i}]: module {k}, s {s} m is not on the robot")
     state = _field(g, "state", path, "list")
-    if len(state) != robot.nq:
-        raise ViewError(f"{path}: state: {len(state)} columns for a robot of {robot.nq} modules")
+    nstate = robot.nq * (robot.model.segments if shape == "piecewise-constant-curvature" else 1)
+    if len(state) != nstate:
+        raise ViewError(f"{path}: state: {len(state)} columns for a model of {nstate} coordinates")
 
     def check_node(i, where):
         if not isinstance(i, int) or not 0 <= i < len(nodes):
@@ -213,7 +223,8 @@ def _quaternions(R):
 
 def node_frames(robot, geometry, Q):
     """Positions (F, nodes, 3) [m] and rotations (F, nodes, 3, 3) at the nodes of
-    geometry.json for the states Q (F, N) [rad]: the library's backbonePose."""
+    geometry.json for the states Q (F, nq) [rad], in the model's own coordinates: the
+    library's backbone frames (the plant's, for any model)."""
     nodes = geometry["nodes"]
     Q = np.asarray(Q, dtype=float)
     P = np.empty((len(Q), len(nodes), 3))
@@ -221,10 +232,11 @@ def node_frames(robot, geometry, Q):
     by_module = {}
     for i, n in enumerate(nodes):
         by_module.setdefault(int(n["module"]) - 1, []).append(i)
+    plant = None if robot.model.type == _cdcr.ModelType.cc else _cdcr.make_plant(robot)
     for k, idx in by_module.items():
         s = [float(nodes[i]["s"]) for i in idx]
         for f, q in enumerate(Q):
-            pos, rot = _cdcr.backbone_points(robot, q, k, s)
+            pos, rot = _cdcr.backbone_points(robot, q, k, s) if plant is None else plant.backbone_points(q, k, s)
             P[f, idx], R[f, idx] = pos, rot
     return P, R
 
@@ -278,7 +290,7 @@ def _plots_time(cols, nq, cables, tip_error_label, tip_error_series):
 def _time_run(run_dir, label, group, max_frames):
     geometry, robot = read_geometry(os.path.join(run_dir, "geometry.json"))
     state = geometry["state"]
-    cols = _read_table(os.path.join(run_dir, "timeseries.csv"), required=["t", *state, "tip_x", "tip_y", "tip_z"])
+    cols = _read_table(os.path.join(run_dir, "timeseries.csv"), required=["t", *state, *[f"theta{k}" for k in range(1, robot.nq + 1)], "tip_x", "tip_y", "tip_z"])
     t = cols["t"]
     if len(t) > 1 and not np.all(np.diff(t) > 0):
         raise ViewError(f"{run_dir}/timeseries.csv: column t is not increasing")
@@ -298,7 +310,7 @@ def _time_run(run_dir, label, group, max_frames):
         cols["tip_error"] = np.linalg.norm(tip - tip[0], axis=1)
         err_label, err_series = "Tip displacement from t = 0", "|tip - tip(0)|"
     cables = [c["name"] for c in geometry["cables"]]
-    keep = ["t", "tip_x", "tip_y", "tip_z", "tip_error", *state]
+    keep = ["t", "tip_x", "tip_y", "tip_z", "tip_error", *[f"theta{k}" for k in range(1, nq + 1)]]
     keep += [f"theta{k}_d" for k in range(1, nq + 1) if f"theta{k}_d" in cols]
     keep += [f"F{c}" for c in cables if f"F{c}" in cols]
     keep += [c for c in ("tip_x_d", "tip_y_d", "tip_z_d") if c in cols]
@@ -322,7 +334,8 @@ def _time_run(run_dir, label, group, max_frames):
 def _static_run(run_dir, max_frames):
     geometry, robot = read_geometry(os.path.join(run_dir, "geometry.json"))
     state = geometry["state"]
-    cols = _read_table(os.path.join(run_dir, "static.csv"), required=["tension", *state, "tip_x", "tip_y", "tip_z"])
+    angles = [f"theta{k}" for k in range(1, robot.nq + 1)]
+    cols = _read_table(os.path.join(run_dir, "static.csv"), required=["tension", *angles, *state, "tip_x", "tip_y", "tip_z"])
     F = cols["tension"]
     swept = geometry.get("swept_cables", [])
     for c in geometry["cables"]:
@@ -331,9 +344,9 @@ def _static_run(run_dir, max_frames):
     idx = frame_samples(len(F), max_frames)
     P, R = node_frames(robot, geometry, Q[idx])
     cables = [c["name"] for c in geometry["cables"]]
-    keep = ["tension", "tip_x", "tip_y", "tip_z", *state, *[f"F{c}" for c in cables]]
+    keep = ["tension", "tip_x", "tip_y", "tip_z", *angles, *[f"F{c}" for c in cables]]
     plots = [{"title": "Bending angles at equilibrium", "unit": "rad", "scale": 1.0,
-              "series": [{"label": f"θ{k}", "column": c} for k, c in enumerate(state, 1)]},
+              "series": [{"label": f"θ{k}", "column": c} for k, c in enumerate(angles, 1)]},
              {"title": "Tip position", "unit": "mm", "scale": 1e3,
               "series": [{"label": f"tip {a}", "column": f"tip_{a}"} for a in "xyz"]}]
     return {"label": os.path.basename(os.path.normpath(run_dir)), "group": "", "x": "tension",

@@ -1,5 +1,7 @@
 // The plant interface (include/cdcr/plant/plant.hpp): any model's mechanics and outputs, and
 // the model choice on a Robot (ModelSpec, SheetSpec).
+#include <pybind11/numpy.h>
+
 #include "bindings.hpp"
 #include "cdcr/plant/plant.hpp"
 #include "cdcr/statics/equilibrium.hpp"
@@ -55,6 +57,28 @@ void bindPlant(py::module_& m) {
           },
           py::arg("q"), "end point of every module [m]")
       .def("tip_position", &Plant::tipPosition, py::arg("q"), "the robot's tip [m]")
+      .def(
+          "backbone_points",
+          [](Plant& p, const Eigen::VectorXd& q, int k, const std::vector<double>& s) {
+            if (q.size() != p.nq()) throw InvalidParameter("q: expected " + std::to_string(p.nq()) + " values");
+            if (k < 0 || k >= p.nmodules()) throw InvalidParameter("k: module index outside 0.." + std::to_string(p.nmodules() - 1));
+            std::vector<Eigen::Vector3d> P;
+            std::vector<Eigen::Matrix3d> R;
+            p.backbonePoints(q, k, s, P, R);
+            py::array_t<double> pos({static_cast<py::ssize_t>(s.size()), py::ssize_t{3}});
+            py::array_t<double> rot({static_cast<py::ssize_t>(s.size()), py::ssize_t{3}, py::ssize_t{3}});
+            auto Pa = pos.mutable_unchecked<2>();
+            auto Ra = rot.mutable_unchecked<3>();
+            for (std::size_t i = 0; i < s.size(); ++i)
+              for (int a = 0; a < 3; ++a) {
+                Pa(i, a) = P[i][a];
+                for (int b = 0; b < 3; ++b) Ra(i, a, b) = R[i](a, b);
+              }
+            return py::make_tuple(pos, rot);
+          },
+          py::arg("q"), py::arg("k"), py::arg("s"),
+          "The backbone frames at arc lengths s (M values) [m] of module k (0-based): (positions (M, 3) [m], "
+          "rotations (M, 3, 3)).")
       .def(
           "forward_dynamics", [](Plant& p, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& Q) {
             return Eigen::VectorXd(p.forwardDynamics(q, qd, Q));

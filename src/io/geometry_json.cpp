@@ -4,6 +4,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "cdcr/plant/plant.hpp"
+
 namespace cdcr::io {
 namespace {
 
@@ -88,8 +90,10 @@ std::string geometryJson(const Robot& robot, const std::vector<int>& swept_cable
                     {"damping", m.damping},
                     {"cable_distance", m.cable_distance}});
   j["robot"] = {{"name", robot.name}, {"gravity", vec3(robot.gravity)}, {"modules", mods}};
+  if (robot.model.type == ModelType::pcc)  // the shape's resolution (the mass distribution does not move the nodes)
+    j["robot"]["model"] = {{"type", "pcc"}, {"segments", robot.model.segments}};
   json state = json::array();
-  for (int k = 1; k <= robot.nq(); ++k) state.push_back("theta" + std::to_string(k));
+  for (const std::string& c : makePlant(robot)->stateColumns()) state.push_back(c);
   j["state"] = state;
   json nodes = json::array();
   for (const DrawingLayout::Node& n : d.nodes) nodes.push_back({{"module", n.module + 1}, {"s", n.s}});

@@ -203,6 +203,20 @@ void pccKinematics(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::Ve
 // segment l's twist (omega = w_l, v0 = u_l - w_l x p_{l+1}) that moves everything distal of
 // its tip rigidly, eta_b the own-segment twist of body b (omega = sigma w_l, v0 = a_b - sigma w_l x x_b),
 // and F_l the momentum of all bodies moved by theta_l under its motion.
+void pccBackbonePoint(const PccModel& model, const PccData& d, Eigen::Ref<const Eigen::VectorXd> q, int k, double s,
+                      Eigen::Vector3d& p, Eigen::Matrix3d& R) {
+  const int first = model.firstSegment(k), n = model.firstSegment(k + 1) - first;
+  // The segments of a module are equally long: s falls in segment first + floor(s / h).
+  const double h = model.segments()[static_cast<std::size_t>(first)].length;
+  const int i = std::clamp(static_cast<int>(std::floor(s / h)), 0, n - 1);
+  const auto js = static_cast<std::size_t>(first + i);
+  const double sigma = std::clamp((s - i * h) / h, 0.0, 1.0), al = sigma * q(first + i);
+  const double sal = std::sin(al), cal = std::cos(al);
+  const arc::ArcFunctions ab = arc::arcFunctions(al, sal, cal);
+  p = d.p[js] + sigma * h * (ab.f1.v * d.e[js] + ab.f0.v * d.z[js]);
+  R = rotation(d.w[js], sal, cal) * d.R[js];
+}
+
 namespace {
 void massMatrixAtKinematics(const PccModel& model, PccData& d);
 void coriolisAtKinematics(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::VectorXd> qd);

@@ -12,6 +12,18 @@
 
 namespace cdcr {
 
+std::vector<std::string> Plant::stateColumns() const {
+  std::vector<std::string> names;
+  const bool angles = nq() == nmodules();
+  std::vector<int> count(static_cast<std::size_t>(nmodules()), 0);
+  for (int i = 0; i < nq(); ++i) {
+    const int k = moduleOf(i);
+    const int j = ++count[static_cast<std::size_t>(k)];
+    names.push_back(angles ? "theta" + std::to_string(k + 1) : "q" + std::to_string(k + 1) + "_" + std::to_string(j));
+  }
+  return names;
+}
+
 bool Plant::damped() const {
   for (const Module& m : robot_.modules)
     if (m.damping > 0) return true;
@@ -41,6 +53,16 @@ class CcPlant final : public Plant {
     points.assign(data_.tip_position.begin(), data_.tip_position.end());
   }
   Eigen::Vector3d tipPosition(Vec q) override { return tipPose(robot_, q).position; }
+  void backbonePoints(Vec q, int k, const std::vector<double>& s, std::vector<Eigen::Vector3d>& p,
+                      std::vector<Eigen::Matrix3d>& R) override {
+    p.resize(s.size());
+    R.resize(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const Pose pose = backbonePose(robot_, q, k, s[i]);
+      p[i] = pose.position;
+      R[i] = pose.rotation;
+    }
+  }
 
   const Eigen::VectorXd& forwardDynamics(Vec q, Vec qd, Vec Q) override {
     return cdcr::forwardDynamics(robot_, data_, q, qd, Q);
@@ -123,6 +145,13 @@ class PccPlant final : public Plant {
   Eigen::Vector3d tipPosition(Vec q) override {
     pccKinematics(model_, data_, q);
     return data_.p[static_cast<std::size_t>(model_.nq())];
+  }
+  void backbonePoints(Vec q, int k, const std::vector<double>& s, std::vector<Eigen::Vector3d>& p,
+                      std::vector<Eigen::Matrix3d>& R) override {
+    pccKinematics(model_, data_, q);
+    p.resize(s.size());
+    R.resize(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) pccBackbonePoint(model_, data_, q, k, s[i], p[i], R[i]);
   }
 
   const Eigen::VectorXd& forwardDynamics(Vec q, Vec qd, Vec Q) override {

@@ -126,12 +126,14 @@ Table timeSeries(const Robot& robot, const Trajectory& tr) {
     for (const char* a : {"x", "y", "z"}) table.names.push_back(fmt::format("tip{}_{}", k, a));
   table.names.push_back("T");
   table.names.push_back("U");
-
-  const auto rows = static_cast<Eigen::Index>(tr.t.size());
-  table.values.resize(rows, static_cast<Eigen::Index>(table.names.size()));
   const std::unique_ptr<Plant> plant = makePlant(robot);
   const int nx = plant->nq();
   const bool resolved = nx != n;
+  if (resolved)  // the model's own coordinates, for the shape (q<k>_<j>)
+    for (const std::string& c : plant->stateColumns()) table.names.push_back(c);
+
+  const auto rows = static_cast<Eigen::Index>(tr.t.size());
+  table.values.resize(rows, static_cast<Eigen::Index>(table.names.size()));
   if (resolved && (tr.x.rows() != rows || tr.x.cols() != nx))
     throw std::invalid_argument(fmt::format("timeSeries: the {} model needs the trajectory's {} coordinates", plant->modelName(), nx));
   const Eigen::MatrixXd dL = -plant->inputMatrix().transpose();
@@ -156,6 +158,8 @@ Table timeSeries(const Robot& robot, const Trajectory& tr) {
       for (int a = 0; a < 3; ++a) put(ends[static_cast<std::size_t>(k)][a]);
     put(plant->kineticEnergy(x, xd));
     put(plant->potentialEnergy(x));
+    if (resolved)
+      for (int j = 0; j < nx; ++j) put(x[j]);
   }
   return table;
 }

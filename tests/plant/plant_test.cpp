@@ -131,6 +131,45 @@ TEST(Plant, TimeSeriesOfThePccModelHasTheCcColumns) {
   // Energy is conserved in the pcc run (no damping, no inputs).
   const Eigen::VectorXd E = t.values.col(t.column("T")) + t.values.col(t.column("U"));
   EXPECT_LT((E.array() - E(0)).abs().maxCoeff(), 1e-9 * std::abs(E(0)));
+  // The model's coordinates follow, named q<k>_<j>: the shape for the viewer.
+  ASSERT_GE(t.column("q2_5"), 0);
+  EXPECT_EQ(t.column("q1_1"), t.column("U") + 1);
+  for (Eigen::Index i = 0; i < t.values.rows(); ++i)
+    for (int j = 0; j < 10; ++j) EXPECT_EQ(t.values(i, t.column("q1_1") + j), tr.x(i, j));
+}
+
+TEST(Plant, BackbonePointsLieOnEachModelsArcs) {
+  // Uniform segment angles are one arc per module: the pcc frames equal the cc ones anywhere
+  // along the backbone; at segment ends they are the kinematics' own frames; off the uniform
+  // arcs the two models' frames part.
+  const Robot cc = presets::dcmCdcr();
+  const auto pcc = makePlant(pccPaper(4));
+  const auto ccp = makePlant(cc);
+  const VectorXd theta = (VectorXd(2) << 0.5, -0.35).finished();
+  const std::vector<double> s = {0.0, 0.01, 0.0225, 0.045, 0.0871, 0.09};
+  std::vector<Eigen::Vector3d> p, pc;
+  std::vector<Eigen::Matrix3d> R, Rc;
+  for (int k = 0; k < 2; ++k) {
+    pcc->backbonePoints(pcc->coordinatesOf(theta), k, s, p, R);
+    ccp->backbonePoints(theta, k, s, pc, Rc);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      EXPECT_LT((p[i] - pc[i]).norm(), 1e-15) << k << " " << s[i];
+      EXPECT_LT((R[i] - Rc[i]).cwiseAbs().maxCoeff(), 1e-15) << k << " " << s[i];
+    }
+  }
+  VectorXd q = pcc->coordinatesOf(theta);
+  q(1) += 0.2;
+  q(2) -= 0.2;
+  std::vector<Eigen::Vector3d> ends;
+  pcc->moduleEnds(q, ends);
+  pcc->backbonePoints(q, 1, {0.09}, p, R);
+  EXPECT_LT((p[0] - pcc->tipPosition(q)).norm(), 1e-16);
+  pcc->backbonePoints(q, 0, {0.09}, p, R);
+  EXPECT_LT((p[0] - ends[0]).norm(), 1e-16);
+  EXPECT_LT((R[0].transpose() * R[0] - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-15);
+  pcc->backbonePoints(q, 0, {0.045}, p, R);
+  ccp->backbonePoints(theta, 0, {0.045}, pc, Rc);
+  EXPECT_GT((p[0] - pc[0]).norm(), 1e-4);
 }
 
 TEST(Plant, NaturalModesOfEveryModel) {

@@ -128,18 +128,35 @@ def test_bad_folders_raise_before_writing(step_run, tmp_path):
     assert not out.exists()
 
 
-def test_a_pcc_run_is_refused_not_drawn_with_the_wrong_shape(tmp_path):
+def test_a_pcc_run_is_drawn_with_its_own_shape(tmp_path):
+    # The nodes come from the model's coordinates in the table (q<k>_<j>): the sub-segment
+    # arcs, not the cc arcs of the module angles. The drawn tip is the table's tip.
     import json
     import subprocess
     cli = os.environ["CDCR_CLI"]
     src = os.environ["CDCR_SOURCE_DIR"]
-    run = tmp_path / "pcc"
-    r = subprocess.run([cli, "simulate", f"{src}/examples/paper/fig7a_step_cable11.yaml", "--duration", "0.002",
-                        "--set", "model.type=pcc", "--set", "model.segments=2", "--out", str(run)],
-                       capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    assert json.loads((run / "geometry.json").read_text())["model"] == "piecewise-constant-curvature"
-    v = subprocess.run([cli, "view", str(run), "--out", str(tmp_path / "v.html")], capture_output=True, text=True)
-    assert v.returncode == 2, v.stderr
-    assert "model" in v.stderr
-    assert not (tmp_path / "v.html").exists()
+    for kind, args in [("simulate", ["simulate", f"{src}/examples/paper/fig7c_step_both.yaml", "--duration", "0.01",
+                                     "--set", "model.type=pcc", "--set", "model.segments=3",
+                                     "--set", "integrator.method=generalized_alpha", "--set", "integrator.step=1e-4"]),
+                       ("static", ["static", "--robot", str(tmp_path / "pcc.yaml"), "--cables", "1_1,2_1", "--tension", "0:20:5"])]:
+        (tmp_path / "pcc.yaml").write_text(open(f"{src}/examples/robots/dcm_cdcr.yaml").read() + "model: {type: pcc, segments: 3}\n")
+        run = tmp_path / kind
+        r = subprocess.run([cli, *args, "--out", str(run)], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        g, robot = viewer.read_geometry(str(run / "geometry.json"))
+        assert g["model"] == "piecewise-constant-curvature"
+        assert g["state"][:4] == ["q1_1", "q1_2", "q1_3", "q2_1"]
+        table = viewer._read_table(str(run / ("timeseries.csv" if kind == "simulate" else "static.csv")))
+        Q = np.column_stack([table[c] for c in g["state"]])
+        P, R = viewer.node_frames(robot, g, Q)
+        plant = cdcr.make_plant(robot)
+        for f in (0, len(Q) - 1):
+            tip = np.array([table["tip_x"][f], table["tip_y"][f], table["tip_z"][f]])
+            np.testing.assert_allclose(P[f, -1], tip, atol=1e-12)
+            np.testing.assert_allclose(plant.module_angles(Q[f]), [table["theta1"][f], table["theta2"][f]], atol=1e-14)
+        # Off the uniform arcs: the sub-segments differ, and the cc arcs of the angles would be wrong.
+        assert np.abs(np.diff(Q[-1][:3])).max() > 1e-6
+        out = tmp_path / f"{kind}.html"
+        v = subprocess.run([cli, "view", str(run), "--out", str(out)], capture_output=True, text=True)
+        assert v.returncode == 0, v.stderr
+        assert out.stat().st_size > 100_000

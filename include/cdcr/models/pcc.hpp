@@ -126,6 +126,11 @@ void pccKinematics(const PccModel& model, PccData& data, Eigen::Ref<const Eigen:
 /// M(q) into data.M (after pccKinematics at the same q is not needed: it is called).
 const Eigen::MatrixXd& pccMassMatrix(const PccModel& model, PccData& data, Eigen::Ref<const Eigen::VectorXd> q);
 
+/// The backbone frame at arc length s [m] from the base of module k (0-based), after
+/// pccKinematics at the same q: position p [m] and rotation R (its z axis the tangent).
+void pccBackbonePoint(const PccModel& model, const PccData& data, Eigen::Ref<const Eigen::VectorXd> q, int k, double s,
+                      Eigen::Vector3d& p, Eigen::Matrix3d& R);
+
 /// c(q, qd) into data.c; also fills data.xd, data.om (body velocities).
 const Eigen::VectorXd& pccCoriolis(const PccModel& model, PccData& data, Eigen::Ref<const Eigen::VectorXd> q,
                                    Eigen::Ref<const Eigen::VectorXd> qd);

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "cdcr/model/robot.hpp"
@@ -39,6 +40,9 @@ class Plant {
   virtual const char* modelName() const = 0;
   /// The module (0-based) that coordinate i belongs to.
   virtual int moduleOf(int i) const = 0;
+  /// Column names of the coordinates in result tables: theta<k> when they are the module
+  /// angles (cc), else q<k>_<j> (module k, its j-th coordinate, both 1-based) [rad].
+  std::vector<std::string> stateColumns() const;
 
   // --- outputs ---------------------------------------------------------------------------
   /// theta_k of every module (N) [rad].
@@ -59,6 +63,10 @@ class Plant {
   virtual void moduleEnds(Vec q, std::vector<Eigen::Vector3d>& points) = 0;
   /// The robot's tip [m].
   virtual Eigen::Vector3d tipPosition(Vec q) = 0;
+  /// The backbone frames at arc lengths s [m] from the base of module k (0-based): positions
+  /// [m] and rotations (z axis the tangent; for every model the frame of the arc it lies on).
+  virtual void backbonePoints(Vec q, int k, const std::vector<double>& s, std::vector<Eigen::Vector3d>& p,
+                              std::vector<Eigen::Matrix3d>& R) = 0;
 
   // --- mechanics -------------------------------------------------------------------------
   /// qdd = M^-1 (Q - c - K - D qd) [rad/s^2].
