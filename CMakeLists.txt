@@ -52,6 +52,7 @@ add_library(cdcr
   src/kinematics/inverse_kinematics.cpp
   src/dynamics/dynamics.cpp
   src/models/pcc.cpp
+  src/models/cosserat.cpp
   src/plant/plant.cpp
   src/dynamics/modes.cpp
   src/integration/integrator.cpp

@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "cdcr/models/cosserat.hpp"
 #include "cdcr/model/presets.hpp"
 #include "cdcr/models/pcc.hpp"
 #include "cdcr/plant/plant.hpp"
@@ -77,6 +78,19 @@ void BM_Fig7cPcc15(benchmark::State& state) {
 }
 BENCHMARK(BM_Fig7cPcc15)->Args({15, 0})->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig7cPcc15)->Args({15, 1})->Args({15, 2})->Unit(benchmark::kMillisecond);
+
+// One static solve of the Cosserat rod of the paper's robot (both modules' cables at 20 N,
+// gravity, 60 Runge-Kutta steps per module), from a straight guess.
+void BM_CosseratStaticSolve(benchmark::State& state) {
+  const cdcr::Robot r = cdcr::presets::dcmCdcr();
+  std::vector<cdcr::CosseratSection> s;
+  for (const cdcr::Module& m : r.modules) s.push_back(cdcr::stripSection(m, 0.026, 0.0006, 0.3));
+  const cdcr::CosseratRod rod(r, s);
+  Eigen::VectorXd F = Eigen::VectorXd::Zero(4);
+  F[0] = F[2] = 20.0;
+  for (auto _ : state) benchmark::DoNotOptimize(rod.solve(F).tip.data());
+}
+BENCHMARK(BM_CosseratStaticSolve)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

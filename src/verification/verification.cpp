@@ -10,6 +10,7 @@
 
 #include "cdcr/model/presets.hpp"
 #include "cdcr/dynamics/modes.hpp"
+#include "cdcr/models/cosserat.hpp"
 #include "cdcr/models/pcc.hpp"
 #include <memory>
 #include "cdcr/plant/plant.hpp"
@@ -222,6 +223,35 @@ std::vector<Check> runAll(bool quick) {
     const double load = mu * g_crit * l * l * l / EI;
     out.push_back(makeCheck("greenhill.load", ModelType::pcc, n, load, lambda, relativeError(load, lambda),
                             n == ng.back() ? 5e-3 : 0.0, "-"));
+  }
+
+  // 5. The Cosserat rod's statics (its resolution: Runge-Kutta steps per module), with the
+  // paper's strip (26 x 0.6 mm, Poisson's ratio 0.3).
+  {
+    const Robot r = uniformModule(ModelType::cc, 1);
+    const std::vector<CosseratSection> sec{stripSection(r.modules[0], 0.026, 0.0006, 0.3)};
+    const int steps = quick ? 60 : 200;
+    const CosseratRod rod(r, sec, CosseratOptions{steps, 1e-12, 80});
+    const auto cosserat = [&](std::string name, double computed, double reference, double error, double tol, std::string unit) {
+      Check c = makeCheck(std::move(name), ModelType::cc, steps, computed, reference, error, tol, std::move(unit));
+      c.model = "cosserat";
+      out.push_back(c);
+    };
+    const Eigen::VectorXd none = Eigen::VectorXd::Zero(2);
+    const double M = 0.1, th = M * l / EI;
+    const CosseratStatics bent = rod.solve(none, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, M, 0));
+    cosserat("tip_moment.theta", bent.theta[0], th, relativeError(bent.theta[0], th), 1e-9, "rad");
+    const double T = 0.1, twist = T * l / sec[0].torsional_stiffness;
+    const CosseratStatics twisted = rod.solve(none, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, T));
+    cosserat("tip_torque.twist", twisted.twist[0], twist, relativeError(twisted.twist[0], twist), 1e-10, "rad");
+    const double F = 1e-2, defl = F * l * l * l / (3 * sec[0].bending_stiffness_out);
+    const CosseratStatics side = rod.solve(none, Eigen::Vector3d(0, F, 0));
+    cosserat("out_of_plane.tip_y", side.tip.y(), defl, relativeError(side.tip.y(), defl), 1e-5, "m");
+    const Eigen::Vector2d exact = elasticaTip(10.0) * l;
+    const CosseratStatics el = rod.solve(none, Eigen::Vector3d(10.0 * EI / (l * l), 0, 0));
+    cosserat("elastica.alpha=10.tip_x", el.tip.x(), exact.x(), std::hypot(el.tip.x() - exact.x(), el.tip.z() - exact.y()) / l,
+             el.converged ? 1e-6 : 0.0, "m");
+    if (!el.converged) out.back().passed = false;
   }
   return out;
 }

@@ -1,0 +1,277 @@
+// Statics of the tendon-driven Cosserat rod (include/cdcr/models/cosserat.hpp).
+#include "cdcr/models/cosserat.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace cdcr {
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+Matrix3d hat(const Vector3d& v) {
+  Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+Matrix3d rz(double phi) { return Eigen::AngleAxisd(phi, Vector3d::UnitZ()).toRotationMatrix(); }
+
+// The rod's state along s: the backbone point, the material frame, and the distal resultants.
+struct State {
+  Vector3d p = Vector3d::Zero();
+  Matrix3d R = Matrix3d::Identity();
+  Vector3d n = Vector3d::Zero(), m = Vector3d::Zero();
+  double twist = 0.0;  // the integral of the torsional curvature u_3 over the current module
+  State& operator+=(const State& o) {
+    p += o.p, R += o.R, n += o.n, m += o.m, twist += o.twist;
+    return *this;
+  }
+  State scaled(double a) const {
+    State s;
+    s.p = a * p, s.R = a * R, s.n = a * n, s.m = a * m, s.twist = a * twist;
+    return s;
+  }
+};
+
+}  // namespace
+
+CosseratSection stripSection(const Module& m, double width, double thickness, double poisson) {
+  if (!(width > 0) || !(thickness > 0) || !(thickness <= width))
+    throw InvalidParameter(fmt::format("backbone: width {} m and thickness {} m: need 0 < thickness <= width", width, thickness));
+  if (!(poisson > -1 && poisson < 0.5)) throw InvalidParameter(fmt::format("backbone.poisson: must be in (-1, 0.5), got {}", poisson));
+  const double I = width * thickness * thickness * thickness / 12.0;
+  const double E = m.bending_stiffness / I;
+  const double G = E / (2.0 * (1.0 + poisson));
+  const double J = width * thickness * thickness * thickness * (1.0 - 0.630 * thickness / width) / 3.0;
+  return {m.bending_stiffness * (width / thickness) * (width / thickness), G * J};
+}
+
+CosseratRod::CosseratRod(const Robot& robot, std::vector<CosseratSection> sections, CosseratOptions options)
+    : robot_(robot), sections_(std::move(sections)), options_(options) {
+  robot_.validate();
+  const int N = robot_.nq();
+  if (static_cast<int>(sections_.size()) != N)
+    throw InvalidParameter(fmt::format("sections: expected {} (one per module), got {}", N, sections_.size()));
+  if (options_.steps_per_module < 1) throw InvalidParameter(fmt::format("steps_per_module: must be >= 1, got {}", options_.steps_per_module));
+  for (int k = 0; k < N; ++k) {
+    const Module& mk = robot_.modules[static_cast<std::size_t>(k)];
+    const CosseratSection& sec = sections_[static_cast<std::size_t>(k)];
+    if (!(sec.bending_stiffness_out > 0) || !(sec.torsional_stiffness > 0))
+      throw InvalidParameter(fmt::format("modules[{}]: the Cosserat section needs E I_out > 0 and G J > 0 [N m^2]", k));
+    // Bending about the bending direction e (out of the plane) is the strong one, about the
+    // bending axis w (in the plane) the paper's E I, about the tangent the torsion.
+    const Matrix3d Rp = rz(mk.plane_angle);
+    K_.push_back(Rp * Vector3d(sec.bending_stiffness_out, mk.bending_stiffness, sec.torsional_stiffness).asDiagonal() * Rp.transpose());
+    Kinv_.push_back(K_.back().inverse());
+    const Vector3d e = Rp.col(0);
+    offsets_.push_back(0.5 * mk.cable_distance * e);   // cable (k, 1)
+    offsets_.push_back(-0.5 * mk.cable_distance * e);  // cable (k, 2)
+    // The strip's mass spread along the module, the sheets at their arc positions.
+    const SheetSpec& sh = mk.sheets;
+    const double sheets_mass = sh.count * sh.mass;
+    mu_.push_back((mk.mass - sheets_mass) / mk.length);
+    std::vector<double> at;
+    for (int i = 0; i < sh.count; ++i)
+      at.push_back(sh.positions.empty() ? mk.length * (i + 1) / sh.count : sh.positions[static_cast<std::size_t>(i)]);
+    double s = 0.0;
+    std::size_t next = 0;
+    while (s < mk.length) {
+      double end = mk.length, weight = 0.0;
+      while (next < at.size() && at[next] <= s) ++next;  // a sheet at the module's base: none in this version of the data
+      if (next < at.size() && at[next] < mk.length) end = at[next];
+      // every sheet exactly at `end` adds its weight there
+      for (std::size_t j = next; j < at.size() && at[j] <= end; ++j) weight += sh.mass;
+      while (next < at.size() && at[next] <= end) ++next;
+      const int steps = std::max(1, static_cast<int>(std::ceil(options_.steps_per_module * (end - s) / mk.length - 1e-9)));
+      intervals_.push_back({k, total_length_ + s, total_length_ + end, steps, weight});
+      s = end;
+    }
+    total_length_ += mk.length;
+  }
+}
+
+Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const Vector3d& n0, CosseratStatics* out) const {
+  const Vector3d e3 = Vector3d::UnitZ();
+  const Vector3d& g = robot_.gravity;
+  // The rates at a state in module k: the curvature u from the constitutive law with the
+  // tendons (Newton on K u + sum tau r x t(u) = R^T m), then the kinematics and equilibrium.
+  // The iteration starts from the last point's curvature (the first: the tendons' moment on
+  // the straight rod); the result does not depend on the start beyond the iteration's tolerance.
+  Vector3d u_last = Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  int k_last = -1;
+  const auto rates = [&](int k, const State& y) {
+    const Vector3d b = y.R.transpose() * y.m;
+    const Matrix3d& K = K_[static_cast<std::size_t>(k)];
+    Vector3d u;
+    if (k == k_last) {
+      u = u_last;
+    } else {
+      u = b;
+      for (int c = 2 * k; c < static_cast<int>(offsets_.size()); ++c) u -= F[c] * offsets_[static_cast<std::size_t>(c)].cross(e3);
+      u = Kinv_[static_cast<std::size_t>(k)] * u;
+    }
+    for (int it = 0; it < 30; ++it) {
+      Vector3d res = K * u - b;
+      Matrix3d J = K;
+      for (int c = 2 * k; c < static_cast<int>(offsets_.size()); ++c) {
+        if (F[c] == 0.0) continue;
+        const Vector3d& r = offsets_[static_cast<std::size_t>(c)];
+        const Vector3d a = e3 + u.cross(r);
+        const double na = a.norm();
+        const Vector3d t = a / na;
+        res += F[c] * r.cross(t);
+        // d t / d u = -(I - t t^T) [r]x / |a|
+        J -= F[c] * hat(r) * (Matrix3d::Identity() - t * t.transpose()) * hat(r) / na;
+      }
+      const Vector3d du = J.inverse() * res;
+      u -= du;
+      if (du.norm() <= 1e-14 * (1.0 + u.norm())) break;
+    }
+    u_last = u;
+    k_last = k;
+    State d;
+    d.p = y.R * e3;
+    d.R = y.R * hat(u);
+    d.n = -mu_[static_cast<std::size_t>(k)] * g;
+    d.m = -d.p.cross(y.n);
+    d.twist = u.z();
+    return d;
+  };
+  State y;
+  y.n = n0;
+  y.m = m0;
+  if (out) {
+    out->twist = Eigen::VectorXd::Zero(robot_.nq());
+    out->s.assign(1, 0.0);
+    out->module.assign(1, 0);
+    out->p.assign(1, y.p);
+    out->R.assign(1, y.R);
+  }
+  for (const Interval& iv : intervals_) {
+    const double h = (iv.s1 - iv.s0) / iv.steps;
+    for (int i = 0; i < iv.steps; ++i) {
+      const State k1 = rates(iv.module, y);
+      State y2 = y;
+      y2 += k1.scaled(0.5 * h);
+      const State k2 = rates(iv.module, y2);
+      State y3 = y;
+      y3 += k2.scaled(0.5 * h);
+      const State k3 = rates(iv.module, y3);
+      State y4 = y;
+      y4 += k3.scaled(h);
+      const State k4 = rates(iv.module, y4);
+      State inc = k1;
+      inc += k2.scaled(2.0);
+      inc += k3.scaled(2.0);
+      inc += k4;
+      y += inc.scaled(h / 6.0);
+      if (out) {
+        out->s.push_back(iv.s0 + (i + 1) * h);
+        out->module.push_back(iv.module);
+        out->p.push_back(y.p);
+        out->R.push_back(y.R);
+      }
+    }
+    // Past a sheet its weight is no longer distal.
+    y.n -= iv.weight_at_end * g;
+    if (out) out->twist[iv.module] += y.twist;
+    y.twist = 0.0;
+    // Keep the frame orthonormal (RK4 drifts by O(h^5) per step).
+    const Eigen::JacobiSVD<Matrix3d> svd(y.R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    y.R = svd.matrixU() * svd.matrixV().transpose();
+  }
+  return y.m;
+}
+
+CosseratStatics CosseratRod::solve(const Eigen::VectorXd& F, const Vector3d& tip_force, const Vector3d& tip_moment,
+                                   const Vector3d& guess) const {
+  CosseratStatics st = solveFrom(F, tip_force, tip_moment, guess);
+  // Far from the guess Newton's method can fail: continue the loads from zero instead.
+  for (int parts : {8, 64}) {
+    if (st.converged) break;
+    Vector3d m0 = Vector3d::Zero();
+    int iterations = st.iterations;
+    for (int i = 1; i <= parts; ++i) {
+      const double a = static_cast<double>(i) / parts;
+      st = solveFrom(a * F, a * tip_force, a * tip_moment, m0);
+      iterations += st.iterations;
+      if (!st.converged) break;
+      m0 = st.base_moment;
+    }
+    st.iterations = iterations;
+  }
+  return st;
+}
+
+CosseratStatics CosseratRod::solveFrom(const Eigen::VectorXd& F, const Vector3d& tip_force, const Vector3d& tip_moment,
+                                       const Vector3d& guess) const {
+  const int N = robot_.nq();
+  if (F.size() != 2 * N) throw InvalidParameter(fmt::format("tensions: expected {} values (two per module), got {}", 2 * N, F.size()));
+  for (Eigen::Index c = 0; c < F.size(); ++c)
+    if (!std::isfinite(F[c]) || F[c] < 0) throw InvalidParameter(fmt::format("tensions[{}]: must be finite and >= 0 [N], got {}", c, F[c]));
+  if (!tip_force.allFinite() || !tip_moment.allFinite()) throw InvalidParameter("tip load: must be finite");
+  // n(0): every external force (the tendons are internal).
+  double mass = 0.0;
+  for (const Module& m : robot_.modules) mass += m.mass;
+  const Vector3d n0 = tip_force + mass * robot_.gravity;
+  double scale = std::max({1.0, tip_force.norm() * total_length_, tip_moment.norm(), mass * robot_.gravity.norm() * total_length_});
+  for (int c = 0; c < 2 * N; ++c) scale = std::max(scale, F[c] * offsets_[static_cast<std::size_t>(c)].norm());
+  const double tol = options_.tolerance * scale;
+
+  CosseratStatics st;
+  Vector3d m0 = guess;
+  Vector3d r = shoot(m0, F, n0, nullptr) - tip_moment;
+  for (st.iterations = 0; st.iterations < options_.max_iterations; ++st.iterations) {
+    st.residual = r.norm();
+    if (!std::isfinite(st.residual) || st.residual <= tol) break;
+    Matrix3d J;
+    const Vector3d m_at = r + tip_moment;  // the shot at m0
+    for (int j = 0; j < 3; ++j) {  // forward differences of the shot
+      const double h = 1e-7 * std::max(scale, m0.norm());
+      Vector3d mp = m0;
+      mp[j] += h;
+      J.col(j) = (shoot(mp, F, n0, nullptr) - m_at) / h;
+    }
+    const Vector3d step = -J.fullPivLu().solve(r);
+    if (!step.allFinite()) break;
+    double alpha = 1.0;
+    Vector3d m_new, r_new;
+    for (int ls = 0; ls < 30; ++ls, alpha *= 0.5) {  // backtracking on |r|
+      m_new = m0 + alpha * step;
+      r_new = shoot(m_new, F, n0, nullptr) - tip_moment;
+      if (r_new.allFinite() && r_new.norm() < (1.0 - 1e-4 * alpha) * r.norm()) break;
+    }
+    if (!(r_new.allFinite() && r_new.norm() < r.norm())) break;  // stagnated
+    m0 = m_new;
+    r = r_new;
+  }
+  st.residual = r.norm();
+  st.converged = std::isfinite(st.residual) && st.residual <= tol;
+  st.base_moment = m0;
+  shoot(m0, F, n0, &st);
+  st.tip = st.p.back();
+  // theta_k from the frames at the module's two ends: the tangent's angle in the module's plane.
+  // (The twist, the integral of the torsional curvature, comes from the integration.)
+  st.theta.resize(N);
+  std::size_t start = 0;
+  for (int k = 0; k < N; ++k) {
+    std::size_t end = start;
+    while (end + 1 < st.s.size() && st.module[end + 1] == k) ++end;
+    const Matrix3d Rrel = st.R[start].transpose() * st.R[end];
+    const Matrix3d Rp = rz(robot_.modules[static_cast<std::size_t>(k)].plane_angle);
+    const Vector3d t = Rrel.col(2), e = Rp.col(0);
+    st.theta[k] = std::atan2(t.dot(e), t.dot(Vector3d::UnitZ()));
+    start = end;
+  }
+  return st;
+}
+
+}  // namespace cdcr
