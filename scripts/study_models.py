@@ -50,16 +50,16 @@ def model_sets(n, step):
 
 
 def name(n):
-    return "cc" if n == 0 else f"pcc n={n}"
+    return "cc" if n == 0 else "cosserat" if n < 0 else f"pcc n={n}"
 
 
 def robot_file(n):
     """The paper's robot file with the model chosen (n = 0: cc)."""
     os.makedirs(os.path.join(OUT, "robots"), exist_ok=True)
-    path = os.path.join(OUT, "robots", f"{'cc' if n == 0 else f'pcc{n}'}.yaml")
+    path = os.path.join(OUT, "robots", f"{'cc' if n == 0 else 'cosserat' if n < 0 else f'pcc{n}'}.yaml")
     with open(ROBOT) as f:
         text = f.read()
-    model = "{type: cc}" if n == 0 else f"{{type: pcc, segments: {n}}}"
+    model = "{type: cc}" if n == 0 else "{type: cosserat, nodes: 60}" if n < 0 else f"{{type: pcc, segments: {n}}}"
     with open(path, "w") as f:
         f.write(text.rstrip() + f"\nmodel: {model}\n")
     return path
@@ -130,23 +130,28 @@ for fig in ["fig7a_step_cable11", "fig7b_step_cable21", "fig7c_step_both"]:
     report += [f"**{fig}**", "", table(["model", "θ1 peak", "θ1 frequency", "θ2 peak", "θ2 frequency", "max |θ − θ_ref|"], rows), ""]
 
 # --- Figs. 13-14 static sweeps ---------------------------------------------------------------
-report += ["## Figs. 13-14 statics: the tip at 40 N [mm]", ""]
+report += ["## Figs. 13-14 statics: the tip at 40 N [mm]", "",
+           "`cosserat`: the rod with the strip's out-of-plane and torsional stiffnesses (statics only); "
+           "twist: of module 1 [rad].", ""]
 rows = []
 tips = {}
-for cable in ["1_1", "2_1"]:
-    for n in models:
-        out = os.path.join(OUT, f"static_{cable}", "cc" if n == 0 else f"pcc{n}")
+static_models = models + [-1]
+for cable in ["1_1", "2_1", "1_1,2_1"]:
+    for n in static_models:
+        out = os.path.join(OUT, f"static_{cable.replace(',', '+')}", name(n).replace(" n=", ""))
         cdcr(["static", "--robot", robot_file(n), "--cables", cable, "--tension", "0:40:2", "--out", out])
         s = read_csv(os.path.join(out, "static.csv"))
-        tips[(cable, n)] = (s["tip_x"][-1], s["tip_y"][-1], s["tip_z"][-1], s["theta1"][-1], s["theta2"][-1])
-for cable in ["1_1", "2_1"]:
+        tips[(cable, n)] = (s["tip_x"][-1], s["tip_y"][-1], s["tip_z"][-1], s["theta1"][-1], s["theta2"][-1],
+                            s["twist1"][-1] if "twist1" in s else None)
+for cable in ["1_1", "2_1", "1_1,2_1"]:
     r = tips[(cable, REF)]
-    for n in models:
+    for n in static_models:
         p = tips[(cable, n)]
         err = math.dist(p[:3], r[:3])
         rows.append([cable, name(n), f"{p[3]:.4f}", f"{p[4]:.4f}", f"{1e3 * p[0]:.2f}", f"{1e3 * p[1]:.2f}",
-                     f"{1e3 * p[2]:.2f}", f"{1e3 * err:.2f}"])
-report += [table(["cable at 40 N", "model", "θ1 [rad]", "θ2 [rad]", "tip x", "tip y", "tip z", "distance to ref"], rows), ""]
+                     f"{1e3 * p[2]:.2f}", f"{1e3 * err:.3f}", "–" if p[5] is None else f"{p[5]:.2e}"])
+report += [table(["cables at 40 N", "model", "θ1 [rad]", "θ2 [rad]", "tip x", "tip y", "tip z", "distance to ref",
+                  "twist 1"], rows), ""]
 
 # --- Fig. 15 controllers ---------------------------------------------------------------------
 controllers = [("PID", ["controller.preset=PID"]), ("OPID", ["controller.preset=OPID"]),

@@ -60,11 +60,14 @@ int runStatic(const StaticOptions& o) {
 
   const int n = robot.nq();
   // A resolved model's coordinates follow the status column (q<k>_<j>, the shape).
-  const std::vector<std::string> coords = makePlant(robot)->stateColumns();
-  const bool resolved = static_cast<int>(coords.size()) != n;
+  const bool cosserat = robot.model.type == ModelType::cosserat;
+  const std::vector<std::string> coords = cosserat ? std::vector<std::string>{} : makePlant(robot)->stateColumns();
+  const bool resolved = !cosserat && static_cast<int>(coords.size()) != n;
   std::string csv = "tension";
   for (int k = 1; k <= n; ++k) csv += fmt::format(",theta{}", k);
   csv += ",tip_x,tip_y,tip_z,residual,iterations,stable,status";
+  if (cosserat)  // the rod's twist of every module [rad]
+    for (int k = 1; k <= n; ++k) csv += fmt::format(",twist{}", k);
   if (resolved)
     for (const std::string& c : coords) csv += "," + c;
   csv += "\n";
@@ -76,6 +79,8 @@ int runStatic(const StaticOptions& o) {
                        p.equilibrium.iterations, p.equilibrium.stable ? 1 : 0, p.status);
     if (resolved)
       for (Eigen::Index j = 0; j < p.equilibrium.q.size(); ++j) csv += fmt::format(",{:.17g}", p.equilibrium.q[j]);
+    if (cosserat)
+      for (int k = 0; k < n; ++k) csv += fmt::format(",{:.17g}", p.twist[k]);
     csv += "\n";
     if (p.status != "ok") {
       ++flagged;

@@ -14,6 +14,8 @@ module_defaults:                # shared by every module unless a module overrid
   area_moment: 8.1797e-13       # I_b: 0.81797 mm^4 [m^4]; E I_b = 0.163594 N m^2
   damping: 0.0                  # c: viscous structural damping [N m s/rad]
   cable_distance: 0.046         # d: distance between the two cables of a pair [m]
+  bending_stiffness_out: 175.76 # cosserat: E w^3 t / 12 of the 26 x 0.6 mm strip, E = 200 GPa [N m^2]
+  torsional_stiffness: 0.14190646153846148  # cosserat: G w t^3 (1 - 0.63 t/w) / 3, G = E / 2.6 [N m^2]
   sheets:                       # the 15 cross-shaped sheets, used by the pcc model (docs/models.md)
     count: 15                   # evenly spaced, the last at the module's tip
     mass: 0.0010125733333333335 # kg: (m - strip) / 15, strip 90 x 26 x 0.6 mm steel at 7850 kg/m^3

@@ -33,7 +33,9 @@ DrawingLayout drawingLayout(const Robot& robot, int sheets_per_module) {
   DrawingLayout d;
   // The nodes are placed by the constant-curvature map of the module angles; a run of another
   // model says so, and the viewer refuses to draw it with the wrong shape.
-  d.model = robot.model.type == ModelType::cc ? "constant-curvature" : "piecewise-constant-curvature";
+  d.model = robot.model.type == ModelType::cc    ? "constant-curvature"
+            : robot.model.type == ModelType::pcc ? "piecewise-constant-curvature"
+                                                 : "cosserat";
   std::vector<int> first(robot.nq());  // node index of each module's s = 0
   for (int k = 0; k < robot.nq(); ++k) {
     first[k] = static_cast<int>(d.nodes.size());
@@ -93,7 +95,10 @@ std::string geometryJson(const Robot& robot, const std::vector<int>& swept_cable
   if (robot.model.type == ModelType::pcc)  // the shape's resolution (the mass distribution does not move the nodes)
     j["robot"]["model"] = {{"type", "pcc"}, {"segments", robot.model.segments}};
   json state = json::array();
-  for (const std::string& c : makePlant(robot)->stateColumns()) state.push_back(c);
+  if (robot.model.type == ModelType::cosserat)  // statics only: the module angles (the viewer draws cc and pcc)
+    for (int k = 1; k <= robot.nq(); ++k) state.push_back("theta" + std::to_string(k));
+  else
+    for (const std::string& c : makePlant(robot)->stateColumns()) state.push_back(c);
   j["state"] = state;
   json nodes = json::array();
   for (const DrawingLayout::Node& n : d.nodes) nodes.push_back({{"module", n.module + 1}, {"s", n.s}});

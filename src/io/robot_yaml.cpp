@@ -28,7 +28,8 @@ using detail::rejectUnknownKeys;
 const std::vector<std::string> kTopKeys = {"name", "gravity", "model", "module_defaults", "modules"};
 const std::vector<std::string> kModuleKeys = {
     "length",  "plane_angle",       "plane_angle_deg", "mass",          "inertia_x",   "inertia_y", "inertia_z",
-    "damping", "bending_stiffness", "youngs_modulus",  "area_moment",   "cable_distance", "sheets"};
+    "damping", "bending_stiffness", "youngs_modulus",  "area_moment",   "cable_distance", "sheets",
+    "bending_stiffness_out", "torsional_stiffness"};
 const std::vector<std::string> kSheetKeys = {"count", "mass", "inertia_x", "inertia_y", "inertia_z", "positions"};
 
 // A module's keys: its own mapping first, then module_defaults.
@@ -96,6 +97,8 @@ Module parseModule(const ModuleView& view) {
   }
   m.damping = view.optional("damping").value_or(0.0);
   m.cable_distance = view.required("cable_distance", "m");
+  m.bending_stiffness_out = view.optional("bending_stiffness_out").value_or(0.0);
+  m.torsional_stiffness = view.optional("torsional_stiffness").value_or(0.0);
   if (const auto sh = view.find("sheets")) {
     const Ctx& ctx = view.ctx;
     rejectUnknownKeys(ctx, sh->node, sh->path, kSheetKeys);
@@ -120,15 +123,22 @@ Module parseModule(const ModuleView& view) {
 
 ModelSpec modelFromYaml(const YAML::Node& node, const std::string& source, const std::string& path, ModelSpec spec) {
   const Ctx ctx{source};
-  rejectUnknownKeys(ctx, node, path, {"type", "segments", "mass_distribution"});
+  rejectUnknownKeys(ctx, node, path, {"type", "segments", "mass_distribution", "nodes"});
   if (node["type"]) {
     const std::string t = detail::text(ctx, node["type"], path + ".type");
     if (t == "cc")
       spec.type = ModelType::cc;
     else if (t == "pcc")
       spec.type = ModelType::pcc;
+    else if (t == "cosserat")
+      spec.type = ModelType::cosserat;
     else
-      ctx.fail(node["type"], path + ".type", fmt::format("expected cc or pcc, got '{}'", t));
+      ctx.fail(node["type"], path + ".type", fmt::format("expected cc, pcc or cosserat, got '{}'", t));
+  }
+  if (node["nodes"]) {
+    const long n = detail::integer(ctx, node["nodes"], path + ".nodes");
+    if (n < 1 || n > 100000) ctx.fail(node["nodes"], path + ".nodes", fmt::format("must be in 1..100000, got {}", n));
+    spec.nodes = static_cast<int>(n);
   }
   if (node["segments"]) {
     const long n = detail::integer(ctx, node["segments"], path + ".segments");
@@ -194,12 +204,13 @@ std::string robotToYaml(const Robot& robot) {
   out += fmt::format("gravity: [{}, {}, {}]        # m/s^2, base frame (z up)\n", robot.gravity.x(), robot.gravity.y(),
                      robot.gravity.z());
   if (robot.model.type != ModelType::cc || robot.model.segments != 1 ||
-      robot.model.mass_distribution != MassDistribution::automatic) {
+      robot.model.mass_distribution != MassDistribution::automatic || robot.model.nodes != ModelSpec{}.nodes) {
     const char* dist = robot.model.mass_distribution == MassDistribution::uniform  ? "uniform"
                        : robot.model.mass_distribution == MassDistribution::sheets ? "sheets"
                                                                                    : "auto";
-    out += fmt::format("model: {{type: {}, segments: {}, mass_distribution: {}}}\n",
-                       robot.model.type == ModelType::cc ? "cc" : "pcc", robot.model.segments, dist);
+    const char* type = robot.model.type == ModelType::cc ? "cc" : robot.model.type == ModelType::pcc ? "pcc" : "cosserat";
+    out += fmt::format("model: {{type: {}, segments: {}, mass_distribution: {}, nodes: {}}}\n", type, robot.model.segments,
+                       dist, robot.model.nodes);
   }
   out += "modules:                     # base to tip\n";
   for (const Module& m : robot.modules) {
@@ -212,6 +223,8 @@ std::string robotToYaml(const Robot& robot) {
     out += fmt::format("    bending_stiffness: {}   # E I_b, N m^2\n", m.bending_stiffness);
     out += fmt::format("    damping: {}             # N m s/rad\n", m.damping);
     out += fmt::format("    cable_distance: {}      # m\n", m.cable_distance);
+    if (m.bending_stiffness_out > 0) out += fmt::format("    bending_stiffness_out: {}   # E I out of the plane, N m^2\n", m.bending_stiffness_out);
+    if (m.torsional_stiffness > 0) out += fmt::format("    torsional_stiffness: {}   # G J, N m^2\n", m.torsional_stiffness);
     if (m.sheets.count > 0) {
       out += fmt::format("    sheets: {{count: {}, mass: {}, inertia_x: {}, inertia_y: {}, inertia_z: {}", m.sheets.count,
                          m.sheets.mass, m.sheets.inertia.x(), m.sheets.inertia.y(), m.sheets.inertia.z());

@@ -26,6 +26,10 @@ Module dcmModule(double plane_angle) {
   m.sheets.count = 15;
   m.sheets.mass = (0.02621 - 7850.0 * 0.090 * 0.026 * 0.0006) / 15.0;
   m.sheets.inertia = {ix, iy, ix + iy};
+  // The strip's other stiffnesses, for the cosserat model: E = 200 GPa (Table 1), Poisson's
+  // ratio 0.3, 26 x 0.6 mm: E w^3 t / 12 and G w t^3 (1 - 0.63 t/w) / 3 (docs/models.md).
+  m.bending_stiffness_out = 175.76;
+  m.torsional_stiffness = 0.14190646153846148;
   return m;
 }
 

@@ -73,6 +73,16 @@ void Robot::validate() const {
       throw InvalidParameter(p + "sheets.positions: given without sheets.count");
     }
   }
+  if (model.type == ModelType::cosserat) {
+    if (model.nodes < 1 || model.nodes > 100000) fail("model.nodes", model.nodes, "must be an integer in 1..100000");
+    for (std::size_t k = 0; k < modules.size(); ++k) {
+      const std::string p = fmt::format("modules[{}].", k);
+      if (!(modules[k].bending_stiffness_out > 0) || !std::isfinite(modules[k].bending_stiffness_out))
+        fail(p + "bending_stiffness_out", modules[k].bending_stiffness_out, "must be a finite number > 0 for the cosserat model [N m^2]");
+      if (!(modules[k].torsional_stiffness > 0) || !std::isfinite(modules[k].torsional_stiffness))
+        fail(p + "torsional_stiffness", modules[k].torsional_stiffness, "must be a finite number > 0 for the cosserat model [N m^2]");
+    }
+  }
   if (model.segments < 1) fail("model.segments", model.segments, "must be an integer >= 1");
   if (model.segments > 4096) fail("model.segments", model.segments, "must be <= 4096 (the largest supported resolution)");
   if (model.mass_distribution == MassDistribution::sheets)

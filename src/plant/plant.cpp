@@ -181,6 +181,9 @@ std::unique_ptr<Plant> makePlant(const Robot& robot) {
   switch (robot.model.type) {
     case ModelType::pcc:
       return std::make_unique<PccPlant>(robot);
+    case ModelType::cosserat:
+      throw InvalidParameter("model.type: the cosserat model has statics only in this version (cdcr static, cdcr verify); "
+                             "dynamics, controllers and modes need cc or pcc");
     case ModelType::cc:
       break;
   }

@@ -9,6 +9,7 @@
 
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
+#include "cdcr/models/cosserat.hpp"
 #include "cdcr/plant/plant.hpp"
 
 namespace cdcr {
@@ -135,6 +136,39 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
       throw std::invalid_argument(fmt::format("cables: index {} outside 0..{}", c, robot.ncables() - 1));
   if (!tip_force.allFinite())
     throw std::invalid_argument(fmt::format("tip force: must be finite [N], got ({}, {}, {})", tip_force.x(), tip_force.y(), tip_force.z()));
+  if (robot.model.type == ModelType::cosserat) {
+    std::vector<CosseratSection> sections;
+    for (const Module& m : robot.modules) sections.push_back({m.bending_stiffness_out, m.torsional_stiffness});
+    const CosseratRod rod(robot, sections, CosseratOptions{robot.model.nodes, 1e-11, 60});
+    std::vector<SweepPoint> out;
+    Eigen::Vector3d guess = Eigen::Vector3d::Zero();
+    for (double T : tensions) {
+      if (!std::isfinite(T) || T < 0) throw std::invalid_argument(fmt::format("tension: must be finite and >= 0 [N], got {}", T));
+      Eigen::VectorXd F = Eigen::VectorXd::Zero(robot.ncables());
+      for (int c : cables) F[c] = T;
+      const CosseratStatics st = rod.solve(F, tip_force, Eigen::Vector3d::Zero(), guess);
+      SweepPoint p;
+      p.tension = T;
+      p.equilibrium.converged = st.converged;
+      p.equilibrium.residual = st.residual;
+      p.equilibrium.iterations = st.iterations;
+      p.equilibrium.stable = st.converged;  // the shooting does not test stability: reported as found
+      p.status = st.converged ? "ok" : "not_converged";
+      if (st.converged) guess = st.base_moment;
+      p.theta = st.theta;
+      p.twist = st.twist;
+      p.tip = st.tip;
+      if (!p.theta.allFinite() || !p.tip.allFinite() || !p.twist.allFinite()) {  // never a NaN row
+        p.theta = Eigen::VectorXd::Zero(robot.nq());
+        p.twist = Eigen::VectorXd::Zero(robot.nq());
+        p.tip = Eigen::Vector3d::Zero();
+        p.status = "not_converged";
+        p.equilibrium.converged = false;
+      }
+      out.push_back(p);
+    }
+    return out;
+  }
   const std::unique_ptr<Plant> plant = makePlant(robot);
   const int n = plant->nq();
   std::vector<SweepPoint> out;

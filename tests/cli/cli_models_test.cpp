@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
@@ -156,6 +158,60 @@ TEST(CliModels, CalibrationRefusesThePccModelNamingTheKey) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("model.type"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace cdcr
+
+namespace cdcr {
+namespace {
+
+TEST(CliModels, StaticOnTheCosseratModelWritesTheTwists) {
+  const std::string rod = writeFile("cosserat_robot", slurp(kRobot) + "model: {type: cosserat, nodes: 40}\n");
+  const std::string out = tempDir("cosserat_static");
+  const auto r = runCli("static --robot " + rod + " --cables 1_1,2_1 --tension 0:20:10 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = slurp(out + "/static.csv");
+  EXPECT_NE(csv.find(",twist1,twist2"), std::string::npos) << csv;
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  // The same sweep on the pcc model: the module angles agree to the out-of-plane flexibility.
+  const std::string pcc = writeFile("cosserat_vs_pcc", slurp(kRobot) + "model: {type: pcc, segments: 16}\n");
+  const std::string out2 = tempDir("cosserat_static_pcc");
+  ASSERT_EQ(runCli("static --robot " + pcc + " --cables 1_1,2_1 --tension 0:20:10 --out " + out2).code, 0);
+  const auto lastRow = [](const std::string& text) {
+    std::vector<double> v;
+    std::string line = text.substr(text.rfind('\n', text.size() - 2) + 1);
+    std::stringstream ss(line);
+    std::string cell;
+    for (int i = 0; i < 3 && std::getline(ss, cell, ','); ++i) v.push_back(std::stod(cell));
+    return v;  // tension, theta1, theta2
+  };
+  const auto a = lastRow(csv), b = lastRow(slurp(out2 + "/static.csv"));
+  EXPECT_EQ(a[0], 20.0);
+  EXPECT_NEAR(a[1], b[1], 1e-4);
+  EXPECT_NEAR(a[2], b[2], 1e-4);
+}
+
+TEST(CliModels, TheCosseratModelNeedsItsStiffnessesAndHasNoDynamicsYet) {
+  // Without the out-of-plane and torsional stiffnesses: exit 2 naming the key, nothing written.
+  std::string text = slurp(kRobot);
+  const auto cut = [&](const std::string& key) {
+    const auto i = text.find("  " + key + ":");
+    text.erase(i, text.find('\n', i) - i + 1);
+  };
+  cut("bending_stiffness_out");
+  const std::string bad = writeFile("cosserat_bad", text + "model: {type: cosserat}\n");
+  const std::string out = tempDir("cosserat_bad_out");
+  const auto r = runCli("static --robot " + bad + " --cables 1_1 --tension 5 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bending_stiffness_out"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // Dynamics on the cosserat model: refused with the key.
+  const std::string out2 = tempDir("cosserat_sim");
+  const auto s = runCli("simulate " + kPaper + "fig7a_step_cable11.yaml --set model.type=cosserat --out " + out2);
+  EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.err.find("model.type"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(out2));
 }
 
 }  // namespace

@@ -49,12 +49,15 @@ struct Module {
   double cable_distance = 0.0;     ///< d_k: distance between the module's two cables; each runs at
                                    ///< d_k/2 from the backbone in the bending plane [m]
   SheetSpec sheets;                ///< the sheets on the backbone (pcc model, `sheets` distribution)
+  double bending_stiffness_out = 0.0;  ///< cosserat: E I about the bending direction, out of the plane [N m^2]; 0: not given
+  double torsional_stiffness = 0.0;    ///< cosserat: G J about the tangent [N m^2]; 0: not given
 };
 
 /// Which model of the robot's mechanics the simulation, statics and controllers use.
 enum class ModelType {
   cc,   ///< one constant-curvature arc per module, the mass at the arc's centre of mass (the paper's model)
   pcc,  ///< piecewise constant curvature: `segments` arcs per module, distributed mass (models/pcc.hpp)
+  cosserat,  ///< a Kirchhoff rod with tendons, statics only in this version (models/cosserat.hpp)
 };
 
 /// How the pcc model distributes a module's mass along its arc.
@@ -69,6 +72,7 @@ struct ModelSpec {
   ModelType type = ModelType::cc;
   int segments = 1;  ///< pcc: sub-segments per module, >= 1 [-]
   MassDistribution mass_distribution = MassDistribution::automatic;
+  int nodes = 60;    ///< cosserat: Runge-Kutta steps per module, >= 1 [-]
 };
 
 /// A serial robot of N >= 1 constant-curvature modules, plus gravity.

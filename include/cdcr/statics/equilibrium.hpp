@@ -58,6 +58,7 @@ struct SweepPoint {
   double tension = 0.0;     ///< tension on every swept cable [N]
   Equilibrium equilibrium;  ///< continued from the previous point (the physical branch); q in the model's coordinates
   Eigen::VectorXd theta;    ///< the module bending angles at the equilibrium (N) [rad]
+  Eigen::VectorXd twist;    ///< cosserat: each module's twist, the integral of its torsional curvature (N) [rad]; else empty
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();  ///< robot tip [m]
   /// "ok"; "not_converged"; "unstable" (dK/dq not positive definite); or "multiple"
   /// (a solve from the upright pose found a different equilibrium: not unique).
@@ -67,6 +68,8 @@ struct SweepPoint {
 /// Sweeps the tension of the cables `cables` (0-based indices, all at the same value)
 /// over `tensions`, from the upright pose, continuing each solution from the last, on the
 /// robot's model, with an optional constant dead load `tip_force` [N, base frame] at the tip.
+/// For the cosserat model the solve is the rod's shooting (models/cosserat.hpp), continued along
+/// the sweep; equilibrium.q is then empty and `twist` holds the modules' twists.
 std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& cables, const std::vector<double>& tensions,
                                     const EquilibriumOptions& options = {},
                                     const Eigen::Vector3d& tip_force = Eigen::Vector3d::Zero());
