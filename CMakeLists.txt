@@ -13,12 +13,25 @@ option(CDCR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CDCR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CDCR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CDCR_BUILD_PYTHON "Build the Python module cdcr (pybind11) into build/python/cdcr" ON)
+option(CDCR_UNITY_BUILD "Compile the library, CLI, Python bindings and tests as a few unity translation units" ON)
 
 # ccache, when installed (scripts/install-deps.sh installs it), makes rebuilds and fresh
 # clones cheap; CCACHE_BASEDIR lets checkouts at different paths share the cache.
 find_program(CDCR_CCACHE ccache)
 if(CDCR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CDCR_CCACHE})
+endif()
+# Fresh builds: the library, the command line, the Python bindings and the tests each
+# compile as a few unity translation units (their files include the same heavy headers:
+# Eigen, fmt, CLI11, pybind11, GoogleTest, which are then parsed and instantiated once per
+# batch instead of once per file). A file whose internal names collide with another's opts
+# out with the source property SKIP_UNITY_BUILD_INCLUSION; -DCDCR_UNITY_BUILD=OFF compiles
+# every file on its own.
+set(CDCR_UNITY_BATCH 8)
+# No link-time optimisation unless asked for (-DCMAKE_INTERPROCEDURAL_OPTIMIZATION=ON): the
+# Python module's LTO link runs serially at the end of the build.
+if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 endif()
 
 # No -march=native: results must be bit-identical across machines of this kind.
@@ -76,7 +89,7 @@ add_library(cdcr
 )
 # Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
 # (std::allocator::construct was removed); this one file is C++17, its interface is plain.
-set_source_files_properties(src/integration/integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+set_source_files_properties(src/integration/integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17" SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(cdcr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cdcr PUBLIC Eigen3::Eigen fmt::fmt PRIVATE yaml-cpp nlohmann_json::nlohmann_json Pagmo::pagmo TBB::tbb)
 # The Python extension links the static library into a shared object.
@@ -108,6 +121,9 @@ add_executable(cdcr_cli
   apps/cdcr/cmd_track.cpp
 )
 set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
+if(CDCR_UNITY_BUILD)
+  set_target_properties(cdcr cdcr_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
+endif()
 target_link_libraries(cdcr_cli PRIVATE cdcr CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(CDCR_WITH_PYTHON)

@@ -17,14 +17,15 @@ build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DCDCR_BUILD_TESTS=ON -DCDCR_BUILD_BENCHMARKS=ON >/dev/null
 	@cmake --build $(BUILD) -j$(JOBS)
 
-# All tests: the optimised build, then the same suite under AddressSanitizer + UBSan.
+# All tests: the optimised build, then the same suite under AddressSanitizer + UBSan
+# (-g1: line tables, so every report names file and line, at less compile time than -g).
 test: test-release test-sanitize
 
 test-release: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
 test-sanitize: deps
-	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" \
 	  -DCDCR_SANITIZE=ON -DCDCR_BUILD_TESTS=ON -DCDCR_BUILD_BENCHMARKS=OFF >/dev/null
 	@cmake --build $(ASAN_BUILD) -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \

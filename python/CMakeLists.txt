@@ -36,6 +36,9 @@ pybind11_add_module(_cdcr
   ${doc_header})
 target_include_directories(_cdcr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(_cdcr PRIVATE cdcr)
+if(CDCR_UNITY_BUILD)
+  set_target_properties(_cdcr PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
+endif()
 set_target_properties(_cdcr PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
 
 # The pure-Python part, copied next to the extension (re-copied when a file changes).

@@ -29,6 +29,11 @@ add_executable(cdcr_tests
   cli/cli_track_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+if(CDCR_UNITY_BUILD)
+  set_target_properties(cdcr_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
+  # Helpers of the same name as another file's (errorOf, freshDir, kPaper): compiled alone.
+  set_source_files_properties(io/scenario_yaml_test.cpp cli/cli_track_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cdcr_tests PRIVATE CDCR_CLI_PATH="$<TARGET_FILE:cdcr_cli>"
                                              CDCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
