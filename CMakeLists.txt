@@ -48,7 +48,10 @@ endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+include(GNUInstallDirs)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)  # header-only parts: Odeint and its uBLAS
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -56,8 +59,14 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Pagmo REQUIRED)   # PSO, CMA-ES, DE, NSGA-II (controller tuning)
 find_package(TBB REQUIRED)     # pagmo's thread_bfe runs on TBB; we cap its thread count
 
-# --- the library -----------------------------------------------------------------------
-add_library(cdcr
+# The version is project()'s above and nowhere else: cdcr/version.hpp (the library, the
+# CLI's --version, the Python module's __version__) and the CMake package take it from here.
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/cdcr/version.hpp @ONLY)
+
+# --- the library: three components and an umbrella ---------------------------------------
+# cdcr::core: the robot, kinematics, dynamics, integration, simulation, control, statics,
+# trajectories and calibration, on Eigen, Boost (Odeint) and fmt only.
+add_library(cdcr_core
   src/model/robot.cpp
   src/model/data.cpp
   src/model/presets.cpp
@@ -67,33 +76,59 @@ add_library(cdcr
   src/integration/integrator.cpp
   src/simulation/inputs.cpp
   src/simulation/simulate.cpp
+  src/simulation/closed_loop.cpp
+  src/simulation/metrics.cpp
   src/statics/equilibrium.cpp
   src/calibration/calibration.cpp
   src/control/allocation.cpp
   src/control/controller.cpp
   src/control/fractional.cpp
   src/control/sampled_controller.cpp
-  src/simulation/closed_loop.cpp
-  src/simulation/metrics.cpp
   src/trajectory/trajectory.cpp
   src/trajectory/tracking.cpp
+)
+target_link_libraries(cdcr_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE Boost::headers)
+# Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
+# (std::allocator::construct was removed); this one file is C++17, its interface is plain.
+set_source_files_properties(src/integration/integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17" SKIP_UNITY_BUILD_INCLUSION ON)
+
+# cdcr::io: robot, scenario, comparison and track files in, result files out; yaml-cpp and
+# nlohmann-json stay inside (no public header includes them).
+add_library(cdcr_io
   src/io/robot_yaml.cpp
   src/io/scenario_yaml.cpp
   src/io/files.cpp
   src/io/results.cpp
   src/io/comparison.cpp
+  src/io/track_file.cpp
+)
+target_link_libraries(cdcr_io PUBLIC cdcr_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+
+# cdcr::tuning: controller tuning on pagmo2 and TBB, with its files.
+add_library(cdcr_tuning
   src/tuning/optimizer.cpp
   src/tuning/tuning.cpp
   src/io/tuning_yaml.cpp
-  src/io/track_file.cpp
 )
-# Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
-# (std::allocator::construct was removed); this one file is C++17, its interface is plain.
-set_source_files_properties(src/integration/integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17" SKIP_UNITY_BUILD_INCLUSION ON)
-target_include_directories(cdcr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cdcr PUBLIC Eigen3::Eigen fmt::fmt PRIVATE yaml-cpp nlohmann_json::nlohmann_json Pagmo::pagmo TBB::tbb)
-# The Python extension links the static library into a shared object.
-set_target_properties(cdcr PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(cdcr_tuning PUBLIC cdcr_io PRIVATE yaml-cpp nlohmann_json::nlohmann_json Pagmo::pagmo TBB::tbb)
+
+# cdcr::cdcr: everything.
+add_library(cdcr INTERFACE)
+target_link_libraries(cdcr INTERFACE cdcr_core cdcr_io cdcr_tuning)
+add_library(cdcr::cdcr ALIAS cdcr)
+
+foreach(component core io tuning)
+  add_library(cdcr::${component} ALIAS cdcr_${component})
+  target_include_directories(cdcr_${component} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                      $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # Static by default (-DBUILD_SHARED_LIBS=ON for shared ones); position independent, as
+  # the Python extension links them into a shared object.
+  set_target_properties(cdcr_${component} PROPERTIES EXPORT_NAME ${component} POSITION_INDEPENDENT_CODE ON)
+  if(CDCR_UNITY_BUILD)
+    set_target_properties(cdcr_${component} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
+  endif()
+endforeach()
 
 # The Python module is not built under the sanitizers (an ASan-instrumented extension
 # cannot be loaded into an uninstrumented interpreter).
@@ -122,15 +157,16 @@ add_executable(cdcr_cli
 )
 set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
 if(CDCR_UNITY_BUILD)
-  set_target_properties(cdcr cdcr_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
+  set_target_properties(cdcr_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
 endif()
 target_link_libraries(cdcr_cli PRIVATE cdcr CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(CDCR_WITH_PYTHON)
   add_subdirectory(python)
-  # `cdcr plot` runs `python -m cdcr.plot` from this build's python folder.
+  # `cdcr plot` runs `python -m cdcr.plot`, from a build tree with the build's package.
+  file(RELATIVE_PATH python_dir_from_exe ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CDCR_PYTHON_DIR})
   target_compile_definitions(cdcr_cli PRIVATE CDCR_PYTHON_EXECUTABLE="${Python_EXECUTABLE}"
-                                              CDCR_PYTHON_DIR="${CDCR_PYTHON_DIR}")
+                                              CDCR_PYTHON_DIR_FROM_EXE="${python_dir_from_exe}")
 endif()
 
 if(CDCR_BUILD_TESTS)

@@ -5,6 +5,7 @@
 #include <vector>
 #include <string>
 
+#include "cdcr/version.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
 
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   using namespace cdcr::cli;
   CLI::App app{"cdcr: modelling, simulation and control of cable-driven continuum robots"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("cdcr ") + cdcr::kVersion);
   const std::vector<Command> commands = {addEvalCommand(app), addInfoCommand(app), addSimulateCommand(app), addStaticCommand(app),
                                           addCalibrateCommand(app), addCompareCommand(app), addTuneCommand(app),
                                           addPlotCommand(app), addTrackCommand(app)};
@@ -21,6 +23,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string what = e.what();

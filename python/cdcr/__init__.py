@@ -22,6 +22,7 @@ import os as _os
 from . import _cdcr
 from ._cdcr import *  # noqa: F401,F403  (the bound library: Robot, preset, forward_dynamics, ...)
 from ._cdcr import InvalidParameter, ScenarioFile, Scenario, ClosedLoopScenario
+from ._cdcr import __version__  # the project's version (CMakeLists.txt), as `cdcr --version`
 
 __all__ = [n for n in dir(_cdcr) if not n.startswith("_")] + ["Run", "simulate", "simulate_closed_loop", "compare"]
 

@@ -1,5 +1,6 @@
 // Entry point of the compiled extension cdcr._cdcr (see bindings.hpp).
 #include "bindings.hpp"
+#include "cdcr/version.hpp"
 
 PYBIND11_MODULE(_cdcr, m) {
   m.doc() =
@@ -8,6 +9,7 @@ PYBIND11_MODULE(_cdcr, m) {
   // InvalidParameter derives from std::invalid_argument: in Python a ValueError subclass,
   // with the library's message (field and value) unchanged.
   py::register_exception<cdcr::InvalidParameter>(m, "InvalidParameter", PyExc_ValueError);
+  m.attr("__version__") = cdcr::kVersion;
   cdcr::python::bindModel(m);
   cdcr::python::bindKinematics(m);
   cdcr::python::bindDynamics(m);
