@@ -176,3 +176,29 @@ endif()
 if(CDCR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# --- install and export --------------------------------------------------------------------
+# `cmake --install build [--prefix P]`: headers, the component libraries with one export
+# set each (cdcr-<component>-targets.cmake), cdcrConfig.cmake and its version file, the
+# `cdcr` executable, the Python package (python/CMakeLists.txt) and the license.
+include(CMakePackageConfigHelpers)
+set(CDCR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cdcr)
+install(DIRECTORY include/cdcr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/cdcr/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cdcr)
+foreach(component core io tuning)
+  install(TARGETS cdcr_${component} EXPORT cdcr-${component}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT cdcr-${component} FILE cdcr-${component}-targets.cmake NAMESPACE cdcr:: DESTINATION ${CDCR_CMAKE_DIR})
+endforeach()
+install(TARGETS cdcr EXPORT cdcr-all)
+install(EXPORT cdcr-all FILE cdcr-targets.cmake NAMESPACE cdcr:: DESTINATION ${CDCR_CMAKE_DIR})
+configure_package_config_file(cmake/cdcrConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/cdcrConfig.cmake
+                              INSTALL_DESTINATION ${CDCR_CMAKE_DIR})
+# 0.x: a new minor version may break the interface.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cdcrConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cdcrConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cdcrConfigVersion.cmake
+        DESTINATION ${CDCR_CMAKE_DIR})
+install(TARGETS cdcr_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})

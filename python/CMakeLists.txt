@@ -55,3 +55,21 @@ add_custom_target(cdcr_python_files ALL DEPENDS ${py_outputs})
 add_dependencies(_cdcr cdcr_python_files)
 # `python` builds everything the package needs.
 add_custom_target(python DEPENDS _cdcr cdcr_python_files)
+
+# `cmake --install`: the package (the extension and the Python files) into the interpreter's
+# site directory under the installation prefix, found at install time so that
+# `cmake --install build --prefix P` follows P (cmake/python_site_dir.py: Debian's
+# /usr/local/lib/python3.X/dist-packages for /usr/local, <P>/lib/python3.X/site-packages
+# for a virtual environment or ~/.local); CDCR_PYTHON_INSTALL_DIR overrides it.
+set(CDCR_PYTHON_INSTALL_DIR "" CACHE PATH "Folder that receives the Python package cdcr/ on install (default: the site directory under the prefix)")
+install(CODE "
+  set(site \"${CDCR_PYTHON_INSTALL_DIR}\")
+  if(NOT site)
+    execute_process(COMMAND \"${Python_EXECUTABLE}\" \"${PROJECT_SOURCE_DIR}/cmake/python_site_dir.py\" \"\${CMAKE_INSTALL_PREFIX}\"
+                    OUTPUT_VARIABLE site OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  elseif(NOT IS_ABSOLUTE \"\${site}\")
+    set(site \"\${CMAKE_INSTALL_PREFIX}/\${site}\")
+  endif()
+  file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE FILE FILES ${cdcr_py_sources})
+  file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE SHARED_LIBRARY FILES \"$<TARGET_FILE:_cdcr>\")
+")

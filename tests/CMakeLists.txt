@@ -57,3 +57,8 @@ if(CDCR_WITH_PYTHON)
     ENVIRONMENT "PYTHONPATH=${CDCR_PYTHON_DIR};CDCR_CLI=$<TARGET_FILE:cdcr_cli>;CDCR_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg"
     TIMEOUT 300)
 endif()
+
+# The installed tree: a C++ consumer of cdcr::core and the installed Python package.
+if(NOT CDCR_SANITIZE)
+  add_subdirectory(install)
+endif()

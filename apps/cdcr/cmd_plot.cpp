@@ -1,10 +1,12 @@
 // cdcr plot: the figures of a run folder. Thin: the figures are drawn by the Python package
-// (python/cdcr/plot.py, matplotlib); this command runs `python3 -m cdcr.plot` with this
-// build's python folder on PYTHONPATH and passes the arguments through.
+// (python/cdcr/plot.py, matplotlib); this command runs `python3 -m cdcr.plot` and passes the
+// arguments through. From a build tree it puts the build's package (bin/../python) on
+// PYTHONPATH; an installed cdcr leaves the interpreter to find the installed package.
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -22,10 +24,15 @@ struct PlotOptions {
 };
 
 int runPlot(const PlotOptions& o) {
-#if defined(CDCR_PYTHON_EXECUTABLE) && defined(CDCR_PYTHON_DIR)
-  std::string path = CDCR_PYTHON_DIR;
-  if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += std::string(":") + old;
-  ::setenv("PYTHONPATH", path.c_str(), 1);
+#if defined(CDCR_PYTHON_EXECUTABLE) && defined(CDCR_PYTHON_DIR_FROM_EXE)
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path package = fs::read_symlink("/proc/self/exe", ec).parent_path() / CDCR_PYTHON_DIR_FROM_EXE;
+  if (!ec && fs::exists(package / "cdcr" / "__init__.py", ec)) {
+    std::string path = package.lexically_normal().string();
+    if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += std::string(":") + old;
+    ::setenv("PYTHONPATH", path.c_str(), 1);
+  }
   ::setenv("MPLBACKEND", "Agg", 1);
   std::vector<std::string> args = {CDCR_PYTHON_EXECUTABLE, "-m", o.index ? "cdcr.figures" : "cdcr.plot", o.run_dir};
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
