@@ -64,8 +64,9 @@ find_package(TBB REQUIRED)     # pagmo's thread_bfe runs on TBB; we cap its thre
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/cdcr/version.hpp @ONLY)
 
 # --- the library: three components and an umbrella ---------------------------------------
-# cdcr::core: the robot, kinematics, dynamics, integration, simulation, control, statics,
-# trajectories and calibration, on Eigen, Boost (Odeint) and fmt only.
+# cdcr::core: the robot, kinematics, dynamics, models and plants, integration, simulation,
+# control, statics, verification, trajectories and calibration, on Eigen, Boost (Odeint)
+# and fmt only.
 add_library(cdcr_core
   src/model/robot.cpp
   src/model/data.cpp
@@ -73,17 +74,23 @@ add_library(cdcr_core
   src/kinematics/kinematics.cpp
   src/kinematics/inverse_kinematics.cpp
   src/dynamics/dynamics.cpp
+  src/models/pcc.cpp
+  src/plant/plant.cpp
+  src/dynamics/modes.cpp
   src/integration/integrator.cpp
   src/simulation/inputs.cpp
   src/simulation/simulate.cpp
   src/simulation/closed_loop.cpp
   src/simulation/metrics.cpp
   src/statics/equilibrium.cpp
+  src/verification/verification.cpp
   src/calibration/calibration.cpp
   src/control/allocation.cpp
   src/control/controller.cpp
   src/control/fractional.cpp
   src/control/sampled_controller.cpp
+  src/control/continuous_controller.cpp
+  src/simulation/comparison.cpp
   src/trajectory/trajectory.cpp
   src/trajectory/tracking.cpp
 )
@@ -101,6 +108,8 @@ add_library(cdcr_io
   src/io/results.cpp
   src/io/comparison.cpp
   src/io/track_file.cpp
+  src/io/status.cpp
+  src/io/geometry_json.cpp
 )
 target_link_libraries(cdcr_io PUBLIC cdcr_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
@@ -154,6 +163,8 @@ add_executable(cdcr_cli
   apps/cdcr/cmd_tune.cpp
   apps/cdcr/cmd_plot.cpp
   apps/cdcr/cmd_track.cpp
+  apps/cdcr/cmd_verify.cpp
+  apps/cdcr/cmd_view.cpp
 )
 set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
 if(CDCR_UNITY_BUILD)
@@ -163,7 +174,9 @@ target_link_libraries(cdcr_cli PRIVATE cdcr CLI11::CLI11 nlohmann_json::nlohmann
 
 if(CDCR_WITH_PYTHON)
   add_subdirectory(python)
-  # `cdcr plot` runs `python -m cdcr.plot`, from a build tree with the build's package.
+  add_subdirectory(viewer)   # `cdcr view`: the page script (needs node and viewer/node_modules)
+  # `cdcr plot` and `cdcr view` run `python -m cdcr.<module>`, from a build tree with the
+  # build's package.
   file(RELATIVE_PATH python_dir_from_exe ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CDCR_PYTHON_DIR})
   target_compile_definitions(cdcr_cli PRIVATE CDCR_PYTHON_EXECUTABLE="${Python_EXECUTABLE}"
                                               CDCR_PYTHON_DIR_FROM_EXE="${python_dir_from_exe}")

@@ -56,7 +56,7 @@ add_dependencies(_cdcr cdcr_python_files)
 # `python` builds everything the package needs.
 add_custom_target(python DEPENDS _cdcr cdcr_python_files)
 
-# `cmake --install`: the package (the extension and the Python files) into the interpreter's
+# `cmake --install`: the package (the extension, the Python files and the viewer's script) into the interpreter's
 # site directory under the installation prefix, found at install time so that
 # `cmake --install build --prefix P` follows P (cmake/python_site_dir.py: Debian's
 # /usr/local/lib/python3.X/dist-packages for /usr/local, <P>/lib/python3.X/site-packages
@@ -72,4 +72,7 @@ install(CODE "
   endif()
   file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE FILE FILES ${cdcr_py_sources})
   file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE SHARED_LIBRARY FILES \"$<TARGET_FILE:_cdcr>\")
+  if(EXISTS \"${pkg_dir}/viewer.js\")   # the viewer's page script, when this build made it
+    file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE FILE FILES \"${pkg_dir}/viewer.js\")
+  endif()
 ")

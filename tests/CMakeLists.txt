@@ -7,32 +7,46 @@ add_executable(cdcr_tests
   kinematics/kinematics_test.cpp
   dynamics/dynamics_test.cpp
   dynamics/paper_closed_forms_test.cpp
+  models/pcc_test.cpp
+  verification/verification_test.cpp
+  plant/plant_test.cpp
+  cli/cli_models_test.cpp
+  dynamics/modes_test.cpp
   io/robot_yaml_test.cpp
   io/scenario_yaml_test.cpp
   io/comparison_test.cpp
+  io/unknown_keys_test.cpp
   integration/integrator_test.cpp
+  integration/divergence_bounds_test.cpp
   simulation/simulate_test.cpp
   statics/equilibrium_test.cpp
   cli/cli_simulate_test.cpp
   calibration/calibration_test.cpp
   control/allocation_test.cpp
   control/fractional_test.cpp
+  control/features_both_modes_test.cpp
   simulation/closed_loop_test.cpp
+  simulation/closed_loop_models_test.cpp
   simulation/metrics_test.cpp
+  simulation/metrics_cases_test.cpp
   cli/cli_eval_test.cpp
   tuning/optimizer_test.cpp
   tuning/tuning_test.cpp
+  tuning/seed_test.cpp
   kinematics/inverse_kinematics_test.cpp
   trajectory/trajectory_test.cpp
   trajectory/tracking_test.cpp
   io/track_file_test.cpp
   cli/cli_track_test.cpp
+  io/geometry_json_test.cpp
+  control/sampled_fopid_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(CDCR_UNITY_BUILD)
   set_target_properties(cdcr_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
-  # Helpers of the same name as another file's (errorOf, freshDir, kPaper): compiled alone.
-  set_source_files_properties(io/scenario_yaml_test.cpp cli/cli_track_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  # Helpers of the same name as another file's (errorOf, freshDir, kPaper, pid): compiled alone.
+  set_source_files_properties(io/scenario_yaml_test.cpp cli/cli_track_test.cpp io/comparison_test.cpp
+                              simulation/closed_loop_models_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cdcr_tests PRIVATE CDCR_CLI_PATH="$<TARGET_FILE:cdcr_cli>"
@@ -56,6 +70,19 @@ if(CDCR_WITH_PYTHON)
   set_tests_properties(python.pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CDCR_PYTHON_DIR};CDCR_CLI=$<TARGET_FILE:cdcr_cli>;CDCR_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg"
     TIMEOUT 300)
+endif()
+
+# The 3D viewer in headless Chromium (node's test runner, playwright-core from
+# viewer/node_modules, Debian's chromium): pages made by `cdcr view` from runs of every kind.
+if(CDCR_WITH_PYTHON AND CDCR_WITH_VIEWER)
+  find_program(CDCR_CHROMIUM chromium)
+  if(NOT CDCR_CHROMIUM)
+    set(CDCR_CHROMIUM /usr/bin/chromium)  # the test then fails and says so: scripts/install-deps.sh installs it
+  endif()
+  add_test(NAME viewer.browser COMMAND ${CDCR_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.test.mjs)
+  set_tests_properties(viewer.browser PROPERTIES
+    ENVIRONMENT "CDCR_CLI=$<TARGET_FILE:cdcr_cli>;CDCR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDCR_CHROMIUM=${CDCR_CHROMIUM}"
+    TIMEOUT 180)
 endif()
 
 # The installed tree: a C++ consumer of cdcr::core and the installed Python package.

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cstdlib>
+#include <filesystem>
 #include <cmath>
 #include <vector>
 
@@ -10,6 +12,11 @@
 #include "cdcr/model/presets.hpp"
 
 namespace cdcr::cli {
+
+std::string warningCount(const std::vector<std::string>& warnings) {
+  if (warnings.empty()) return "";
+  return fmt::format(" with {} warning{}", warnings.size(), warnings.size() == 1 ? "" : "s");
+}
 
 Eigen::VectorXd parseList(const std::string& flag, const std::string& text) {
   std::vector<double> values;
@@ -61,6 +68,19 @@ Robot RobotOptions::load() const {
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
+}
+
+void useBuildTreePythonPackage() {
+#if defined(CDCR_PYTHON_DIR_FROM_EXE)
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path package = fs::read_symlink("/proc/self/exe", ec).parent_path() / CDCR_PYTHON_DIR_FROM_EXE;
+  if (!ec && fs::exists(package / "cdcr" / "__init__.py", ec)) {
+    std::string path = package.lexically_normal().string();
+    if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += std::string(":") + old;
+    ::setenv("PYTHONPATH", path.c_str(), 1);
+  }
+#endif
 }
 
 }  // namespace cdcr::cli

@@ -4,8 +4,10 @@
 #include <iostream>
 #include <memory>
 
+#include "cdcr/control/sampled_controller.hpp"
 #include "cdcr/io/comparison.hpp"
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/geometry_json.hpp"
 #include "cdcr/io/results.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -18,19 +20,20 @@ struct CompareOptions {
 };
 
 int runCompare(const CompareOptions& o) {
-  io::ComparisonStudy study;
+  ComparisonStudy study;
   try {
     study = io::loadComparisonFile(o.file);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
-  const std::vector<io::ComparisonRow> rows = io::runComparison(study);
+  const std::vector<ComparisonRow> rows = runComparison(study);
   std::vector<std::pair<std::string, std::string>> files;
-  for (const io::ComparisonRow& r : rows) {  // every run's time series, for plots
+  for (const ComparisonRow& r : rows) {  // every run's time series, for plots
     const std::string dir = fmt::format("{}/runs/{}/{}", o.out, r.controller, r.scenario);
     const Table series = closedLoopSeries(r.setup, r.run);
     const RunSummary s = summarize(r.setup, series);
     files.push_back({dir + "/timeseries.csv", io::formatCsv(series)});
+    files.push_back({dir + "/geometry.json", io::geometryJson(r.setup.plant.robot)});
     files.push_back({dir + "/summary.json", io::simulationSummaryJson(r.setup.plant, r.run.plant, s, &r.setup, r.run.saturated)});
   }
   files.push_back({o.out + "/comparison.csv", io::comparisonCsv(rows)});
@@ -39,7 +42,10 @@ int runCompare(const CompareOptions& o) {
   io::writeFilesAtomically(files);
   std::cout << io::comparisonMarkdown(study, rows);
   int diverged = 0;
-  for (const io::ComparisonRow& r : rows) diverged += r.status != "ok";
+  for (const ComparisonRow& r : rows) diverged += r.status != RunStatus::Ok;
+  for (const ComparisonRow& r : rows)
+    for (const std::string& w : memoryWarnings(r.setup.controller, r.setup.plant.duration))
+      std::cerr << fmt::format("cdcr: warning: {} on {}: {}\n", r.controller, r.scenario, w);
   if (diverged) std::cerr << fmt::format("cdcr: {} of {} runs diverged (rows marked)\n", diverged, rows.size());
   return diverged ? kFailure : kOk;
 }
