@@ -13,12 +13,25 @@ option(CDCR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CDCR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CDCR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CDCR_BUILD_PYTHON "Build the Python module cdcr (pybind11) into build/python/cdcr" ON)
+option(CDCR_UNITY_BUILD "Compile the library, CLI, Python bindings and tests as a few unity translation units" ON)
 
 # ccache, when installed (scripts/install-deps.sh installs it), makes rebuilds and fresh
 # clones cheap; CCACHE_BASEDIR lets checkouts at different paths share the cache.
 find_program(CDCR_CCACHE ccache)
 if(CDCR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CDCR_CCACHE})
+endif()
+# Fresh builds: the library, the command line, the Python bindings and the tests each
+# compile as a few unity translation units (their files include the same heavy headers:
+# Eigen, fmt, CLI11, pybind11, GoogleTest, which are then parsed and instantiated once per
+# batch instead of once per file). A file whose internal names collide with another's opts
+# out with the source property SKIP_UNITY_BUILD_INCLUSION; -DCDCR_UNITY_BUILD=OFF compiles
+# every file on its own.
+set(CDCR_UNITY_BATCH 8)
+# No link-time optimisation unless asked for (-DCMAKE_INTERPROCEDURAL_OPTIMIZATION=ON): the
+# Python module's LTO link runs serially at the end of the build.
+if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 endif()
 
 # No -march=native: results must be bit-identical across machines of this kind.
@@ -35,7 +48,10 @@ endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+include(GNUInstallDirs)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)  # header-only parts: Odeint and its uBLAS
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -43,8 +59,15 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Pagmo REQUIRED)   # PSO, CMA-ES, DE, NSGA-II (controller tuning)
 find_package(TBB REQUIRED)     # pagmo's thread_bfe runs on TBB; we cap its thread count
 
-# --- the library -----------------------------------------------------------------------
-add_library(cdcr
+# The version is project()'s above and nowhere else: cdcr/version.hpp (the library, the
+# CLI's --version, the Python module's __version__) and the CMake package take it from here.
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/cdcr/version.hpp @ONLY)
+
+# --- the library: three components and an umbrella ---------------------------------------
+# cdcr::core: the robot, kinematics, dynamics, models and plants, integration, simulation,
+# control, statics, verification, trajectories and calibration, on Eigen, Boost (Odeint)
+# and fmt only.
+add_library(cdcr_core
   src/model/robot.cpp
   src/model/data.cpp
   src/model/presets.cpp
@@ -58,6 +81,8 @@ add_library(cdcr
   src/integration/integrator.cpp
   src/simulation/inputs.cpp
   src/simulation/simulate.cpp
+  src/simulation/closed_loop.cpp
+  src/simulation/metrics.cpp
   src/statics/equilibrium.cpp
   src/verification/verification.cpp
   src/calibration/calibration.cpp
@@ -66,30 +91,54 @@ add_library(cdcr
   src/control/fractional.cpp
   src/control/sampled_controller.cpp
   src/control/continuous_controller.cpp
-  src/simulation/closed_loop.cpp
-  src/simulation/metrics.cpp
   src/simulation/comparison.cpp
   src/trajectory/trajectory.cpp
   src/trajectory/tracking.cpp
+)
+target_link_libraries(cdcr_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE Boost::headers)
+# Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
+# (std::allocator::construct was removed); this one file is C++17, its interface is plain.
+set_source_files_properties(src/integration/integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17" SKIP_UNITY_BUILD_INCLUSION ON)
+
+# cdcr::io: robot, scenario, comparison and track files in, result files out; yaml-cpp and
+# nlohmann-json stay inside (no public header includes them).
+add_library(cdcr_io
   src/io/robot_yaml.cpp
   src/io/scenario_yaml.cpp
   src/io/files.cpp
   src/io/results.cpp
   src/io/comparison.cpp
+  src/io/track_file.cpp
   src/io/status.cpp
+  src/io/geometry_json.cpp
+)
+target_link_libraries(cdcr_io PUBLIC cdcr_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+
+# cdcr::tuning: controller tuning on pagmo2 and TBB, with its files.
+add_library(cdcr_tuning
   src/tuning/optimizer.cpp
   src/tuning/tuning.cpp
   src/io/tuning_yaml.cpp
-  src/io/track_file.cpp
-  src/io/geometry_json.cpp
 )
-# Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
-# (std::allocator::construct was removed); this one file is C++17, its interface is plain.
-set_source_files_properties(src/integration/integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
-target_include_directories(cdcr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cdcr PUBLIC Eigen3::Eigen fmt::fmt PRIVATE yaml-cpp nlohmann_json::nlohmann_json Pagmo::pagmo TBB::tbb)
-# The Python extension links the static library into a shared object.
-set_target_properties(cdcr PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(cdcr_tuning PUBLIC cdcr_io PRIVATE yaml-cpp nlohmann_json::nlohmann_json Pagmo::pagmo TBB::tbb)
+
+# cdcr::cdcr: everything.
+add_library(cdcr INTERFACE)
+target_link_libraries(cdcr INTERFACE cdcr_core cdcr_io cdcr_tuning)
+add_library(cdcr::cdcr ALIAS cdcr)
+
+foreach(component core io tuning)
+  add_library(cdcr::${component} ALIAS cdcr_${component})
+  target_include_directories(cdcr_${component} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                      $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # Static by default (-DBUILD_SHARED_LIBS=ON for shared ones); position independent, as
+  # the Python extension links them into a shared object.
+  set_target_properties(cdcr_${component} PROPERTIES EXPORT_NAME ${component} POSITION_INDEPENDENT_CODE ON)
+  if(CDCR_UNITY_BUILD)
+    set_target_properties(cdcr_${component} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
+  endif()
+endforeach()
 
 # The Python module is not built under the sanitizers (an ASan-instrumented extension
 # cannot be loaded into an uninstrumented interpreter).
@@ -119,14 +168,19 @@ add_executable(cdcr_cli
   apps/cdcr/cmd_view.cpp
 )
 set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
+if(CDCR_UNITY_BUILD)
+  set_target_properties(cdcr_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
+endif()
 target_link_libraries(cdcr_cli PRIVATE cdcr CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(CDCR_WITH_PYTHON)
   add_subdirectory(python)
   add_subdirectory(viewer)   # `cdcr view`: the page script (needs node and viewer/node_modules)
-  # `cdcr plot` runs `python -m cdcr.plot` from this build's python folder.
+  # `cdcr plot` and `cdcr view` run `python -m cdcr.<module>`, from a build tree with the
+  # build's package.
+  file(RELATIVE_PATH python_dir_from_exe ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CDCR_PYTHON_DIR})
   target_compile_definitions(cdcr_cli PRIVATE CDCR_PYTHON_EXECUTABLE="${Python_EXECUTABLE}"
-                                              CDCR_PYTHON_DIR="${CDCR_PYTHON_DIR}")
+                                              CDCR_PYTHON_DIR_FROM_EXE="${python_dir_from_exe}")
 endif()
 
 if(CDCR_BUILD_TESTS)
@@ -136,3 +190,29 @@ endif()
 if(CDCR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# --- install and export --------------------------------------------------------------------
+# `cmake --install build [--prefix P]`: headers, the component libraries with one export
+# set each (cdcr-<component>-targets.cmake), cdcrConfig.cmake and its version file, the
+# `cdcr` executable, the Python package (python/CMakeLists.txt) and the license.
+include(CMakePackageConfigHelpers)
+set(CDCR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cdcr)
+install(DIRECTORY include/cdcr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/cdcr/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cdcr)
+foreach(component core io tuning)
+  install(TARGETS cdcr_${component} EXPORT cdcr-${component}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT cdcr-${component} FILE cdcr-${component}-targets.cmake NAMESPACE cdcr:: DESTINATION ${CDCR_CMAKE_DIR})
+endforeach()
+install(TARGETS cdcr EXPORT cdcr-all)
+install(EXPORT cdcr-all FILE cdcr-targets.cmake NAMESPACE cdcr:: DESTINATION ${CDCR_CMAKE_DIR})
+configure_package_config_file(cmake/cdcrConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/cdcrConfig.cmake
+                              INSTALL_DESTINATION ${CDCR_CMAKE_DIR})
+# 0.x: a new minor version may break the interface.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cdcrConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cdcrConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cdcrConfigVersion.cmake
+        DESTINATION ${CDCR_CMAKE_DIR})
+install(TARGETS cdcr_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})

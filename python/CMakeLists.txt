@@ -37,6 +37,9 @@ pybind11_add_module(_cdcr
   ${doc_header})
 target_include_directories(_cdcr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(_cdcr PRIVATE cdcr)
+if(CDCR_UNITY_BUILD)
+  set_target_properties(_cdcr PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
+endif()
 set_target_properties(_cdcr PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
 
 # The pure-Python part, copied next to the extension (re-copied when a file changes).
@@ -53,3 +56,24 @@ add_custom_target(cdcr_python_files ALL DEPENDS ${py_outputs})
 add_dependencies(_cdcr cdcr_python_files)
 # `python` builds everything the package needs.
 add_custom_target(python DEPENDS _cdcr cdcr_python_files)
+
+# `cmake --install`: the package (the extension, the Python files and the viewer's script) into the interpreter's
+# site directory under the installation prefix, found at install time so that
+# `cmake --install build --prefix P` follows P (cmake/python_site_dir.py: Debian's
+# /usr/local/lib/python3.X/dist-packages for /usr/local, <P>/lib/python3.X/site-packages
+# for a virtual environment or ~/.local); CDCR_PYTHON_INSTALL_DIR overrides it.
+set(CDCR_PYTHON_INSTALL_DIR "" CACHE PATH "Folder that receives the Python package cdcr/ on install (default: the site directory under the prefix)")
+install(CODE "
+  set(site \"${CDCR_PYTHON_INSTALL_DIR}\")
+  if(NOT site)
+    execute_process(COMMAND \"${Python_EXECUTABLE}\" \"${PROJECT_SOURCE_DIR}/cmake/python_site_dir.py\" \"\${CMAKE_INSTALL_PREFIX}\"
+                    OUTPUT_VARIABLE site OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  elseif(NOT IS_ABSOLUTE \"\${site}\")
+    set(site \"\${CMAKE_INSTALL_PREFIX}/\${site}\")
+  endif()
+  file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE FILE FILES ${cdcr_py_sources})
+  file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE SHARED_LIBRARY FILES \"$<TARGET_FILE:_cdcr>\")
+  if(EXISTS \"${pkg_dir}/viewer.js\")   # the viewer's page script, when this build made it
+    file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE FILE FILES \"${pkg_dir}/viewer.js\")
+  endif()
+")

@@ -31,6 +31,11 @@ std::vector<int> parseCables(const std::string& flag, const std::string& text, i
 /// when warning lines follow it.
 std::string warningCount(const std::vector<std::string>& warnings);
 
+/// For the commands that run the Python package (plot, view): from a build tree, puts the
+/// build's package (bin/../python) first on PYTHONPATH; an installed cdcr, which has no such
+/// folder next to it, leaves the interpreter to find the installed package.
+void useBuildTreePythonPackage();
+
 /// --robot FILE / --preset NAME on a subcommand.
 struct RobotOptions {
   std::string file;

@@ -1,6 +1,6 @@
 // cdcr plot: the figures of a run folder. Thin: the figures are drawn by the Python package
-// (python/cdcr/plot.py, matplotlib); this command runs `python3 -m cdcr.plot` with this
-// build's python folder on PYTHONPATH and passes the arguments through.
+// (python/cdcr/plot.py, matplotlib); this command runs `python3 -m cdcr.plot` and passes the
+// arguments through (the build's package first on PYTHONPATH in a build tree: cli_util.hpp).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -22,10 +22,8 @@ struct PlotOptions {
 };
 
 int runPlot(const PlotOptions& o) {
-#if defined(CDCR_PYTHON_EXECUTABLE) && defined(CDCR_PYTHON_DIR)
-  std::string path = CDCR_PYTHON_DIR;
-  if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += std::string(":") + old;
-  ::setenv("PYTHONPATH", path.c_str(), 1);
+#if defined(CDCR_PYTHON_EXECUTABLE) && defined(CDCR_PYTHON_DIR_FROM_EXE)
+  useBuildTreePythonPackage();
   ::setenv("MPLBACKEND", "Agg", 1);
   std::vector<std::string> args = {CDCR_PYTHON_EXECUTABLE, "-m", o.index ? "cdcr.figures" : "cdcr.plot", o.run_dir};
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});

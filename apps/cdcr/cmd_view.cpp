@@ -1,8 +1,8 @@
 // cdcr view: one self-contained HTML file showing a run folder in 3D. Thin: the page is
 // assembled by the Python package (python/cdcr/viewer.py: the frames along the backbone come
 // from the library's kinematics through the Python module, the page script and three.js
-// are inlined); this command runs `python3 -m cdcr.viewer` with this build's python folder
-// on PYTHONPATH and passes the arguments through.
+// are inlined); this command runs `python3 -m cdcr.viewer` and passes the arguments through
+// (the build's package first on PYTHONPATH in a build tree: cli_util.hpp).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -23,10 +23,8 @@ struct ViewOptions {
 };
 
 int runView(const ViewOptions& o) {
-#if defined(CDCR_PYTHON_EXECUTABLE) && defined(CDCR_PYTHON_DIR)
-  std::string path = CDCR_PYTHON_DIR;
-  if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += std::string(":") + old;
-  ::setenv("PYTHONPATH", path.c_str(), 1);
+#if defined(CDCR_PYTHON_EXECUTABLE) && defined(CDCR_PYTHON_DIR_FROM_EXE)
+  useBuildTreePythonPackage();
   std::vector<std::string> args = {CDCR_PYTHON_EXECUTABLE, "-m", "cdcr.viewer", o.run_dir};
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
   if (!o.max_frames.empty()) args.insert(args.end(), {"--max-frames", o.max_frames});
