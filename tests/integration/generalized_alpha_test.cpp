@@ -9,7 +9,7 @@
 #include "cdcr/integration/integrator.hpp"
 
 namespace cdcr {
-namespace {
+namespace generalized_alpha_test {
 
 // x'' = -w^2 x, x(0) = 1, x'(0) = 0: x = cos(w t).
 OdeSystem oscillator(double w) {
@@ -168,5 +168,5 @@ TEST(GeneralizedAlpha, RhoInfOutsideItsRangeIsRejected) {
   }
 }
 
-}  // namespace
+}  // namespace generalized_alpha_test
 }  // namespace cdcr

@@ -17,7 +17,7 @@
 #include "cdcr/verification/verification.hpp"
 
 namespace cdcr {
-namespace {
+namespace cosserat_test {
 
 using Eigen::Vector3d;
 using Eigen::VectorXd;
@@ -179,5 +179,5 @@ TEST(Cosserat, Module1sTwistWhenBothModulesBendVanishesWithItsTorsionalStiffness
   EXPECT_LT(std::abs(rigid.twist[0]), 1e-3 * std::abs(soft.twist[0]));
 }
 
-}  // namespace
+}  // namespace cosserat_test
 }  // namespace cdcr
