@@ -13,6 +13,7 @@ option(CDCR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CDCR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CDCR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CDCR_BUILD_PYTHON "Build the Python module cdcr (pybind11) into build/python/cdcr" ON)
+option(CDCR_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (needs clang; make fuzz)" OFF)
 
 # ccache, when installed (scripts/install-deps.sh installs it), makes rebuilds and fresh
 # clones cheap; CCACHE_BASEDIR lets checkouts at different paths share the cache.
@@ -73,6 +74,11 @@ add_library(cdcr
   src/tuning/tuning.cpp
   src/io/tuning_yaml.cpp
   src/io/track_file.cpp
+  src/model/limits.cpp
+  src/io/input_file.cpp
+  src/io/number.cpp
+  src/io/output_dir.cpp
+  src/kinematics/model_range.cpp
 )
 # Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
 # (std::allocator::construct was removed); this one file is C++17, its interface is plain.
@@ -106,6 +112,7 @@ add_executable(cdcr_cli
   apps/cdcr/cmd_tune.cpp
   apps/cdcr/cmd_plot.cpp
   apps/cdcr/cmd_track.cpp
+  apps/cdcr/signals.cpp
 )
 set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
 target_link_libraries(cdcr_cli PRIVATE cdcr CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -123,4 +130,8 @@ if(CDCR_BUILD_TESTS)
 endif()
 if(CDCR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(CDCR_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include "cdcr/io/input_file.hpp"
+#include "cdcr/io/number.hpp"
 #include "cdcr/io/robot_yaml.hpp"
 #include "cdcr/model/presets.hpp"
 
@@ -20,16 +22,35 @@ Eigen::VectorXd parseList(const std::string& flag, const std::string& text) {
     const auto first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
     item = first == std::string::npos ? "" : item.substr(first, last - first + 1);
     double v = 0.0;
-    const char* end = item.data() + item.size();
-    const char* begin = item.data() + (item.size() > 1 && item[0] == '+' && item[1] != '-' ? 1 : 0);  // from_chars takes no '+'
-    const auto [ptr, ec] = std::from_chars(begin, end, v);
-    if (item.empty() || ec != std::errc() || ptr != end || !std::isfinite(v))
-      throw UsageError(fmt::format("{}: '{}' is not a finite number (in '{}')", flag, item, text));
+    if (io::parseNumber(item, v) != io::NumberStatus::Ok)
+      throw UsageError(text.size() > 80 ? fmt::format("{}: '{}' is not a finite number", flag, io::shortText(item, 80))
+                                        : fmt::format("{}: '{}' is not a finite number (in '{}')", flag, item, text));
     values.push_back(v);
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+double parseNumberOption(const std::string& flag, const std::string& text) {
+  double v = 0.0;
+  const io::NumberStatus s = io::parseNumber(text, v);
+  if (s != io::NumberStatus::Ok) throw UsageError(fmt::format("{}: {}", flag, io::numberProblem(s, text)));
+  return v;
+}
+
+std::string formatNumber(double v) { return fmt::format("{:.17g}", v); }
+
+CLI::Validator wholeNumberAtLeast(long lo) {
+  return CLI::Validator(
+      [lo](std::string& in) -> std::string {
+        long v = 0;
+        const io::NumberStatus s = io::parseWholeNumber(in, v);
+        if (s != io::NumberStatus::Ok) return io::numberProblem(io::NumberStatus::NotWhole, in);
+        if (v < lo) return fmt::format("must be >= {}, got {}", lo, v);
+        return {};
+      },
+      fmt::format("INT >= {}", lo));
 }
 
 std::vector<int> parseCables(const std::string& flag, const std::string& text, int ncables) {

@@ -24,6 +24,15 @@ class UsageError : public std::runtime_error {
 /// in the error message.
 Eigen::VectorXd parseList(const std::string& flag, const std::string& text);
 
+/// One number (io::parseNumber: the parser of every input); `flag` names the option.
+double parseNumberOption(const std::string& flag, const std::string& text);
+
+/// 17 significant digits: the text of a number that parses back to the same double.
+std::string formatNumber(double v);
+
+/// A CLI11 check: a whole number >= lo, with a short message ("--threads: must be >= 0, got -1").
+CLI::Validator wholeNumberAtLeast(long lo);
+
 /// "1_1,2_1" -> {0, 2}: cable names <module>_<1|2> of a robot with `ncables` cables.
 std::vector<int> parseCables(const std::string& flag, const std::string& text, int ncables);
 

@@ -7,6 +7,7 @@
 
 #include "cdcr/calibration/calibration.hpp"
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/robot_yaml.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -65,6 +66,7 @@ std::vector<std::string> splitNames(const std::string& s) {
 int runCalibrate(const CalibrateOptions& o) {
   const Robot robot = o.robot.load();
   const std::vector<TipMeasurement> data = readBench(o.data, robot);
+  io::OutputDir out("--out", o.out);  // checked and prepared before the fit
   CalibrationResult r;
   try {
     r = calibrate(robot, data, splitNames(o.fit));
@@ -92,10 +94,9 @@ int runCalibrate(const CalibrateOptions& o) {
   for (Eigen::Index i = 0; i < r.residuals.rows(); ++i)
     res += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g}\n", i + 1, r.residuals(i, 0), r.residuals(i, 1), r.residuals(i, 2),
                        r.residuals.row(i).norm());
-  std::vector<std::pair<std::string, std::string>> files = {{o.out + "/calibration.json", j.dump(2) + "\n"},
-                                                            {o.out + "/residuals.csv", res}};
-  if (r.converged) files.push_back({o.out + "/robot.yaml", io::robotToYaml(r.robot)});
-  io::writeFilesAtomically(files);
+  std::vector<std::pair<std::string, std::string>> files = {{"calibration.json", j.dump(2) + "\n"}, {"residuals.csv", res}};
+  if (r.converged) files.push_back({"robot.yaml", io::robotToYaml(r.robot)});
+  out.commit(files);
 
   std::cout << fmt::format("calibration on {} measurements: {}, rms residual {:.4g} m\n", data.size(),
                            r.converged ? "converged" : "NOT converged", r.rms);

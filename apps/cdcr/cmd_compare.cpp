@@ -6,8 +6,10 @@
 
 #include "cdcr/io/comparison.hpp"
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/results.hpp"
 #include "cli_util.hpp"
+#include "signals.hpp"
 #include "commands.hpp"
 
 namespace cdcr::cli {
@@ -24,20 +26,29 @@ int runCompare(const CompareOptions& o) {
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
-  const std::vector<io::ComparisonRow> rows = io::runComparison(study);
+  io::OutputDir out("--out", o.out);  // checked and prepared before the runs
+  const std::vector<io::ComparisonRow> rows = io::runComparison(study, &stopRequested());
   std::vector<std::pair<std::string, std::string>> files;
   for (const io::ComparisonRow& r : rows) {  // every run's time series, for plots
-    const std::string dir = fmt::format("{}/runs/{}/{}", o.out, r.controller, r.scenario);
+    const std::string dir = fmt::format("runs/{}/{}", r.controller, r.scenario);
     const Table series = closedLoopSeries(r.setup, r.run);
     const RunSummary s = summarize(r.setup, series);
     files.push_back({dir + "/timeseries.csv", io::formatCsv(series)});
     files.push_back({dir + "/summary.json", io::simulationSummaryJson(r.setup.plant, r.run.plant, s, &r.setup, r.run.saturated)});
   }
-  files.push_back({o.out + "/comparison.csv", io::comparisonCsv(rows)});
-  files.push_back({o.out + "/comparison.md", io::comparisonMarkdown(study, rows)});
-  files.push_back({o.out + "/comparison.json", io::comparisonJson(study, rows)});
-  io::writeFilesAtomically(files);
+  files.push_back({"comparison.csv", io::comparisonCsv(rows)});
+  files.push_back({"comparison.md", io::comparisonMarkdown(study, rows)});
+  files.push_back({"comparison.json", io::comparisonJson(study, rows)});
+  out.commit(files);
   std::cout << io::comparisonMarkdown(study, rows);
+  const std::size_t planned = study.controllers.size() * study.scenarios.size();
+  if (stopRequested()) {
+    std::size_t done = 0;
+    for (const io::ComparisonRow& r : rows) done += r.status != "interrupted";
+    std::cerr << fmt::format("cdcr: compare: stopped by {} after {} of {} runs (those done are in {})\n", stopSignalName(), done,
+                             planned, o.out);
+    return kFailure;
+  }
   int diverged = 0;
   for (const io::ComparisonRow& r : rows) diverged += r.status != "ok";
   if (diverged) std::cerr << fmt::format("cdcr: {} of {} runs diverged (rows marked)\n", diverged, rows.size());

@@ -7,6 +7,7 @@
 
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
+#include "cdcr/kinematics/model_range.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
 
@@ -46,6 +47,8 @@ int runEval(const EvalOptions& o) {
   for (Eigen::Index i = 0; i < F.size(); ++i)
     if (F[i] < 0.0) throw UsageError(fmt::format("--tensions: cable {} has {} N, but cables can only pull (>= 0)", cableName(static_cast<int>(i)), F[i]));
 
+  if (const std::string why = outsideModelRange(robot, q); !why.empty())
+    std::cerr << "cdcr: warning: " << why << ": a cable length is negative, the numbers describe no robot\n";
   Data data(robot);
   const Eigen::VectorXd Q = generalizedForce(robot, F);
   const Eigen::VectorXd qdd = forwardDynamics(robot, data, q, qd, Q);  // also fills M, c, K

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cdcr/io/output_dir.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
 
@@ -18,10 +19,11 @@ namespace {
 
 struct PlotOptions {
   std::string run_dir, out, format, robot;
-  bool index = false;
+  bool index = false, out_given = false;
 };
 
 int runPlot(const PlotOptions& o) {
+  if (o.out_given) io::OutputDir::check("--out", o.out);  // the checks of every --out that need nothing created
 #if defined(CDCR_PYTHON_EXECUTABLE) && defined(CDCR_PYTHON_DIR)
   std::string path = CDCR_PYTHON_DIR;
   if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += std::string(":") + old;
@@ -51,7 +53,7 @@ Command addPlotCommand(CLI::App& app) {
   auto o = std::make_shared<PlotOptions>();
   CLI::App* sub = app.add_subcommand("plot", "Figures of a run folder (matplotlib, via python3 -m cdcr.plot)");
   sub->add_option("run_dir", o->run_dir, "A folder written by simulate, static, compare, track, tune, ...")->required();
-  sub->add_option("--out", o->out, "Folder for the figures (default RUN_DIR/figures)");
+  sub->add_option("--out", o->out, "Folder for the figures (default RUN_DIR/figures)")->each([o](const std::string&) { o->out_given = true; });
   sub->add_option("--format", o->format, "Comma-separated image formats (default png,pdf)");
   sub->add_option("--robot", o->robot, "Robot file for the 3D drawings (default: the preset the run names)");
   sub->add_flag("--index", o->index, "RUN_DIR holds many runs (e.g. out/paper): all figures and an index.md");

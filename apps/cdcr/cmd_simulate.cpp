@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/results.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "cli_util.hpp"
@@ -15,19 +16,21 @@ namespace {
 
 struct SimulateOptions {
   std::string scenario, out, duration, dt_out;
+  bool duration_given = false, dt_out_given = false;  // an empty value is an error, not "unset"
   std::vector<std::string> sets;
 };
 
 int runSimulate(const SimulateOptions& o) {
   std::vector<std::string> overrides = o.sets;
-  if (!o.duration.empty()) overrides.push_back("duration=" + o.duration);
-  if (!o.dt_out.empty()) overrides.push_back("output.dt=" + o.dt_out);
+  if (o.duration_given) overrides.push_back("duration=" + formatNumber(parseNumberOption("--duration", o.duration)));
+  if (o.dt_out_given) overrides.push_back("output.dt=" + formatNumber(parseNumberOption("--dt-out", o.dt_out)));
   io::ScenarioFile file;
   try {
     file = io::loadScenario(o.scenario, overrides);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
+  io::OutputDir out("--out", o.out);  // checked and prepared before the run
   const Scenario& sc = file.plant;
   Trajectory tr;
   Table series;
@@ -45,7 +48,7 @@ int runSimulate(const SimulateOptions& o) {
     summary = summarize(sc, series);
     json = io::simulationSummaryJson(sc, tr, summary);
   }
-  io::writeFilesAtomically({{o.out + "/timeseries.csv", io::formatCsv(series)}, {o.out + "/summary.json", json}});
+  out.commit({{"timeseries.csv", io::formatCsv(series)}, {"summary.json", json}});
   const auto& st = tr.integration.stats;
   if (tr.integration.status != IntegrationStatus::Ok) {
     std::cerr << fmt::format("cdcr: {}: diverged: {} (results up to then in {})\n", sc.name, tr.integration.message, o.out);
@@ -63,8 +66,8 @@ Command addSimulateCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("simulate", "Run a scenario file; write timeseries.csv and summary.json");
   sub->add_option("scenario", o->scenario, "Scenario file (YAML, see docs/scenario-file.md)")->required();
   sub->add_option("--out", o->out, "Output folder (created if missing)")->required();
-  sub->add_option("--duration", o->duration, "Override the duration [s]");
-  sub->add_option("--dt-out", o->dt_out, "Override the output grid spacing [s]");
+  sub->add_option("--duration", o->duration, "Override the duration [s]")->each([o](const std::string&) { o->duration_given = true; });
+  sub->add_option("--dt-out", o->dt_out, "Override the output grid spacing [s]")->each([o](const std::string&) { o->dt_out_given = true; });
   sub->add_option("--set", o->sets, "Override any key: key.path=value (repeatable), e.g. integrator.rtol=1e-8");
   return {sub, [o] { return runSimulate(*o); }};
 }

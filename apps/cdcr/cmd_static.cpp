@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/statics/equilibrium.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -44,6 +45,7 @@ int runStatic(const StaticOptions& o) {
   const std::vector<double> tensions = parseRange("--tension", o.tension);
   for (double t : tensions)
     if (t < 0) throw UsageError(fmt::format("--tension: {} N is negative, but cables can only pull", t));
+  io::OutputDir out("--out", o.out);  // checked and prepared before the sweep
   const std::vector<SweepPoint> sweep = staticSweep(robot, cables, tensions);
 
   const int n = robot.nq();
@@ -61,7 +63,7 @@ int runStatic(const StaticOptions& o) {
       std::cerr << fmt::format("cdcr: tension {} N: {}\n", p.tension, p.status);
     }
   }
-  io::writeFilesAtomically({{o.out + "/static.csv", csv}});
+  out.commit({{"static.csv", csv}});
   std::cout << fmt::format("static: {} points, {} flagged -> {}/static.csv\n", sweep.size(), flagged, o.out);
   return kOk;
 }

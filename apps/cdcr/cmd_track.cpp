@@ -6,8 +6,10 @@
 #include <memory>
 
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/track_file.hpp"
 #include "cli_util.hpp"
+#include "signals.hpp"
 #include "commands.hpp"
 
 namespace cdcr::cli {
@@ -26,19 +28,25 @@ int runTrack(const TrackOptions& o) {
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
+  io::OutputDir out("--out", o.out);  // checked and prepared before the run
+  f.scenario.plant.integrator.stop = &stopRequested();  // SIGINT/SIGTERM: stop and write what is done
   const TrackingScenario& ts = f.scenario;
   const TrackingRun run = simulateTracking(ts);
   const Table series = trackingSeries(ts, run);
   const TrackingSummary summary = summarizeTracking(ts, series);
-  std::vector<std::pair<std::string, std::string>> files = {{o.out + "/timeseries.csv", io::formatCsv(series)},
-                                                            {o.out + "/summary.json", io::trackingSummaryJson(f, run, summary)}};
-  if (o.workspace) {
+  std::vector<std::pair<std::string, std::string>> files = {{"timeseries.csv", io::formatCsv(series)},
+                                                            {"summary.json", io::trackingSummaryJson(f, run, summary)}};
+  if (o.workspace && !stopRequested()) {
     const Eigen::VectorXd limits = f.ik.limits.size() ? f.ik.limits : defaultJointLimits(ts.plant.robot);
-    files.emplace_back(o.out + "/workspace.csv",
+    files.emplace_back("workspace.csv",
                        io::formatCsv(io::workspaceTable(ts.plant.robot, sampleWorkspace(ts.plant.robot, limits, f.workspace_samples))));
   }
-  io::writeFilesAtomically(files);
+  out.commit(files);
   const IntegrationResult& ig = run.run.plant.integration;
+  if (ig.status == IntegrationStatus::Interrupted) {
+    std::cerr << fmt::format("cdcr: {}: stopped by {}: {} (results up to then in {})\n", ts.plant.name, stopSignalName(), ig.message, o.out);
+    return kFailure;
+  }
   if (ig.status != IntegrationStatus::Ok) {
     std::cerr << fmt::format("cdcr: {}: diverged: {} (results up to then in {})\n", ts.plant.name, ig.message, o.out);
     return kFailure;

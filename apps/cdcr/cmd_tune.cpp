@@ -2,23 +2,20 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <atomic>
-#include <csignal>
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <thread>
 
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/tuning_yaml.hpp"
 #include "cli_util.hpp"
+#include "signals.hpp"
 #include "commands.hpp"
 
 namespace cdcr::cli {
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void onInterrupt(int) { g_stop.store(true); }
 
 struct TuneOptions {
   std::string file, out;
@@ -43,19 +40,15 @@ int runTune(const TuneOptions& o) {
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
+  io::OutputDir out("--out", o.out);  // checked and prepared before the optimisation
   const tuning::TuningSpec& spec = file.spec;
   const int threads = spec.threads > 0 ? spec.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const bool tty = isatty(STDERR_FILENO) == 1;
   std::cerr << fmt::format("cdcr tune: {} ({}, population {}, {} generations, {} scenarios, {} parameters, seed {}, {} threads)\n",
                            spec.name, tuning::algorithmName(spec.algorithm.kind), spec.algorithm.population, spec.budget.generations,
                            spec.scenarios.size(), spec.parameters.size(), spec.seed, threads);
-  g_stop = false;
-  // The first Ctrl-C asks for a clean stop; SA_RESETHAND makes a second one kill as usual.
-  struct sigaction action {}, previous {};
-  action.sa_handler = onInterrupt;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &action, &previous);
+  // The first SIGINT or SIGTERM (caught since the start of main: signals.hpp) asks for a
+  // clean stop after the current generation; a second one ends the process as usual.
   auto progress = [&](const tuning::GenerationRecord& r, double left) {
     const double rate = r.wall_time > 0 ? r.evaluations / r.wall_time : 0.0;
     const std::string line = fmt::format("gen {:>4}/{}  best {:.6g}  mean {:.6g}  {} evals  {:.1f} evals/s  {} left", r.generation,
@@ -65,29 +58,26 @@ int runTune(const TuneOptions& o) {
     else
       std::cerr << line << "\n";
   };
-  tuning::TuningResult result;
-  try {
-    result = tuning::tune(spec, progress, &g_stop);
-  } catch (...) {
-    sigaction(SIGINT, &previous, nullptr);
-    throw;
-  }
-  sigaction(SIGINT, &previous, nullptr);
+  const tuning::TuningResult result = tuning::tune(spec, progress, &stopRequested());
   if (tty) std::cerr << "\n";
   if (result.run.best_x.empty()) {
-    std::cerr << "cdcr tune: interrupted before the first generation completed; nothing written\n";
+    std::cerr << fmt::format("cdcr tune: stopped by {} before the first generation completed; nothing written\n",
+                             stopSignalName().empty() ? "a signal" : stopSignalName());
     return kFailure;
   }
   std::vector<std::pair<std::string, std::string>> files;
-  files.push_back({o.out + "/best.json", io::tuningBestJson(file, result)});
-  files.push_back({o.out + "/run.json", io::tuningRunJson(file, result, threads)});
-  files.push_back({o.out + "/history.csv", io::tuningHistoryCsv(result)});
-  if (spec.algorithm.kind == tuning::Algorithm::Nsga2) files.push_back({o.out + "/pareto.csv", io::tuningParetoCsv(file, result)});
+  files.push_back({"best.json", io::tuningBestJson(file, result)});
+  files.push_back({"run.json", io::tuningRunJson(file, result, threads)});
+  files.push_back({"history.csv", io::tuningHistoryCsv(result)});
+  if (spec.algorithm.kind == tuning::Algorithm::Nsga2) files.push_back({"pareto.csv", io::tuningParetoCsv(file, result)});
   const ControllerSpec tuned = tuning::withParameters(spec.scenarios[0].scenario.controller, spec.parameters, result.run.best_x);
   for (std::size_t i = 0; i < spec.scenarios.size(); ++i)
-    files.push_back({fmt::format("{}/tuned/{}.yaml", o.out, spec.scenarios[i].name), io::tunedScenarioYaml(file, i, tuned)});
-  files.push_back({o.out + "/tuned_compare.yaml", io::tunedComparisonYaml(file, tuned)});
-  io::writeFilesAtomically(files);
+    files.push_back({fmt::format("tuned/{}.yaml", spec.scenarios[i].name), io::tunedScenarioYaml(file, i, tuned)});
+  files.push_back({"tuned_compare.yaml", io::tunedComparisonYaml(file, tuned)});
+  out.commit(files);
+  if (result.run.stopped_by == "interrupted")
+    std::cerr << fmt::format("cdcr tune: stopped by {} after {} generations; the best so far is in {}\n",
+                             stopSignalName().empty() ? "a signal" : stopSignalName(), result.run.generations, o.out);
 
   std::cout << fmt::format("{}: {} after {} generations, {} evaluations in {:.1f} s ({:.1f} evaluations/s)\n", spec.name,
                            result.run.stopped_by == "generations" ? "done" : "stopped by " + result.run.stopped_by, result.run.generations,
@@ -110,7 +100,7 @@ Command addTuneCommand(CLI::App& app) {
   sub->add_option("--out", o->out, "Output folder: best.json, run.json, history.csv, pareto.csv (NSGA-II), tuned/*.yaml, tuned_compare.yaml")
       ->required();
   sub->add_option("--seed", o->seed, "Seed (overrides the file's `seed`)")->check(CLI::Range(0L, 4294967295L));
-  sub->add_option("--threads", o->threads, "Threads (overrides the file's `threads`; 0: every core)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", o->threads, "Threads (overrides the file's `threads`; 0: every core)")->check(wholeNumberAtLeast(0));
   sub->add_option("--set", o->set, "Override a key of the tuning file: key.path=value (YAML value); repeatable");
   return {sub, [o] { return runTune(*o); }};
 }

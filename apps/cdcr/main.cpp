@@ -7,9 +7,11 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "signals.hpp"
 
 int main(int argc, char** argv) {
   using namespace cdcr::cli;
+  installStopHandlers();  // first: a SIGINT/SIGTERM in the first milliseconds is not lost
   CLI::App app{"cdcr: modelling, simulation and control of cable-driven continuum robots"};
   app.require_subcommand(1);
   const std::vector<Command> commands = {addEvalCommand(app), addInfoCommand(app), addSimulateCommand(app), addStaticCommand(app),
@@ -30,7 +32,10 @@ int main(int argc, char** argv) {
   }
   try {
     for (const Command& c : commands)
-      if (c.app->parsed()) return c.run();
+      if (c.app->parsed()) {
+        armStop(c.app->get_name());  // tune, compare, track stop cleanly; the others end at a signal
+        return c.run();
+      }
   } catch (const UsageError& e) {
     std::cerr << "cdcr: " << e.what() << "\n";
     return kUsage;

@@ -58,6 +58,7 @@ void bindControl(py::module_& m) {
       "allocate_tensions",
       [](const Robot& robot, const Eigen::VectorXd& u, const AllocationOptions& options) {
         checkSize("u", u.size(), robot.nq());
+        checkFinite("u", u);
         TensionAllocator allocator(robot, options);
         Eigen::VectorXd F(robot.ncables());
         const bool saturated = allocator.allocate(u, F);

@@ -6,8 +6,11 @@ namespace cdcr::python {
 namespace {
 
 void checkState(const Robot& robot, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  robot.validate();  // a robot edited after construction
   checkSize("q", q.size(), robot.nq());
   checkSize("qd", qd.size(), robot.nq());
+  checkFinite("q", q);
+  checkFinite("qd", qd);
 }
 
 /// Q from exactly one of Q [N m] (N values) or tensions [N] (2N values); zero if neither.
@@ -20,6 +23,7 @@ Eigen::VectorXd generalizedForces(const Robot& robot, const std::optional<Eigen:
   }
   if (Q) {
     checkSize("Q", Q->size(), robot.nq());
+    checkFinite("Q", *Q);
     return *Q;
   }
   return Eigen::VectorXd::Zero(robot.nq());
@@ -39,6 +43,7 @@ void bindDynamics(py::module_& m) {
       "mass_matrix",
       [](const Robot& robot, const Eigen::VectorXd& q) {
         checkSize("q", q.size(), robot.nq());
+        checkFinite("q", q);
         Data data(robot);
         return Eigen::MatrixXd(computeMassMatrix(robot, data, q));
       },
@@ -55,6 +60,7 @@ void bindDynamics(py::module_& m) {
       "potential_forces",
       [](const Robot& robot, const Eigen::VectorXd& q) {
         checkSize("q", q.size(), robot.nq());
+        checkFinite("q", q);
         Data data(robot);
         return Eigen::VectorXd(computePotentialForces(robot, data, q));
       },
@@ -147,6 +153,7 @@ void bindDynamics(py::module_& m) {
       "potential_energy",
       [](const Robot& robot, const Eigen::VectorXd& q) {
         checkSize("q", q.size(), robot.nq());
+        checkFinite("q", q);
         Data data(robot);
         return potentialEnergy(robot, data, q);
       },
@@ -162,6 +169,7 @@ void bindDynamics(py::module_& m) {
       "stiffness_matrix",
       [](const Robot& robot, const Eigen::VectorXd& q) {
         checkSize("q", q.size(), robot.nq());
+        checkFinite("q", q);
         Data data(robot);
         return Eigen::MatrixXd(computeStiffnessMatrix(robot, data, q));
       },

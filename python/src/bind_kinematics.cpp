@@ -5,7 +5,11 @@
 namespace cdcr::python {
 namespace {
 
-void checkQ(const Robot& robot, const Eigen::VectorXd& q) { checkSize("q", q.size(), robot.nq()); }
+void checkQ(const Robot& robot, const Eigen::VectorXd& q) {
+  robot.validate();  // a robot edited after construction
+  checkSize("q", q.size(), robot.nq());
+  checkFinite("q", q);
+}
 
 void checkModule(const Robot& robot, int k) {
   if (k < 0 || k >= robot.nq())

@@ -40,6 +40,10 @@ void bindTrajectory(py::module_& m);
 /// column order of the CSV files the CLI writes.
 py::dict tableToDict(const Table& table);
 
+/// Throws std::invalid_argument (Python: ValueError) naming `what` if an entry of v is not
+/// finite (the check the CLI makes of every number it reads).
+void checkFinite(const char* what, const Eigen::Ref<const Eigen::MatrixXd>& v);
+
 /// Throws std::invalid_argument (Python: ValueError) naming `what` if v.size() != n.
 void checkSize(const char* what, Eigen::Index size, Eigen::Index n);
 

@@ -1,6 +1,8 @@
 // Entry point of the compiled extension cdcr._cdcr (see bindings.hpp).
 #include "bindings.hpp"
 
+#include <cmath>
+
 PYBIND11_MODULE(_cdcr, m) {
   m.doc() =
       "cdcr._cdcr: compiled bindings of the cdcr C++ library (SI units throughout). "
@@ -30,6 +32,14 @@ py::dict tableToDict(const Table& table) {
     d[py::str(table.names[j])] = a;
   }
   return d;
+}
+
+void checkFinite(const char* what, const Eigen::Ref<const Eigen::MatrixXd>& v) {
+  for (Eigen::Index j = 0; j < v.cols(); ++j)
+    for (Eigen::Index i = 0; i < v.rows(); ++i)
+      if (!std::isfinite(v(i, j)))
+        throw std::invalid_argument(std::string(what) + ": must be finite, got " + std::to_string(v(i, j)) + " at index " +
+                                    std::to_string(v.cols() == 1 ? i : i * v.cols() + j));
 }
 
 void checkSize(const char* what, Eigen::Index size, Eigen::Index n) {

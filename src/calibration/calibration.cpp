@@ -12,6 +12,7 @@
 
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
+#include "cdcr/kinematics/model_range.hpp"
 #include "cdcr/statics/equilibrium.hpp"
 
 namespace cdcr {
@@ -96,8 +97,9 @@ struct Problem {
     for (std::size_t m = 0; m < data.size(); ++m) {
       const Eigen::VectorXd Q = generalizedForce(r, data[m].tensions);
       const Equilibrium eq = solveEquilibrium(r, d, Q, guess);
-      if (!eq.converged) return false;
+      if (!eq.converged || !outsideModelRange(r, eq.q).empty()) return false;  // no equilibrium of the robot
       f.segment<3>(3 * m) = tipPose(r, eq.q).position + offset - data[m].tip;
+      if (!f.segment<3>(3 * m).allFinite()) return false;  // extreme data (a tip at 1e308 m): no usable residual
       guess = eq.q;  // warm start the next row the same way with and without the Jacobian
       if (!J) continue;
       const Eigen::Matrix<double, 6, Eigen::Dynamic> Jt = backboneJacobian(r, eq.q, n - 1, r.modules.back().length);
@@ -121,6 +123,7 @@ struct Problem {
         }
         J->block<3, 1>(3 * m, i) = -Jt.topRows<3>() * lu.solve(dK);
       }
+      if (!J->middleRows(3 * m, 3).allFinite()) return false;
     }
     return true;
   }
@@ -195,9 +198,24 @@ CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement
 
   Eigen::VectorXd f(m);
   Eigen::MatrixXd J(m, p);
-  if (!problem.evaluate(x, f, &J)) {
+  if (!x.allFinite() || !problem.evaluate(x, f, &J) || !std::isfinite(f.squaredNorm())) {
     res.converged = false;
-    res.message += "; the model has no equilibrium at the final parameters";
+    // Name the first measurement the model cannot reproduce (extreme data: a tension of 1e200 N, a tip at 1e308 m).
+    std::size_t bad = 0;
+    for (; bad < data.size(); ++bad) {
+      const std::vector<TipMeasurement> one = {data[bad]};
+      Eigen::VectorXd f1(3);
+      if (!Problem{robot, one, params}.evaluate(x.allFinite() ? x : res.initial, f1, nullptr) || !std::isfinite(f1.squaredNorm())) break;
+    }
+    res.message += bad < data.size() ? fmt::format("; data row {}: the model has no equilibrium within its range (|theta| < 2 l/d) for "
+                                                   "these tensions, or no finite residual to this tip",
+                                                   bad + 1)
+                                     : "; the model has no equilibrium (or no finite residual) at the final parameters";
+    res.std_errors = Eigen::VectorXd::Constant(p, std::numeric_limits<double>::infinity());
+    res.covariance = Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::infinity());
+    res.residuals = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(data.size()), 3);
+    res.rms = std::numeric_limits<double>::infinity();
+    problem.apply(x.allFinite() ? x : res.initial, res.robot, res.offset);
     res.values = x;
     return res;
   }
@@ -208,6 +226,13 @@ CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement
   const double s2 = f.squaredNorm() / (m - p);
   // Scale-free identifiability check: the correlation form of J^T J must be well conditioned.
   const Eigen::MatrixXd JtJ = J.transpose() * J;
+  if (!JtJ.allFinite() || !std::isfinite(s2)) {  // finite but extreme data overflow the normal equations
+    res.converged = false;
+    res.message = "the data are too extreme for the normal equations (J^T J overflows): check the units of the bench file";
+    res.std_errors = Eigen::VectorXd::Constant(p, std::numeric_limits<double>::infinity());
+    res.covariance = Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::infinity());
+    return res;
+  }
   const Eigen::VectorXd scale = JtJ.diagonal().cwiseSqrt();
   Eigen::MatrixXd R = JtJ;
   for (int a = 0; a < p; ++a)

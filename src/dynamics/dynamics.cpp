@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <limits>
 
 #include "../kinematics/local_geometry.hpp"
@@ -159,9 +160,14 @@ double potentialEnergy(const Robot& robot, Data& data, Eigen::Ref<const Eigen::V
 }
 
 Eigen::VectorXd generalizedForce(const Robot& robot, Eigen::Ref<const Eigen::VectorXd> F) {
+  robot.validate();
   if (F.size() != robot.ncables())
     throw std::invalid_argument(
         fmt::format("tensions: expected {} values (two per module), got {}", robot.ncables(), F.size()));
+  for (Eigen::Index i = 0; i < F.size(); ++i)  // the check of cdcr eval --tensions, for every caller
+    if (!(F[i] >= 0.0) || !std::isfinite(F[i]))
+      throw InvalidParameter(fmt::format("tensions: cable {} has {} N, but cables can only pull (a finite tension >= 0)",
+                                         cableName(static_cast<int>(i)), F[i]));
   return -cableLengthJacobian(robot).transpose() * F;
 }
 

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "cdcr/model/limits.hpp"
+
 #include <algorithm>
 // Before odeint: the Eigen LU behind its Rosenbrock stepper.
 #include "ublas_lu_eigen.hpp"
@@ -44,6 +46,7 @@ void IntegratorOptions::validate() const {
   positive("atol", atol);
   positive("step", step);
   if (max_steps < 1) throw std::invalid_argument(fmt::format("max_steps: must be >= 1, got {}", max_steps));
+  limits::require("max_steps", static_cast<double>(max_steps), static_cast<double>(limits::kIntegratorSteps), "the step budget");
 }
 
 namespace {
@@ -129,6 +132,7 @@ struct Grid {
   std::size_t next = 1;  // index 0 is delivered before integrating
   Eigen::VectorXd buffer;
   const OdeSystem* system = nullptr;
+  bool interrupted = false;  // IntegratorOptions::stop ended the run
   // The system's own validity test after an accepted step; false (with `why`) ends the run.
   bool valid(double t, const double* x, std::size_t n, double& t_fail, std::string& why) const {
     if (!system || !system->check) return true;
@@ -138,13 +142,64 @@ struct Grid {
     why = std::move(m);
     return false;
   }
+  // True (with `why`) once IntegratorOptions::stop asks the run to end.
+  bool stopRequested(const IntegratorOptions& opt, double t, double& t_fail, std::string& why) {
+    if (!opt.stop || !opt.stop->load(std::memory_order_relaxed)) return false;
+    interrupted = true;
+    t_fail = t;
+    why = fmt::format("interrupted at t = {} s", t);
+    return true;
+  }
 };
+
+const Counter& rhsOf(const Counter& c) { return c; }
+template <class J>
+const Counter& rhsOf(const std::pair<Counter, J>& p) {
+  return p.first;
+}
+
+// A segment too short for an adaptive step of its own (an input jump a few ulp after the
+// previous one, a duration of 1e-15 s): the steppers' step-size control and dense output are
+// undefined there, so one classical RK4 step from ta reaches every grid point inside and tb.
+template <class Sys, class State>
+bool runShort(Sys sys, State& x, double ta, double tb, IntegrationStats& stats, Grid& grid, double& t_fail, std::string& why) {
+  const std::size_t n = x.size();
+  std::vector<double> x0(n), xt(n);
+  for (std::size_t i = 0; i < n; ++i) x0[i] = x[i];
+  odeint::runge_kutta4<std::vector<double>> rk4;
+  auto stepTo = [&](double t) {
+    xt = x0;
+    if (t > ta) rk4.do_step(rhsOf(sys), xt, ta, t - ta);
+    ++stats.steps;
+    if (!finite(xt.data(), n)) {
+      t_fail = t;
+      why = fmt::format("state became non-finite at t = {} s", t);
+      return false;
+    }
+    return grid.valid(t, xt.data(), n, t_fail, why);
+  };
+  while (grid.next < grid.times.size() && grid.times[grid.next] <= tb) {
+    const double t = grid.times[grid.next];
+    if (!stepTo(t)) return false;
+    grid.buffer = Eigen::Map<const Eigen::VectorXd>(xt.data(), static_cast<Eigen::Index>(n));
+    grid.observer(grid.next, t, grid.buffer);
+    ++grid.next;
+  }
+  if (!stepTo(tb)) return false;
+  for (std::size_t i = 0; i < n; ++i) x[i] = xt[i];
+  return true;
+}
+
+// Segments shorter than this (relative to max(1, |t|)) take runShort's single step; steps
+// shorter than it elsewhere are a step-size underflow.
+constexpr double kShortest = 1e-14;
 
 // Runs a dense-output stepper over [ta, tb], delivering grid points as it passes them.
 // Returns false (with `why`) if the state became non-finite or a limit was hit.
 template <class Dense, class Sys, class State>
 bool runDense(Dense& stepper, Sys sys, State& x, double ta, double tb, const IntegratorOptions& opt,
               IntegrationStats& stats, Grid& grid, double& t_fail, std::string& why) {
+  if (tb - ta < kShortest * std::max(1.0, std::abs(tb))) return runShort(sys, x, ta, tb, stats, grid, t_fail, why);
   stepper.initialize(x, ta, std::min(opt.step, tb - ta));
   State xo = x;
   // A step aimed at tb can land a few ulp short of it (t + (tb - t) rounds): that is tb.
@@ -183,7 +238,7 @@ bool runDense(Dense& stepper, Sys sys, State& x, double ta, double tb, const Int
     if (!grid.valid(stepper.current_time(), &xs[0], xs.size(), t_fail, why)) return false;
     // The step actually taken (a landing step may legitimately be short).
     const double taken = stepper.current_time() - t;
-    if (!landing && taken < 1e-14 * std::max(1.0, std::abs(t))) {
+    if (!landing && taken < kShortest * std::max(1.0, std::abs(t))) {
       t_fail = stepper.current_time();
       why = fmt::format("step size underflow ({} s) at t = {} s", taken, t_fail);
       return false;
@@ -193,6 +248,7 @@ bool runDense(Dense& stepper, Sys sys, State& x, double ta, double tb, const Int
       why = fmt::format("step limit of {} steps reached at t = {} s", opt.max_steps, t_fail);
       return false;
     }
+    if (grid.stopRequested(opt, stepper.current_time(), t_fail, why)) return false;
   }
   // Continue the next segment from the exact state at tb.
   stepper.calc_state(tb, xo);
@@ -208,7 +264,13 @@ bool runRk4(const Counter& sys, std::vector<double>& x, double ta, double tb, co
     // Next stop: the next grid point or tb; the step divides that interval exactly.
     double stop = tb;
     if (grid.next < grid.times.size()) stop = std::min(stop, grid.times[grid.next]);
-    const long m = std::max(1L, static_cast<long>(std::ceil((stop - t) / opt.step - 1e-9)));
+    const double steps = std::ceil((stop - t) / opt.step - 1e-9);
+    if (!(steps <= static_cast<double>(opt.max_steps - stats.steps))) {  // also keeps the cast below defined
+      t_fail = t;
+      why = fmt::format("step limit of {} steps reached at t = {} s (step {} s)", opt.max_steps, t, opt.step);
+      return false;
+    }
+    const long m = std::max(1L, static_cast<long>(steps));
     const double h = (stop - t) / m;
     for (long i = 0; i < m; ++i) {
       rk4.do_step(sys, x, t, h);
@@ -225,6 +287,7 @@ bool runRk4(const Counter& sys, std::vector<double>& x, double ta, double tb, co
         why = fmt::format("step limit of {} steps reached at t = {} s", opt.max_steps, t);
         return false;
       }
+      if (grid.stopRequested(opt, t, t_fail, why)) return false;
     }
     if (grid.next < grid.times.size() && grid.times[grid.next] == stop) {
       grid.buffer = Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
@@ -296,7 +359,7 @@ IntegrationResult integrate(const OdeSystem& system, const Eigen::VectorXd& x0, 
     ta = tb;
   }
   result.outputs = grid.next;
-  result.status = ok ? IntegrationStatus::Ok : IntegrationStatus::Diverged;
+  result.status = ok ? IntegrationStatus::Ok : grid.interrupted ? IntegrationStatus::Interrupted : IntegrationStatus::Diverged;
   result.end_time = ok ? t1 : t_fail;
   result.stats.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "yaml_util.hpp"
 
@@ -20,6 +21,21 @@ ClosedLoopScenario loadClosedLoop(const std::string& file, const std::vector<std
 }
 
 std::string num(double v) { return std::isnan(v) ? "nan" : fmt::format("{:.6g}", v); }
+
+// A CSV field: quoted (RFC 4180) when it holds a comma, a quote or a line break.
+std::string csvField(const std::string& v) {
+  if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (const char ch : v) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+
+// A Markdown table cell: '|' would end it.
+std::string mdCell(const std::string& v) {
+  std::string out;
+  for (const char ch : v) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
+  return out;
+}
 
 }  // namespace
 
@@ -45,6 +61,11 @@ ComparisonStudy loadComparisonFile(const std::string& path) {
       if (!cs[i]["label"]) ctx.fail(cs[i], p + ".label", "missing");
       ComparisonController c;
       c.label = text(ctx, cs[i]["label"], p + ".label");
+      try {
+        checkPathName(p + ".label", c.label);  // it names the folder runs/<label>
+      } catch (const InvalidParameter& e) {
+        ctx.failAt(cs[i]["label"], e.what());
+      }
       for (const ComparisonController& other : study.controllers)
         if (other.label == c.label) ctx.fail(cs[i]["label"], p + ".label", fmt::format("'{}' is used twice", c.label));
       if (const YAML::Node set = cs[i]["set"]) {
@@ -54,28 +75,42 @@ ComparisonStudy loadComparisonFile(const std::string& path) {
       study.controllers.push_back(c);
     }
     // Check every combination now, so that a typo fails before hours of runs.
-    for (const ComparisonController& c : study.controllers)
-      for (const std::string& f : study.scenarios) {
+    for (const ComparisonController& c : study.controllers) {
+      std::vector<std::string> names;  // each run's series goes to runs/<label>/<scenario name>/
+      for (std::size_t i = 0; i < study.scenarios.size(); ++i) {
+        const std::string& f = study.scenarios[i];
+        std::string name;
         try {
-          loadClosedLoop(f, c.overrides);
+          name = loadClosedLoop(f, c.overrides).plant.name;
+          checkPathName("name", name);
         } catch (const InvalidParameter& e) {
           throw InvalidParameter(fmt::format("{}: controller '{}': {}", path, c.label, e.what()));
         }
+        for (std::size_t j = 0; j < names.size(); ++j)
+          if (names[j] == name)
+            ctx.fail(sc[i], fmt::format("scenarios[{}]", i),
+                     fmt::format("its name '{}' is also that of scenarios[{}] (the runs would share runs/{}/{}/)", name, j, c.label, name));
+        names.push_back(name);
       }
+    }
     return study;
   });
 }
 
-std::vector<ComparisonRow> runComparison(const ComparisonStudy& study) {
+std::vector<ComparisonRow> runComparison(const ComparisonStudy& study, const std::atomic<bool>* stop) {
   std::vector<ComparisonRow> rows;
   for (const ComparisonController& c : study.controllers)
     for (const std::string& f : study.scenarios) {
+      if (stop && stop->load()) return rows;
       ComparisonRow r;
       r.controller = c.label;
       r.setup = loadClosedLoop(f, c.overrides);
+      r.setup.plant.integrator.stop = stop;
       r.scenario = r.setup.plant.name;
       r.run = simulateClosedLoop(r.setup);
-      r.status = r.run.plant.integration.status == IntegrationStatus::Ok ? "ok" : "diverged";
+      r.setup.plant.integrator.stop = nullptr;
+      const IntegrationStatus st = r.run.plant.integration.status;
+      r.status = st == IntegrationStatus::Ok ? "ok" : st == IntegrationStatus::Interrupted ? "interrupted" : "diverged";
       r.metrics = controlMetrics(r.setup, r.run);
       r.wall_time = r.run.plant.integration.stats.wall_time;
       rows.push_back(std::move(r));
@@ -89,7 +124,7 @@ std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
       "control_effort,wall_time\n";
   for (const ComparisonRow& r : rows) {
     const ControlMetrics& m = r.metrics;
-    out += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.6g}\n", r.controller, r.scenario,
+    out += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.6g}\n", csvField(r.controller), csvField(r.scenario),
                        r.status, m.iae, m.ise, m.itae, m.overshoot, std::isnan(m.rise_time) ? "nan" : fmt::format("{:.17g}", m.rise_time),
                        std::isnan(m.settling_time) ? "nan" : fmt::format("{:.17g}", m.settling_time), m.steady_state_error,
                        m.peak_tension, m.control_effort, r.wall_time);
@@ -104,7 +139,7 @@ std::string comparisonMarkdown(const ComparisonStudy& study, const std::vector<C
   out += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ComparisonRow& r : rows) {
     const ControlMetrics& m = r.metrics;
-    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.controller, r.scenario, r.status,
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", mdCell(r.controller), mdCell(r.scenario), r.status,
                        num(m.iae), num(m.ise), num(m.itae), num(m.overshoot), num(m.rise_time), num(m.settling_time),
                        num(m.steady_state_error), num(m.peak_tension), num(m.control_effort));
   }

@@ -1,5 +1,8 @@
 #include "cdcr/io/files.hpp"
 
+#include "cdcr/io/input_file.hpp"
+#include "cdcr/io/number.hpp"
+
 #include <fmt/format.h>
 #include <fcntl.h>
 #include <unistd.h>
@@ -37,17 +40,23 @@ std::vector<std::string> splitCells(const std::string& line) {
 
 }  // namespace
 
-CsvData readCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InvalidParameter(fmt::format("{}: cannot open CSV file", path));
+CsvData parseCsv(const std::string& text, const std::string& path) {
   CsvData data;
-  std::string line;
+  std::size_t pos = 0;
   int lineno = 0;
-  while (std::getline(in, line)) {
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    const std::string line = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
+    pos = nl == std::string::npos ? text.size() : nl + 1;
     ++lineno;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
     const std::vector<std::string> cells = splitCells(line);
     if (data.header.empty()) {
+      for (std::size_t j = 0; j < cells.size(); ++j) {
+        if (cells[j].empty()) throw InvalidParameter(fmt::format("{}:{}: column {} of the header has no name", path, lineno, j + 1));
+        for (std::size_t i = 0; i < j; ++i)
+          if (cells[i] == cells[j]) throw InvalidParameter(fmt::format("{}: column '{}' appears twice", path, cells[j]));
+      }
       data.header = cells;
       data.columns.assign(cells.size(), {});
       continue;
@@ -57,10 +66,9 @@ CsvData readCsv(const std::string& path) {
                                          data.header.size(), cells.size()));
     for (std::size_t j = 0; j < cells.size(); ++j) {
       double v = 0;
-      const char* end = cells[j].data() + cells[j].size();
-      const auto [ptr, ec] = std::from_chars(cells[j].data(), end, v);
-      if (cells[j].empty() || ec != std::errc() || ptr != end || !std::isfinite(v))
-        throw InvalidParameter(fmt::format("{}:{}: column {}: '{}' is not a finite number", path, lineno, data.header[j], cells[j]));
+      if (parseNumber(cells[j], v) != NumberStatus::Ok)
+        throw InvalidParameter(fmt::format("{}:{}: column {}: {} is not a finite number", path, lineno, data.header[j],
+                                           fmt::format("'{}'", shortText(cells[j], 80))));
       data.columns[j].push_back(v);
     }
   }
@@ -68,6 +76,8 @@ CsvData readCsv(const std::string& path) {
   if (data.columns.front().empty()) throw InvalidParameter(fmt::format("{}: CSV file has a header but no rows", path));
   return data;
 }
+
+CsvData readCsv(const std::string& path) { return parseCsv(readInputFile(path, "CSV file"), path); }
 
 std::string formatCsv(const Table& table) {
   std::string out;

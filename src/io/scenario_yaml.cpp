@@ -1,11 +1,14 @@
 #include "cdcr/io/scenario_yaml.hpp"
 
+#include <cctype>
+#include <climits>
 #include <filesystem>
 #include <optional>
 #include <fstream>
 #include <sstream>
 
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/input_file.hpp"
 #include "cdcr/io/robot_yaml.hpp"
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/model/presets.hpp"
@@ -169,10 +172,17 @@ Robot robotFromScenarioNode(const YAML::Node& node, const std::string& source, c
 }
 
 void applyOverride(YAML::Node& root, const std::string& assignment) {
+  requireText(assignment, "--set");
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InvalidParameter(fmt::format("--set '{}': expected key.path=value", assignment));
   const std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  // Every key of the path is a name ([A-Za-z0-9_-], as in the schemas) and none is empty:
+  // "duration.=1" or "a..b=1" are typos, not other keys.
+  if (path.back() == '.') throw InvalidParameter(fmt::format("--set {}: empty key in the path", path));
+  for (const char c : path)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '[' || c == ']'))
+      throw InvalidParameter(fmt::format("--set {}: '{}' cannot be part of a key path (names, '.' and [index] only)", path, c));
   YAML::Node parsed;
   try {
     parsed = YAML::Load(value);
@@ -286,7 +296,7 @@ ControllerSpec parseController(const Ctx& ctx, const YAML::Node& c, int n) {
     spec.sampled_oustaloup = m == "oustaloup";
   }
   if (c["sample_time"]) spec.sample_time = number(ctx, c["sample_time"], "controller.sample_time");
-  if (c["gl_memory"]) spec.gl_memory = static_cast<int>(integer(ctx, c["gl_memory"], "controller.gl_memory"));
+  if (c["gl_memory"]) spec.gl_memory = static_cast<int>(integerIn(ctx, c["gl_memory"], "controller.gl_memory", INT_MIN, INT_MAX));
   if (c["pretension"]) spec.allocation.pretension = number(ctx, c["pretension"], "controller.pretension");
   if (c["max_tension"]) spec.allocation.max_tension = number(ctx, c["max_tension"], "controller.max_tension");
 

@@ -11,13 +11,14 @@ namespace cdcr::io::detail {
 
 using ojson = nlohmann::ordered_json;
 
-/// scenario, robot, status ("ok" / "diverged"), diverged_at [s] (null when ok), message.
+/// scenario, robot, status ("ok" / "diverged" / "interrupted"), diverged_at [s] (null unless
+/// diverged), message.
 inline void putRunStatus(ojson& j, const Scenario& sc, const IntegrationResult& ig) {
-  const bool ok = ig.status == IntegrationStatus::Ok;
+  const bool diverged = ig.status == IntegrationStatus::Diverged;
   j["scenario"] = sc.name;
   j["robot"] = sc.robot.name;
-  j["status"] = ok ? "ok" : "diverged";
-  j["diverged_at"] = ok ? ojson(nullptr) : ojson(ig.end_time);
+  j["status"] = ig.status == IntegrationStatus::Ok ? "ok" : diverged ? "diverged" : "interrupted";
+  j["diverged_at"] = diverged ? ojson(ig.end_time) : ojson(nullptr);
   j["message"] = ig.message;
 }
 

@@ -1,11 +1,14 @@
 #include "cdcr/io/track_file.hpp"
 
 #include <chrono>
+#include <climits>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
+#include "cdcr/model/limits.hpp"
 #include "scenario_parts.hpp"
 #include "summary_json.hpp"
 #include "yaml_util.hpp"
@@ -54,9 +57,9 @@ IkOptions parseIk(const Ctx& ctx, const YAML::Node& n, int nq, IkOptions o) {
   if (n["limits"]) o.limits = fixedNumbers(ctx, n["limits"], "ik.limits", nq, "one per module [rad]");
   if (n["tolerance"]) o.position_tolerance = number(ctx, n["tolerance"], "ik.tolerance");
   if (n["gradient_tolerance"]) o.gradient_tolerance = number(ctx, n["gradient_tolerance"], "ik.gradient_tolerance");
-  if (n["max_iterations"]) o.max_iterations = static_cast<int>(integer(ctx, n["max_iterations"], "ik.max_iterations"));
+  if (n["max_iterations"]) o.max_iterations = static_cast<int>(integerIn(ctx, n["max_iterations"], "ik.max_iterations", INT_MIN, INT_MAX));
   if (n["multi_start"]) o.multi_start = boolean(ctx, n["multi_start"], "ik.multi_start");
-  if (n["max_starts"]) o.max_starts = static_cast<int>(integer(ctx, n["max_starts"], "ik.max_starts"));
+  if (n["max_starts"]) o.max_starts = static_cast<int>(integerIn(ctx, n["max_starts"], "ik.max_starts", INT_MIN, INT_MAX));
   try {
     o.validate(nq);
   } catch (const std::invalid_argument& e) {
@@ -256,9 +259,16 @@ TrackFile parseTrackYaml(const std::string& text_in, const std::string& source, 
   if (const YAML::Node w = root["workspace"]) {
     rejectUnknownKeys(ctx, w, "workspace", {"samples"});
     if (w["samples"]) {
-      file.workspace_samples = static_cast<int>(integer(ctx, w["samples"], "workspace.samples"));
-      if (file.workspace_samples < 2 || file.workspace_samples > 100000)
-        ctx.fail(w["samples"], "workspace.samples", fmt::format("must be in 2..100000 per module, got {}", file.workspace_samples));
+      const long samples = integer(ctx, w["samples"], "workspace.samples");
+      if (samples < 2 || samples > 100000)
+        ctx.fail(w["samples"], "workspace.samples", fmt::format("must be in 2..100000 per module, got {}", samples));
+      file.workspace_samples = static_cast<int>(samples);
+      try {  // checked now: the grid is computed after the run (--workspace)
+        limits::require("workspace.samples", std::pow(static_cast<double>(samples), n), limits::kWorkspacePoints,
+                        fmt::format("{} per module, for {} modules: the number of grid points", samples, n));
+      } catch (const std::invalid_argument& e) {
+        ctx.failAt(w["samples"], e.what());
+      }
     }
   }
   try {

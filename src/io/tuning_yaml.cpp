@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "summary_json.hpp"
 #include "yaml_util.hpp"
@@ -89,16 +90,22 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
       }
       file = resolvePath(base, file);
       ScenarioFile loaded;
+      std::string scenario_text;  // read once: tuned/<name>.yaml is written from this text
       try {
-        loaded = loadScenario(file, f.set);
+        scenario_text = readTextFile(file, "scenario file");
+        loaded = locatedYamlErrors(file, [&] { return parseScenarioFileYaml(scenario_text, file, fs::path(file).parent_path().string(), f.set); });
       } catch (const InvalidParameter& e) {
         ctx.fail(sc[i], p, e.what());
       }
       if (!loaded.closed_loop) ctx.fail(sc[i], p, fmt::format("{} is not a closed-loop scenario (no controller block)", file));
       const std::string sname = loaded.closed_loop->plant.name;
-      if (sname.empty() || sname == "." || sname == ".." || sname.find_first_of("/\\") != std::string::npos)
-        ctx.fail(sc[i], p, fmt::format("scenario name '{}' cannot name the tuned file tuned/<name>.yaml", sname));
+      try {
+        checkPathName(p + ": scenario name", sname);  // it names tuned/<name>.yaml
+      } catch (const InvalidParameter& e) {
+        ctx.failAt(sc[i], e.what());
+      }
       f.scenario_files.push_back(file);
+      f.scenario_texts.push_back(scenario_text);
       spec.scenarios.push_back({sname, *loaded.closed_loop, weight});
     }
     const YAML::Node ps = root["parameters"];
@@ -280,7 +287,8 @@ std::string tuningParetoCsv(const TuningFile& file, const tuning::TuningResult& 
 
 std::string tunedScenarioYaml(const TuningFile& file, std::size_t i, const ControllerSpec& tuned) {
   const std::string& src = file.scenario_files.at(i);
-  YAML::Node root = loadDocument(readTextFile(src, "scenario file"), src, "scenario file");
+  YAML::Node root = loadDocument(i < file.scenario_texts.size() ? file.scenario_texts[i] : readTextFile(src, "scenario file"), src,
+                                 "scenario file");
   for (const std::string& o : file.set) applyOverride(root, o);
   applyOverride(root, gainsOverride(tuned));
   const std::string base = fs::path(src).parent_path().string();
@@ -298,7 +306,8 @@ std::string tunedComparisonYaml(const TuningFile& file, const ControllerSpec& tu
   root["name"] = file.spec.name + "_compare";
   for (const std::string& f : file.scenario_files) root["scenarios"].push_back(fs::absolute(f).lexically_normal().string());
   YAML::Node start, best;
-  const std::string base = file.spec.scenarios.front().scenario.controller.name;
+  const std::string name = file.spec.scenarios.front().scenario.controller.name;
+  const std::string base = name.empty() ? "initial" : name;  // labels name folders: never empty
   start["label"] = base;
   best["label"] = base + "-tuned";
   start["set"] = YAML::Node(YAML::NodeType::Sequence);

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "cdcr/io/input_file.hpp"
+#include "cdcr/io/number.hpp"
 #include "cdcr/model/robot.hpp"
 
 namespace cdcr::io::detail {
@@ -29,8 +31,10 @@ struct Ctx {
         throw InvalidParameter(fmt::format("--set {}: {}", path, what));
     failAt(at, path + ": " + what);
   }
-  /// `message` already names its key path.
+  /// `message` already names its key path. A message already located in this source (it
+  /// starts with "<source>:") is passed on unchanged, so no location is ever repeated.
   [[noreturn]] void failAt(const YAML::Node& at, const std::string& message) const {
+    if (message.rfind(source + ":", 0) == 0) throw InvalidParameter(message);
     const YAML::Mark mark = at.Mark();
     if (mark.line >= 0) throw InvalidParameter(fmt::format("{}:{}: {}", source, mark.line + 1, message));
     throw InvalidParameter(fmt::format("{}: {}", source, message));
@@ -38,7 +42,11 @@ struct Ctx {
 };
 
 inline std::string describe(const YAML::Node& n) {
-  if (n.IsScalar()) return fmt::format("'{}'", n.Scalar());
+  if (n.IsScalar()) {
+    const std::string& v = n.Scalar();
+    if (invalidUtf8(v) != std::string::npos || v.find('\0') != std::string::npos) return fmt::format("{} bytes that are not text", v.size());
+    return fmt::format("'{}'", shortText(v, 80));
+  }
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a mapping";
   return "nothing";
@@ -46,24 +54,45 @@ inline std::string describe(const YAML::Node& n) {
 
 inline std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
+// A scalar that may be read as a number: plain (tag "?"), or explicitly tagged !!float or
+// !!int. A quoted one ("0.3", tag "!") and one tagged !!str are text.
+inline bool numericScalar(const YAML::Node& n) {
+  return n.IsScalar() && (n.Tag() == "?" || n.Tag() == "tag:yaml.org,2002:float" || n.Tag() == "tag:yaml.org,2002:int");
+}
+
+/// A finite number, parsed by io::parseNumber (the parser of every input).
 inline double number(const Ctx& ctx, const YAML::Node& n, const std::string& path) {
+  if (!numericScalar(n)) ctx.fail(n, path, fmt::format("expected a number, got {}", describe(n)));
   double v = 0.0;
-  // A quoted scalar ("0.3") is text in YAML, not a number (its tag is "!", a plain one's "?").
-  if (!n.IsScalar() || n.Tag() == "!" || !YAML::convert<double>::decode(n, v))
-    ctx.fail(n, path, fmt::format("expected a number, got {}", describe(n)));
-  if (!std::isfinite(v)) ctx.fail(n, path, fmt::format("expected a finite number, got {}", n.Scalar()));
+  const NumberStatus s = parseNumber(n.Scalar(), v);
+  if (s != NumberStatus::Ok) ctx.fail(n, path, s == NumberStatus::NotANumber ? fmt::format("expected a number, got {}", describe(n)) : numberProblem(s, n.Scalar()));
   return v;
 }
 
+/// A whole number (io::parseWholeNumber).
 inline long integer(const Ctx& ctx, const YAML::Node& n, const std::string& path) {
   long v = 0;
-  if (!n.IsScalar() || !YAML::convert<long>::decode(n, v))
+  if (!numericScalar(n) || parseWholeNumber(n.Scalar(), v) != NumberStatus::Ok)
     ctx.fail(n, path, fmt::format("expected a whole number, got {}", describe(n)));
   return v;
 }
 
+/// A whole number in [lo, hi] (for fields narrowed to int or unsigned).
+inline long integerIn(const Ctx& ctx, const YAML::Node& n, const std::string& path, long lo, long hi) {
+  const long v = integer(ctx, n, path);
+  if (v < lo || v > hi) ctx.fail(n, path, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+  return v;
+}
+
+/// Text: a scalar of valid UTF-8 without NUL characters (YAML escapes such as "\0" or a lone
+/// "\uD800" could otherwise put them in).
 inline std::string text(const Ctx& ctx, const YAML::Node& n, const std::string& path) {
   if (!n.IsScalar()) ctx.fail(n, path, fmt::format("expected text, got {}", describe(n)));
+  try {
+    requireText(n.Scalar(), "text");
+  } catch (const InvalidParameter& e) {
+    ctx.fail(n, path, std::string(e.what()).substr(6));
+  }
   return n.Scalar();
 }
 
@@ -90,15 +119,9 @@ inline void rejectUnknownKeys(const Ctx& ctx, const YAML::Node& map, const std::
   }
 }
 
-/// The whole text of a regular file; `what` names it in the error ("robot file").
-inline std::string readTextFile(const std::string& path, const char* what) {
-  std::error_code ec;
-  std::ifstream in(path);
-  if (!std::filesystem::is_regular_file(path, ec) || !in) throw InvalidParameter(fmt::format("{}: cannot open {}", path, what));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+/// The whole text of an input file (io::readInputFile: a regular file, size-limited, read
+/// once, UTF-8); `what` names it in the error ("robot file").
+inline std::string readTextFile(const std::string& path, const char* what) { return readInputFile(path, what); }
 
 /// A file named inside a YAML file: relative names are relative to that file's folder.
 inline std::string resolvePath(const std::string& base_dir, const std::string& file) {

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "cdcr/model/limits.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -40,6 +42,9 @@ void IkOptions::validate(int nq) const {
     throw std::invalid_argument(fmt::format("ik.gradient_tolerance: must be a finite number > 0, got {}", gradient_tolerance));
   if (max_iterations < 1) throw std::invalid_argument(fmt::format("ik.max_iterations: must be >= 1, got {}", max_iterations));
   if (max_starts < 1) throw std::invalid_argument(fmt::format("ik.max_starts: must be >= 1, got {}", max_starts));
+  // Work per target: max_starts x max_iterations Gauss-Newton steps (and a path has up to limits::kPathKnots targets).
+  limits::require("ik.max_iterations", max_iterations, limits::kIkIterations, "the iteration budget");
+  limits::require("ik.max_starts", max_starts, limits::kIkStarts, "the number of starts");
 }
 
 Eigen::VectorXd defaultJointLimits(const Robot& robot) {
@@ -229,7 +234,8 @@ WorkspaceSample sampleWorkspace(const Robot& robot, const Eigen::VectorXd& limit
   if (per_module < 2) throw std::invalid_argument(fmt::format("workspace.samples: must be >= 2 per module, got {}", per_module));
   if (limits.size() != n) throw std::invalid_argument(fmt::format("workspace: expected {} limits, got {}", n, limits.size()));
   double total = std::pow(static_cast<double>(per_module), n);
-  if (total > 1e7) throw std::invalid_argument(fmt::format("workspace.samples: {}^{} points is more than 1e7", per_module, n));
+  limits::require("workspace.samples", total, limits::kWorkspacePoints,
+                  fmt::format("{} per module, for {} modules: the number of grid points", per_module, n));
   WorkspaceSample w;
   const auto rows = static_cast<Eigen::Index>(total);
   w.theta.resize(rows, n);

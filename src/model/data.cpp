@@ -4,7 +4,17 @@
 
 namespace cdcr {
 
-Data::Data(const Robot& robot) : nq(robot.nq()), llt(robot.nq()) {
+namespace {
+// Every algorithm builds its Data from the robot first: validating here guards every entry
+// point (a robot edited after construction into mass -1 or length 0 is refused with the
+// field's name, instead of giving NaN), and bounds the N^3 memory below (limits::kModules).
+int validated(const Robot& robot) {
+  robot.validate();
+  return robot.nq();
+}
+}  // namespace
+
+Data::Data(const Robot& robot) : nq(validated(robot)), llt(robot.nq()) {
   const int n = nq;
   base_position.assign(n, Eigen::Vector3d::Zero());
   base_rotation.assign(n, Eigen::Matrix3d::Identity());

@@ -1,6 +1,8 @@
 #include "cdcr/model/presets.hpp"
 
 #include <fmt/format.h>
+
+#include "cdcr/model/limits.hpp"
 #include <fmt/ranges.h>
 
 #include <numbers>
@@ -34,6 +36,7 @@ Robot dcmCdcr() {
 
 Robot uniform(int n, const std::vector<double>& plane_angles) {
   if (n < 1) throw InvalidParameter(fmt::format("modules: a robot needs at least one module, got {}", n));
+  limits::require("modules", n, limits::kModules, "the number of modules");
   if (static_cast<int>(plane_angles.size()) != n)
     throw InvalidParameter(fmt::format("plane_angles: expected {} values, got {}", n, plane_angles.size()));
   Robot r;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "cdcr/model/limits.hpp"
+
 namespace cdcr {
 namespace {
 
@@ -25,6 +27,7 @@ std::string cableName(int index) { return fmt::format("{}_{}", index / 2 + 1, in
 
 void Robot::validate() const {
   if (modules.empty()) throw InvalidParameter("modules: a robot needs at least one module, got 0");
+  limits::require("modules", static_cast<double>(modules.size()), limits::kModules, "the number of modules");
   for (int c = 0; c < 3; ++c)
     if (!std::isfinite(gravity[c])) fail(fmt::format("gravity[{}]", c), gravity[c], "must be finite [m/s^2]");
 

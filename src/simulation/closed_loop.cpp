@@ -12,6 +12,7 @@
 #include "cdcr/control/fractional.hpp"
 #include "cdcr/control/sampled_controller.hpp"
 #include "cdcr/dynamics/dynamics.hpp"
+#include "cdcr/model/limits.hpp"
 
 namespace cdcr {
 
@@ -19,6 +20,9 @@ void ClosedLoopScenario::validate() const {
   plant.validate();
   if (!plant.inputs.profiles.empty()) throw std::invalid_argument("inputs: a closed-loop scenario takes its tensions from the controller");
   controller.validate(plant.robot.nq());
+  if (controller.sample_time > 0)  // one integrator restart per sample
+    limits::require("controller.sample_time", plant.duration / controller.sample_time, limits::kControllerSamples,
+                    fmt::format("{} s over {} s: the number of controller samples", controller.sample_time, plant.duration));
   if (setpoint.size() != plant.robot.nq())
     throw std::invalid_argument(fmt::format("reference.theta: expected {} values, got {}", plant.robot.nq(), setpoint.size()));
   if (!setpoint.allFinite()) throw std::invalid_argument("reference.theta: must be finite");

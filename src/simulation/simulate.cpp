@@ -7,6 +7,8 @@
 
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
+#include "cdcr/kinematics/model_range.hpp"
+#include "cdcr/model/limits.hpp"
 
 namespace cdcr {
 
@@ -18,13 +20,17 @@ void Scenario::validate() const {
   for (int i = 0; i < n; ++i) {  // 1e100: the integrator's divergence bound
     if (!(std::abs(q0[i]) < 1e100)) throw std::invalid_argument(fmt::format("initial.q[{}]: must be finite, got {}", i, q0[i]));
     if (!(std::abs(qd0[i]) < 1e100)) throw std::invalid_argument(fmt::format("initial.qd[{}]: must be finite, got {}", i, qd0[i]));
+    if (!(std::abs(q0[i]) < modelRange(robot, i)))
+      throw std::invalid_argument(fmt::format("initial.q[{}]: {} rad is outside the model's range (|theta| < 2 l/d = {:.4g} rad)", i,
+                                              q0[i], modelRange(robot, i)));
   }
   if (!std::isfinite(duration) || !(duration > 0))
     throw std::invalid_argument(fmt::format("duration: must be a finite number > 0 [s], got {}", duration));
   if (!std::isfinite(dt_out) || !(dt_out > 0))
     throw std::invalid_argument(fmt::format("output.dt: must be a finite number > 0 [s], got {}", dt_out));
-  if (duration / dt_out > 1e7)  // the time series is held in memory: ~2 GB at 1e7 samples of a 2-module robot
-    throw std::invalid_argument(fmt::format("output.dt: {} s gives more than 1e7 samples over {} s", dt_out, duration));
+  // The time series is held in memory: samples x columns (at most 11 N + 6 with a controller).
+  limits::require("output.dt", (duration / dt_out + 2) * (11.0 * n + 6), limits::kOutputValues,
+                  fmt::format("{} s over {} s: the time series (samples x columns)", dt_out, duration));
   if (inputs.ncables != robot.ncables())
     throw std::invalid_argument(fmt::format("inputs: schedule has {} cables, the robot {}", inputs.ncables, robot.ncables()));
   for (std::size_t i = 0; i < inputs.profiles.size(); ++i) inputs.profiles[i].validate(fmt::format("inputs[{}]", i), inputs.ncables);
@@ -61,6 +67,13 @@ Trajectory simulate(const Scenario& sc) {
     const Eigen::VectorXd& qdd = forwardDynamics(robot, data, x.head(n), x.tail(n), Q);
     dx.head(n) = x.tail(n);
     dx.tail(n) = qdd;
+  };
+  // Beyond |theta_k| = 2 l_k / d_k a cable length turns negative: the run ends there (as a
+  // closed loop's does) instead of reporting a state of no robot as ok.
+  sys.check = [&](double t, OdeSystem::Vec x) {
+    std::string why = outsideModelRange(robot, x.head(n));
+    if (!why.empty()) why += fmt::format(" at t = {} s", t);
+    return why;
   };
 
   const std::vector<double> times = sc.outputTimes();

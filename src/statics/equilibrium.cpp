@@ -8,6 +8,7 @@
 
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
+#include "cdcr/kinematics/model_range.hpp"
 
 namespace cdcr {
 
@@ -81,7 +82,9 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
     } else {
       guess = p.equilibrium.q;
       const Equilibrium cold = solveEquilibrium(robot, data, Q, Eigen::VectorXd::Zero(n), opt);
-      if (!p.equilibrium.stable)
+      if (!outsideModelRange(robot, p.equilibrium.q).empty())
+        p.status = "out_of_range";  // a cable length would be negative: no equilibrium of the robot
+      else if (!p.equilibrium.stable)
         p.status = "unstable";
       else if (cold.converged && (cold.q - p.equilibrium.q).cwiseAbs().maxCoeff() > 1e-6)
         p.status = "multiple";

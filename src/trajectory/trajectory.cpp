@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "cdcr/model/limits.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
@@ -168,8 +170,9 @@ JointTrajectory followPath(const Robot& robot, const TaskPath& path, const IkOpt
   if (!std::isfinite(path.duration) || !(path.duration > 0) || !path.at)
     throw std::invalid_argument("trajectory: the path needs a duration > 0 [s]");
   const double T = path.duration;
+  limits::require("trajectory.knot_spacing", std::ceil(T / knot_spacing * (1 - 1e-12)), limits::kPathKnots,
+                  fmt::format("{} s over {} s: the number of IK knots", knot_spacing, T));
   const long m = std::max(1L, static_cast<long>(std::ceil(T / knot_spacing * (1 - 1e-12))));
-  if (m > 10'000'000) throw std::invalid_argument(fmt::format("trajectory.knot_spacing: {} s gives more than 1e7 knots", knot_spacing));
   const int n = robot.nq();
   Data data(robot);
   std::vector<double> times(m + 1);

@@ -59,7 +59,7 @@ double kineticEnergy(const Robot& robot, Data& data, Eigen::Ref<const Eigen::Vec
 double potentialEnergy(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q);
 
 /// Generalized force of cable tensions F (2N values, ordered as cableLengths) [N]:
-/// Q = -(dL/dq)^T F [N m].
+/// Q = -(dL/dq)^T F [N m]. Throws InvalidParameter for a negative or non-finite tension.
 Eigen::VectorXd generalizedForce(const Robot& robot, Eigen::Ref<const Eigen::VectorXd> F);
 
 /// dM/dq_i for every i into data.dM (analytic, from the second derivatives of the

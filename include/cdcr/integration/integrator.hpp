@@ -15,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -32,7 +33,10 @@ struct IntegratorOptions {
   double rtol = 1e-10;       ///< relative tolerance of the adaptive methods [-]
   double atol = 1e-12;       ///< absolute tolerance of the adaptive methods [state units]
   double step = 1e-5;        ///< rk4: maximum fixed step; adaptive: initial step [s]
-  long max_steps = 20'000'000;  ///< a run that needs more steps ends as Diverged
+  long max_steps = 20'000'000;  ///< a run that needs more steps ends as Diverged (at most limits::kIntegratorSteps)
+  /// Optional stop request (e.g. set by a signal handler): once true, the run ends after the
+  /// current step with status Interrupted. Not owned; not part of a scenario file.
+  const std::atomic<bool>* stop = nullptr;
   /// Throws std::invalid_argument naming the bad option and value.
   void validate() const;
 };
@@ -49,7 +53,9 @@ struct OdeSystem {
   std::function<std::string(double t, Vec x)> check;
 };
 
-enum class IntegrationStatus { Ok, Diverged };
+/// Ok: reached the end. Diverged: a non-finite state, a failed step-size control, the step
+/// limit or the system's own check. Interrupted: IntegratorOptions::stop was set.
+enum class IntegrationStatus { Ok, Diverged, Interrupted };
 
 struct IntegrationStats {
   long steps = 0;            ///< accepted steps
@@ -60,8 +66,8 @@ struct IntegrationStats {
 
 struct IntegrationResult {
   IntegrationStatus status = IntegrationStatus::Ok;
-  double end_time = 0.0;     ///< time reached: the last grid time on Ok, the failure time on Diverged [s]
-  std::string message;       ///< why it diverged
+  double end_time = 0.0;     ///< time reached: the last grid time on Ok, the failure (or stop) time otherwise [s]
+  std::string message;       ///< why it diverged or stopped
   std::size_t outputs = 0;   ///< grid points delivered to the observer
   IntegrationStats stats;
 };

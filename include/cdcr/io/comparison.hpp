@@ -3,6 +3,7 @@
 // docs/scenario-file.md, "Comparison files".
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,7 @@ struct ComparisonStudy {
 
 struct ComparisonRow {
   std::string controller, scenario;
-  std::string status;         ///< "ok" or "diverged"
+  std::string status;         ///< "ok", "diverged" or "interrupted"
   ControlMetrics metrics;
   double wall_time = 0.0;     ///< [s]
   ClosedLoopScenario setup;   ///< the scenario as run
@@ -31,11 +32,15 @@ struct ComparisonRow {
 };
 
 /// Reads a comparison file; every scenario is loaded once with every controller's
-/// overrides to check them before anything runs (errors name file, line and key).
+/// overrides to check them before anything runs (errors name file, line and key). Labels
+/// and scenario names become folder names (runs/<label>/<scenario>/): each must pass
+/// checkPathName, and the scenarios of one controller must have different names.
 ComparisonStudy loadComparisonFile(const std::string& path);
 
-/// Runs every controller on every scenario (controller-major order).
-std::vector<ComparisonRow> runComparison(const ComparisonStudy& study);
+/// Runs every controller on every scenario (controller-major order). With `stop` set (a
+/// signal handler's flag), the run in progress ends early (status "interrupted") and no
+/// further one starts: the rows returned are those done.
+std::vector<ComparisonRow> runComparison(const ComparisonStudy& study, const std::atomic<bool>* stop = nullptr);
 
 /// The table as CSV (columns controller, scenario, status, IAE, ISE, ITAE, overshoot,
 /// rise_time, settling_time, steady_state_error, peak_tension, control_effort, wall_time),

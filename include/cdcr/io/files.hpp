@@ -17,9 +17,13 @@ struct CsvData {
   int column(const std::string& name) const;
 };
 
-/// Reads a CSV file; throws InvalidParameter "<path>:<line>: ..." for an unreadable file,
-/// a ragged row or a cell that is not a finite number.
+/// Reads a CSV file (io::readInputFile: a regular file of limited size); throws
+/// InvalidParameter "<path>:<line>: ..." for an unreadable file, a header with an empty or
+/// repeated name, a ragged row or a cell that is not a finite number (io::parseNumber).
 CsvData readCsv(const std::string& path);
+
+/// The same from the file's text; `path` names it in the messages.
+CsvData parseCsv(const std::string& text, const std::string& path);
 
 /// The table as CSV text: a header, then one row per sample with 17 significant digits
 /// (doubles round-trip exactly).

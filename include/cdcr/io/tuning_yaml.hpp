@@ -13,6 +13,7 @@ struct TuningFile {
   std::string source;                      ///< the file's path
   tuning::TuningSpec spec;
   std::vector<std::string> scenario_files;  ///< resolved paths, in spec.scenarios order
+  std::vector<std::string> scenario_texts;  ///< their text as read by loadTuningFile (each file is read once)
   std::vector<std::string> set;             ///< the file's `set` overrides, applied to every scenario
 };
 

@@ -16,6 +16,8 @@
 namespace cdcr {
 
 struct Data {
+  /// Validates `robot` (Robot::validate: throws InvalidParameter naming the field) and sizes
+  /// every member for it.
   explicit Data(const Robot& robot);
 
   int nq = 0;  ///< number of modules N

@@ -36,8 +36,9 @@ struct SweepPoint {
   double tension = 0.0;     ///< tension on every swept cable [N]
   Equilibrium equilibrium;  ///< continued from the previous point (the physical branch)
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();  ///< robot tip [m]
-  /// "ok"; "not_converged"; "unstable" (dK/dq not positive definite); or "multiple"
-  /// (a solve from the upright pose found a different equilibrium: not unique).
+  /// "ok"; "not_converged"; "out_of_range" (some |theta_k| >= 2 l_k / d_k: a cable length
+  /// would be negative, model_range.hpp); "unstable" (dK/dq not positive definite); or
+  /// "multiple" (a solve from the upright pose found a different equilibrium: not unique).
   std::string status;
 };
 

@@ -1,0 +1,31 @@
+// Reading input files and checking text: the one way every loader (robot, scenario,
+// comparison, tuning and tracking files, CSV inputs) reads a file, and the one check of
+// text that comes from outside (files, --set values, names).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace cdcr::io {
+
+/// The whole content of an input file, read once. The file must be a regular file (a FIFO,
+/// a device, a socket or a folder is refused without being opened for reading, so a reader
+/// never blocks), at most limits::kInputFileBytes long, and valid UTF-8 text. `what` names it
+/// in the messages ("robot file"). Throws InvalidParameter "<path>: <what>: ...".
+std::string readInputFile(const std::string& path, const char* what);
+
+/// The offset of the first byte of `text` that is not part of well-formed UTF-8 (overlong
+/// forms, surrogates and code points above U+10FFFF included), or std::string_view::npos.
+std::size_t invalidUtf8(std::string_view text);
+
+/// `text` for a message: as it is up to `max` bytes, else its first `max` bytes cut at a
+/// character boundary and "... (N bytes)" (so that a message stays valid UTF-8 and short).
+std::string shortText(std::string_view text, std::size_t max = 60);
+
+/// Throws InvalidParameter "<where>: <why>" if `text` is not valid UTF-8 or holds a NUL
+/// character; `where` locates it (e.g. "robot.yaml:3: name"), the message quotes the
+/// offending byte by its hexadecimal value.
+void requireText(std::string_view text, const std::string& where);
+
+}  // namespace cdcr::io

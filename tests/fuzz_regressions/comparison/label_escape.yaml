@@ -1,0 +1,4 @@
+scenarios: [fig15a_module1.yaml]
+controllers:
+  - {label: "../../x"}
+  - {label: ""}

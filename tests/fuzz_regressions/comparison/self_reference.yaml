@@ -1,0 +1,3 @@
+scenarios: [comparison_input.yaml]
+controllers:
+  - {label: a}

@@ -1,0 +1,3 @@
+name: ÿþ
+robot: dcm-cdcr
+duration: 1

@@ -1,0 +1,3 @@
+name: "a\0b"
+robot: dcm-cdcr
+duration: 1
