@@ -2,11 +2,15 @@
 # install what is missing first. Everything else here is a convenience.
 BUILD      ?= build
 ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+# make fuzz: seconds per target (one after another); FUZZ_TARGETS: a subset.
+FUZZ_TIME    ?= 600
+FUZZ_TARGETS ?= robot scenario comparison tuning track csv set
 JOBS       ?= $(shell nproc)
 # ccache (when installed) shares compiled objects between checkouts at different paths.
 export CCACHE_BASEDIR ?= $(CURDIR)
 
-.PHONY: all deps build test test-release test-sanitize demo bench bench-tune format clean
+.PHONY: all deps build test test-release test-sanitize test-fuzz fuzz fuzz-build demo bench bench-tune format clean
 
 all: build
 
@@ -17,8 +21,9 @@ build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DCDCR_BUILD_TESTS=ON -DCDCR_BUILD_BENCHMARKS=ON >/dev/null
 	@cmake --build $(BUILD) -j$(JOBS)
 
-# All tests: the optimised build, then the same suite under AddressSanitizer + UBSan.
-test: test-release test-sanitize
+# All tests: the optimised build, then the same suite under AddressSanitizer + UBSan, then a
+# few seconds of every fuzz target (libFuzzer, clang).
+test: test-release test-sanitize test-fuzz
 
 test-release: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
@@ -29,6 +34,29 @@ test-sanitize: deps
 	@cmake --build $(ASAN_BUILD) -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS)
+
+# The libFuzzer targets of fuzz/ (clang, ASan + UBSan): one per loader.
+fuzz-build: deps
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DCMAKE_CXX_COMPILER=clang++-14 \
+	  -DCDCR_SANITIZE=ON -DCDCR_BUILD_FUZZERS=ON -DCDCR_BUILD_TESTS=OFF -DCDCR_BUILD_BENCHMARKS=OFF -DCDCR_BUILD_PYTHON=OFF >/dev/null
+	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target cdcr_fuzzers
+
+# The smoke run of make test: every seed and stored finding once, then each target fuzzed
+# CDCR_FUZZ_SMOKE_SECONDS (10) seconds, two at a time: about 40 s.
+test-fuzz: fuzz-build
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir $(FUZZ_BUILD)/fuzz --output-on-failure -j$(JOBS)
+
+# Long runs, one target after another (FUZZ_TIME seconds each); the corpus grows in
+# $(FUZZ_BUILD)/fuzz/corpus/<target>, crashes go to $(FUZZ_BUILD)/fuzz/artifacts/.
+fuzz: fuzz-build
+	@for t in $(FUZZ_TARGETS); do \
+	  echo "== fuzz_$$t: $(FUZZ_TIME) s"; \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  $(FUZZ_BUILD)/bin/fuzz_$$t -max_total_time=$(FUZZ_TIME) -timeout=20 -rss_limit_mb=2048 -max_len=8192 \
+	    -dict=fuzz/yaml.dict -artifact_prefix=$(FUZZ_BUILD)/fuzz/artifacts/ -print_final_stats=1 \
+	    $(FUZZ_BUILD)/fuzz/corpus/$$t $(FUZZ_BUILD)/fuzz/seeds/$$t || exit 1; \
+	done
 
 # The main job: the paper's robot, reproduced as far as the library goes today.
 demo: build
@@ -52,4 +80,4 @@ format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)

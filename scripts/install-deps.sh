@@ -18,6 +18,7 @@ PACKAGES=(
   python3 python3-numpy             # the Python module's interpreter and arrays (/usr/bin/python3)
   python3-matplotlib python3-pil    # figures (PNG/PDF/SVG) and GIF animations
   python3-pytest                    # the Python tests
+  clang-14 libclang-rt-14-dev       # libFuzzer: the fuzz targets (make fuzz, the smoke run of make test)
 )
 
 missing=()

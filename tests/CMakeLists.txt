@@ -29,7 +29,6 @@ add_executable(cdcr_tests
   cli/cli_track_test.cpp
   io/hardening_test.cpp
   cli/cli_hardening_test.cpp
-  io/fuzz_regressions_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main nlohmann_json::nlohmann_json)

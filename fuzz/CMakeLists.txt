@@ -1,0 +1,73 @@
+# Fuzz targets, one per loader: robot, scenario, comparison, tuning and tracking files, the
+# CSV reader and --set assignments. Each is one LLVMFuzzerTestOneInput (fuzz_<target>.cpp).
+#
+# Two ways of building them:
+# - CDCR_BUILD_FUZZERS=ON (clang, with CDCR_SANITIZE=ON): libFuzzer executables fuzz_<target>,
+#   what `make fuzz` (long runs) and `make test-fuzz` (the time-bounded smoke run of make test)
+#   configure in build-fuzz:
+#     cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCDCR_SANITIZE=ON -DCDCR_BUILD_FUZZERS=ON
+#   ctest there: fuzz.smoke.<target> fuzzes each target CDCR_FUZZ_SMOKE_SECONDS seconds.
+# - otherwise, in every build with tests (any compiler, the sanitizer build included): the same
+#   harnesses linked with replay_main.cpp as fuzz_replay_<target>.
+# In both, fuzz.replay.<target> gives every seed and every stored finding
+# (tests/fuzz_regressions/<target>/) to the harness once. Seeds: the examples, copied at
+# configure time into <build>/fuzz/seeds/<target>; dictionary: yaml.dict.
+set(CDCR_FUZZ_TARGETS robot scenario comparison tuning track csv set)
+set(seeds_robot ${PROJECT_SOURCE_DIR}/examples/robots/*.yaml ${PROJECT_SOURCE_DIR}/examples/calibration/*.yaml
+                ${CMAKE_CURRENT_SOURCE_DIR}/seeds/robot/*.yaml)
+set(seeds_scenario ${PROJECT_SOURCE_DIR}/examples/paper/fig*.yaml ${CMAKE_CURRENT_SOURCE_DIR}/seeds/scenario/*.yaml)
+set(seeds_comparison ${PROJECT_SOURCE_DIR}/examples/paper/*compare*.yaml)
+set(seeds_tuning ${PROJECT_SOURCE_DIR}/examples/paper/tune_*.yaml)
+set(seeds_track ${PROJECT_SOURCE_DIR}/examples/paper/track_*.yaml)
+set(seeds_csv ${PROJECT_SOURCE_DIR}/examples/calibration/*.csv)
+set(seeds_set ${CMAKE_CURRENT_SOURCE_DIR}/seeds/set/*.txt)
+
+if(CDCR_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CDCR_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage feedback from the library itself, not only from the harnesses.
+  target_compile_options(cdcr PRIVATE -fsanitize=fuzzer-no-link)
+  set(CDCR_FUZZ_SMOKE_SECONDS 10 CACHE STRING "Seconds per fuzz target in the smoke test")
+  set(prefix fuzz_)
+else()
+  set(prefix fuzz_replay_)
+endif()
+
+set(fuzz_env "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")
+add_custom_target(cdcr_fuzzers)
+foreach(t IN LISTS CDCR_FUZZ_TARGETS)
+  set(exe ${prefix}${t})
+  if(CDCR_BUILD_FUZZERS)
+    add_executable(${exe} fuzz_${t}.cpp)
+    target_compile_options(${exe} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(${exe} fuzz_${t}.cpp replay_main.cpp)
+  endif()
+  target_link_libraries(${exe} PRIVATE cdcr)
+  target_compile_definitions(${exe} PRIVATE CDCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(cdcr_fuzzers ${exe})
+  file(GLOB seed_files ${seeds_${t}})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/seeds/${t} ${CMAKE_CURRENT_BINARY_DIR}/corpus/${t})
+  foreach(f IN LISTS seed_files)
+    get_filename_component(n ${f} NAME)
+    configure_file(${f} ${CMAKE_CURRENT_BINARY_DIR}/seeds/${t}/${n} COPYONLY)
+  endforeach()
+  set(stored ${CMAKE_CURRENT_BINARY_DIR}/seeds/${t} ${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/${t})
+  if(CDCR_BUILD_FUZZERS)
+    # -runs=0: every input of the folders once, no mutation.
+    add_test(NAME fuzz.replay.${t} COMMAND ${exe} -runs=0 -timeout=20 -rss_limit_mb=2048 ${stored})
+    # New inputs go to corpus/<t> (kept between runs); crashes to artifacts/ (once fixed, the
+    # input becomes a stored finding: tests/fuzz_regressions/<t>/).
+    add_test(NAME fuzz.smoke.${t}
+             COMMAND ${exe} -max_total_time=${CDCR_FUZZ_SMOKE_SECONDS} -timeout=20 -rss_limit_mb=2048 -max_len=8192
+                     -dict=${CMAKE_CURRENT_SOURCE_DIR}/yaml.dict -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/
+                     ${CMAKE_CURRENT_BINARY_DIR}/corpus/${t} ${CMAKE_CURRENT_BINARY_DIR}/seeds/${t})
+    set_tests_properties(fuzz.smoke.${t} PROPERTIES TIMEOUT 120 ENVIRONMENT "${fuzz_env}")
+  else()
+    add_test(NAME fuzz.replay.${t} COMMAND ${exe} ${stored})
+  endif()
+  set_tests_properties(fuzz.replay.${t} PROPERTIES TIMEOUT 300 ENVIRONMENT "${fuzz_env}")
+endforeach()
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
