@@ -4,8 +4,10 @@
 #include <iostream>
 #include <memory>
 
+#include "cdcr/control/sampled_controller.hpp"
 #include "cdcr/io/comparison.hpp"
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/geometry_json.hpp"
 #include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/results.hpp"
 #include "cli_util.hpp"
@@ -20,20 +22,21 @@ struct CompareOptions {
 };
 
 int runCompare(const CompareOptions& o) {
-  io::ComparisonStudy study;
+  ComparisonStudy study;
   try {
     study = io::loadComparisonFile(o.file);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
   io::OutputDir out("--out", o.out);  // checked and prepared before the runs
-  const std::vector<io::ComparisonRow> rows = io::runComparison(study, &stopRequested());
+  const std::vector<ComparisonRow> rows = runComparison(study, &stopRequested());
   std::vector<std::pair<std::string, std::string>> files;
-  for (const io::ComparisonRow& r : rows) {  // every run's time series, for plots
+  for (const ComparisonRow& r : rows) {  // every run's time series, for plots
     const std::string dir = fmt::format("runs/{}/{}", r.controller, r.scenario);
     const Table series = closedLoopSeries(r.setup, r.run);
     const RunSummary s = summarize(r.setup, series);
     files.push_back({dir + "/timeseries.csv", io::formatCsv(series)});
+    files.push_back({dir + "/geometry.json", io::geometryJson(r.setup.plant.robot)});
     files.push_back({dir + "/summary.json", io::simulationSummaryJson(r.setup.plant, r.run.plant, s, &r.setup, r.run.saturated)});
   }
   files.push_back({"comparison.csv", io::comparisonCsv(rows)});
@@ -41,16 +44,19 @@ int runCompare(const CompareOptions& o) {
   files.push_back({"comparison.json", io::comparisonJson(study, rows)});
   out.commit(files);
   std::cout << io::comparisonMarkdown(study, rows);
-  const std::size_t planned = study.controllers.size() * study.scenarios.size();
+  const std::size_t planned = study.cases.size();
   if (stopRequested()) {
     std::size_t done = 0;
-    for (const io::ComparisonRow& r : rows) done += r.status != "interrupted";
+    for (const ComparisonRow& r : rows) done += r.status != RunStatus::Interrupted;
     std::cerr << fmt::format("cdcr: compare: stopped by {} after {} of {} runs (those done are in {})\n", stopSignalName(), done,
                              planned, o.out);
     return kFailure;
   }
   int diverged = 0;
-  for (const io::ComparisonRow& r : rows) diverged += r.status != "ok";
+  for (const ComparisonRow& r : rows) diverged += r.status != RunStatus::Ok;
+  for (const ComparisonRow& r : rows)
+    for (const std::string& w : memoryWarnings(r.setup.controller, r.setup.plant.duration))
+      std::cerr << fmt::format("cdcr: warning: {} on {}: {}\n", r.controller, r.scenario, w);
   if (diverged) std::cerr << fmt::format("cdcr: {} of {} runs diverged (rows marked)\n", diverged, rows.size());
   return diverged ? kFailure : kOk;
 }

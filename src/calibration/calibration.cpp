@@ -78,7 +78,12 @@ struct Problem {
       if (p.kind == Param::Kind::Stiffness)
         for (int k : p.modules) r.modules[k].bending_stiffness = x[i];
       else if (p.kind == Param::Kind::Mass)
-        for (int k : p.modules) r.modules[k].mass = x[i];
+        for (int k : p.modules) {
+          // The sheets are part of the module's movable mass: they keep their share of it.
+          Module& m = r.modules[k];
+          if (m.sheets.count > 0) m.sheets.mass *= x[i] / base.modules[k].mass;
+          m.mass = x[i];
+        }
       else
         offset[p.axis] = x[i];
     }

@@ -7,6 +7,7 @@
 
 #include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
+#include "cdcr/io/status.hpp"
 #include "yaml_util.hpp"
 
 namespace cdcr::io {
@@ -19,6 +20,13 @@ ClosedLoopScenario loadClosedLoop(const std::string& file, const std::vector<std
   if (!f.closed_loop) throw InvalidParameter(fmt::format("{}: not a closed-loop scenario (no controller block)", file));
   return *f.closed_loop;
 }
+
+// One controller of a comparison file: its label and the --set style assignments applied to
+// every scenario.
+struct ComparisonController {
+  std::string label;
+  std::vector<std::string> overrides;
+};
 
 std::string num(double v) { return std::isnan(v) ? "nan" : fmt::format("{:.6g}", v); }
 
@@ -46,12 +54,14 @@ ComparisonStudy loadComparisonFile(const std::string& path) {
   return locatedYamlErrors(path, [&] {
     rejectUnknownKeys(ctx, root, "", {"name", "description", "scenarios", "controllers"});
     ComparisonStudy study;
+    std::vector<std::string> scenarios;  // resolved paths
+    std::vector<ComparisonController> controllers;
     study.name = root["name"] ? text(ctx, root["name"], "name") : fs::path(path).stem().string();
     const YAML::Node sc = root["scenarios"];
     if (!sc || !sc.IsSequence() || sc.size() == 0) ctx.fail(sc ? sc : root, "scenarios", "expected a non-empty list of scenario files");
     for (std::size_t i = 0; i < sc.size(); ++i) {
       const std::string f = text(ctx, sc[i], fmt::format("scenarios[{}]", i));
-      study.scenarios.push_back(resolvePath(base, f));
+      scenarios.push_back(resolvePath(base, f));
     }
     const YAML::Node cs = root["controllers"];
     if (!cs || !cs.IsSequence() || cs.size() == 0) ctx.fail(cs ? cs : root, "controllers", "expected a non-empty list of {label, set}");
@@ -66,22 +76,24 @@ ComparisonStudy loadComparisonFile(const std::string& path) {
       } catch (const InvalidParameter& e) {
         ctx.failAt(cs[i]["label"], e.what());
       }
-      for (const ComparisonController& other : study.controllers)
+      for (const ComparisonController& other : controllers)
         if (other.label == c.label) ctx.fail(cs[i]["label"], p + ".label", fmt::format("'{}' is used twice", c.label));
       if (const YAML::Node set = cs[i]["set"]) {
         if (!set.IsSequence()) ctx.fail(set, p + ".set", "expected a list of key.path=value assignments");
         for (std::size_t j = 0; j < set.size(); ++j) c.overrides.push_back(text(ctx, set[j], fmt::format("{}.set[{}]", p, j)));
       }
-      study.controllers.push_back(c);
+      controllers.push_back(c);
     }
-    // Check every combination now, so that a typo fails before hours of runs.
-    for (const ComparisonController& c : study.controllers) {
+    // Every combination now, so that a typo fails before hours of runs.
+    for (const ComparisonController& c : controllers) {
+      study.controllers.push_back(c.label);
       std::vector<std::string> names;  // each run's series goes to runs/<label>/<scenario name>/
-      for (std::size_t i = 0; i < study.scenarios.size(); ++i) {
-        const std::string& f = study.scenarios[i];
+      for (std::size_t i = 0; i < scenarios.size(); ++i) {
+        const std::string& f = scenarios[i];
         std::string name;
         try {
-          name = loadClosedLoop(f, c.overrides).plant.name;
+          study.cases.push_back({c.label, loadClosedLoop(f, c.overrides)});
+          name = study.cases.back().scenario.plant.name;
           checkPathName("name", name);
         } catch (const InvalidParameter& e) {
           throw InvalidParameter(fmt::format("{}: controller '{}': {}", path, c.label, e.what()));
@@ -97,27 +109,6 @@ ComparisonStudy loadComparisonFile(const std::string& path) {
   });
 }
 
-std::vector<ComparisonRow> runComparison(const ComparisonStudy& study, const std::atomic<bool>* stop) {
-  std::vector<ComparisonRow> rows;
-  for (const ComparisonController& c : study.controllers)
-    for (const std::string& f : study.scenarios) {
-      if (stop && stop->load()) return rows;
-      ComparisonRow r;
-      r.controller = c.label;
-      r.setup = loadClosedLoop(f, c.overrides);
-      r.setup.plant.integrator.stop = stop;
-      r.scenario = r.setup.plant.name;
-      r.run = simulateClosedLoop(r.setup);
-      r.setup.plant.integrator.stop = nullptr;
-      const IntegrationStatus st = r.run.plant.integration.status;
-      r.status = st == IntegrationStatus::Ok ? "ok" : st == IntegrationStatus::Interrupted ? "interrupted" : "diverged";
-      r.metrics = controlMetrics(r.setup, r.run);
-      r.wall_time = r.run.plant.integration.stats.wall_time;
-      rows.push_back(std::move(r));
-    }
-  return rows;
-}
-
 std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
   std::string out =
       "controller,scenario,status,IAE,ISE,ITAE,overshoot,rise_time,settling_time,steady_state_error,peak_tension,"
@@ -125,7 +116,7 @@ std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
   for (const ComparisonRow& r : rows) {
     const ControlMetrics& m = r.metrics;
     out += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.6g}\n", csvField(r.controller), csvField(r.scenario),
-                       r.status, m.iae, m.ise, m.itae, m.overshoot, std::isnan(m.rise_time) ? "nan" : fmt::format("{:.17g}", m.rise_time),
+                       toString(r.status), m.iae, m.ise, m.itae, m.overshoot, std::isnan(m.rise_time) ? "nan" : fmt::format("{:.17g}", m.rise_time),
                        std::isnan(m.settling_time) ? "nan" : fmt::format("{:.17g}", m.settling_time), m.steady_state_error,
                        m.peak_tension, m.control_effort, r.wall_time);
   }
@@ -139,7 +130,7 @@ std::string comparisonMarkdown(const ComparisonStudy& study, const std::vector<C
   out += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ComparisonRow& r : rows) {
     const ControlMetrics& m = r.metrics;
-    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", mdCell(r.controller), mdCell(r.scenario), r.status,
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", mdCell(r.controller), mdCell(r.scenario), toString(r.status),
                        num(m.iae), num(m.ise), num(m.itae), num(m.overshoot), num(m.rise_time), num(m.settling_time),
                        num(m.steady_state_error), num(m.peak_tension), num(m.control_effort));
   }
@@ -154,7 +145,7 @@ std::string comparisonJson(const ComparisonStudy& study, const std::vector<Compa
   nlohmann::ordered_json arr = nlohmann::ordered_json::array();
   for (const ComparisonRow& r : rows) {
     const ControlMetrics& m = r.metrics;
-    arr.push_back({{"controller", r.controller}, {"scenario", r.scenario}, {"status", r.status}, {"IAE", m.iae},
+    arr.push_back({{"controller", r.controller}, {"scenario", r.scenario}, {"status", toString(r.status)}, {"IAE", m.iae},
                    {"ISE", m.ise}, {"ITAE", m.itae}, {"overshoot", m.overshoot}, {"rise_time", val(m.rise_time)},
                    {"settling_time", val(m.settling_time)}, {"steady_state_error", m.steady_state_error},
                    {"peak_tension", m.peak_tension}, {"control_effort", m.control_effort}, {"wall_time", r.wall_time}});

@@ -112,11 +112,12 @@ bool legacyFile(const fs::path& rel) {
   static const std::set<std::string> names = {
       "timeseries.csv", "summary.json", "static.csv", "calibration.json", "residuals.csv", "robot.yaml",   "comparison.csv",
       "comparison.md",  "comparison.json", "best.json", "run.json",       "history.csv",   "pareto.csv",   "tuned_compare.yaml",
-      "workspace.csv",  "index.md",     kRunMarker};
+      "workspace.csv",  "index.md",     "geometry.json", "view.html", kRunMarker};
   const std::string f = rel.filename().string(), ext = rel.extension().string();
   if (names.count(f)) return true;
   if (ext == ".png" || ext == ".pdf" || ext == ".svg") return true;                    // figures of cdcr plot
   if (ext == ".yaml" && rel.has_parent_path() && rel.parent_path().filename() == "tuned") return true;
+  if (f.rfind(".view.html.", 0) == 0 && ext == ".tmp") return true;  // cdcr view's interrupted write
   const auto tmp = f.rfind(".tmp.");  // .<file>.tmp.<pid> of an interrupted write
   return f[0] == '.' && tmp != std::string::npos && f.find_first_not_of("0123456789", tmp + 5) == std::string::npos;
 }

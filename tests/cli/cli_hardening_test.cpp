@@ -161,7 +161,7 @@ TEST(CliHardening, SpecialFilesAsInputsAreRefusedAtOnce) {
 TEST(CliHardening, UnboundedWorkIsRefusedUpFrontNamingKeyAndLimit) {
   const std::string out = fresh("limits");
   expectExit("simulate " + kPaper + "fig15a_module1.yaml --out " + out + " --set controller.sample_time=1e-12", 2,
-             "controller.sample_time: 1e-12 s over 2 s: the number of controller samples is 2e+12, above the limit of 1e+06", 10);
+             "controller.sample_time: 1e-12 s over 2 s: the number of controller samples is 2e+12, above the limit of 1e+08", 10);
   expectExit("simulate " + kPaper + "fig7a_step_cable11.yaml --out " + out + " --set output.dt=3e-8", 2,
              "output.dt: 3e-08 s over 0.3 s: the time series (samples x columns) is", 10);
   expectExit("track " + kPaper + "track_spatial.yaml --out " + out + " --workspace --set workspace.samples=5000", 2,
@@ -309,7 +309,16 @@ TEST(CliHardening, ASignalInTheFirstMillisecondsIsNotLost) {
       ::kill(t.pid, SIGTERM);
       EXPECT_EQ(waitFor(t), 1) << args[0] << " +" << extra_ms << " ms: " << slurp(t.err);
       EXPECT_TRUE(contains(slurp(t.err), "SIGTERM")) << args[0] << ": " << slurp(t.err);
-      if (args[0] == "tune") EXPECT_FALSE(fs::exists(out)) << "nothing written before the first generation";
+      if (args[0] == "tune") {
+        // Before the first evaluation nothing is written; once one is done, the best so far
+        // is (20 ms may be either, depending on the machine): the message says which, and
+        // the folder agrees.
+        const std::string err = slurp(t.err);
+        if (extra_ms == 0 || contains(err, "nothing written"))
+          EXPECT_FALSE(fs::exists(out)) << extra_ms << " ms: " << err;
+        else
+          EXPECT_TRUE(contains(err, "the best so far is in") && fs::exists(out + "/best.json")) << extra_ms << " ms: " << err;
+      }
     }
   for (const int extra_ms : {0, 20}) {
     const std::string out = fresh(fmt::format("early_sim_{}", extra_ms));

@@ -329,8 +329,8 @@ TEST(Limits, EveryUnboundedLoopOrBufferHasAKeyedLimit) {
   const std::string f = kPaper + "fig15a_module1.yaml";
   const std::pair<std::vector<std::string>, std::string> cases[] = {
       {{"output.dt=1e-9"}, "output.dt: 1e-09 s over 2 s: the time series (samples x columns) is"},
-      {{"duration=1e7"}, "above the limit of 2e+07"},
-      {{"controller.sample_time=1e-12"}, "controller.sample_time: 1e-12 s over 2 s: the number of controller samples is 2e+12, above the limit of 1e+06"},
+      {{"duration=1e7"}, "above the limit of 5e+07"},
+      {{"controller.sample_time=1e-12"}, "controller.sample_time: 1e-12 s over 2 s: the number of controller samples is 2e+12, above the limit of 1e+08"},
       {{"integrator.max_steps=9000000000000"}, "integrator.max_steps: the step budget is 9e+12, above the limit of 1e+09"}};
   for (const auto& [set, message] : cases) EXPECT_TRUE(contains(rejection([&] { io::loadScenario(f, set); }), message)) << set[0];
   const std::string t = kPaper + "track_spatial.yaml";

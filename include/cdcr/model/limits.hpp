@@ -12,10 +12,11 @@ namespace cdcr::limits {
 /// Modules of a robot: Data holds N dM/dq_k matrices of N x N, i.e. N^3 numbers (8 MB at 100).
 inline constexpr int kModules = 100;
 /// Values (samples x columns) of a run's time series, held in memory and written as CSV:
-/// 160 MB as doubles, about 0.5 GB as text.
-inline constexpr double kOutputValues = 2e7;
-/// Controller samples of a sampled loop (duration / sample_time): each is one integrator restart.
-inline constexpr double kControllerSamples = 1e6;
+/// 400 MB as doubles, about 1.2 GB as text (a 1000 s closed loop at 1 ms holds 2.8e7).
+inline constexpr double kOutputValues = 5e7;
+/// Controller samples of a sampled loop (duration / sample_time): each is one integrator
+/// restart; ten times the longest whole-run fractional memory (10^7 samples).
+inline constexpr double kControllerSamples = 1e8;
 /// integrator.max_steps: the largest step budget a file may ask for.
 inline constexpr long kIntegratorSteps = 1'000'000'000;
 /// Knots of a path reference (trajectory.duration / knot_spacing): one IK solve each.
