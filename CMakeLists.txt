@@ -14,6 +14,7 @@ option(CDCR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CDCR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CDCR_BUILD_PYTHON "Build the Python module cdcr (pybind11) into build/python/cdcr" ON)
 option(CDCR_UNITY_BUILD "Compile the library, CLI, Python bindings and tests as a few unity translation units" ON)
+option(CDCR_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (needs clang; make fuzz)" OFF)
 
 # ccache, when installed (scripts/install-deps.sh installs it), makes rebuilds and fresh
 # clones cheap; CCACHE_BASEDIR lets checkouts at different paths share the cache.
@@ -94,6 +95,8 @@ add_library(cdcr_core
   src/simulation/comparison.cpp
   src/trajectory/trajectory.cpp
   src/trajectory/tracking.cpp
+  src/model/limits.cpp
+  src/kinematics/model_range.cpp
 )
 target_link_libraries(cdcr_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE Boost::headers)
 # Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
@@ -111,6 +114,9 @@ add_library(cdcr_io
   src/io/track_file.cpp
   src/io/status.cpp
   src/io/geometry_json.cpp
+  src/io/input_file.cpp
+  src/io/number.cpp
+  src/io/output_dir.cpp
 )
 target_link_libraries(cdcr_io PUBLIC cdcr_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
@@ -164,6 +170,7 @@ add_executable(cdcr_cli
   apps/cdcr/cmd_tune.cpp
   apps/cdcr/cmd_plot.cpp
   apps/cdcr/cmd_track.cpp
+  apps/cdcr/signals.cpp
   apps/cdcr/cmd_verify.cpp
   apps/cdcr/cmd_view.cpp
 )
@@ -216,3 +223,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cdcrConfig.cmake ${CMAKE_CURRENT_BINAR
         DESTINATION ${CDCR_CMAKE_DIR})
 install(TARGETS cdcr_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+if(CDCR_BUILD_FUZZERS OR CDCR_BUILD_TESTS)
+  # libFuzzer targets, or (in a build with tests) the same harnesses replaying stored inputs.
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()

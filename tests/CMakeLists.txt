@@ -40,6 +40,8 @@ add_executable(cdcr_tests
   trajectory/tracking_test.cpp
   io/track_file_test.cpp
   cli/cli_track_test.cpp
+  io/hardening_test.cpp
+  cli/cli_hardening_test.cpp
   io/geometry_json_test.cpp
   control/sampled_fopid_test.cpp
 )
@@ -48,7 +50,8 @@ if(CDCR_UNITY_BUILD)
   set_target_properties(cdcr_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
   # Helpers of the same name as another file's (errorOf, freshDir, kPaper, pid): compiled alone.
   set_source_files_properties(io/scenario_yaml_test.cpp cli/cli_track_test.cpp io/comparison_test.cpp
-                              simulation/closed_loop_models_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+                              simulation/closed_loop_models_test.cpp io/hardening_test.cpp cli/cli_hardening_test.cpp
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cdcr_tests PRIVATE CDCR_CLI_PATH="$<TARGET_FILE:cdcr_cli>"

@@ -8,8 +8,10 @@
 #include "cdcr/io/comparison.hpp"
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/geometry_json.hpp"
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/results.hpp"
 #include "cli_util.hpp"
+#include "signals.hpp"
 #include "commands.hpp"
 
 namespace cdcr::cli {
@@ -26,21 +28,30 @@ int runCompare(const CompareOptions& o) {
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
-  const std::vector<ComparisonRow> rows = runComparison(study);
+  io::OutputDir out("--out", o.out);  // checked and prepared before the runs
+  const std::vector<ComparisonRow> rows = runComparison(study, &stopRequested());
   std::vector<std::pair<std::string, std::string>> files;
   for (const ComparisonRow& r : rows) {  // every run's time series, for plots
-    const std::string dir = fmt::format("{}/runs/{}/{}", o.out, r.controller, r.scenario);
+    const std::string dir = fmt::format("runs/{}/{}", r.controller, r.scenario);
     const Table series = closedLoopSeries(r.setup, r.run);
     const RunSummary s = summarize(r.setup, series);
     files.push_back({dir + "/timeseries.csv", io::formatCsv(series)});
     files.push_back({dir + "/geometry.json", io::geometryJson(r.setup.plant.robot)});
     files.push_back({dir + "/summary.json", io::simulationSummaryJson(r.setup.plant, r.run.plant, s, &r.setup, r.run.saturated)});
   }
-  files.push_back({o.out + "/comparison.csv", io::comparisonCsv(rows)});
-  files.push_back({o.out + "/comparison.md", io::comparisonMarkdown(study, rows)});
-  files.push_back({o.out + "/comparison.json", io::comparisonJson(study, rows)});
-  io::writeFilesAtomically(files);
+  files.push_back({"comparison.csv", io::comparisonCsv(rows)});
+  files.push_back({"comparison.md", io::comparisonMarkdown(study, rows)});
+  files.push_back({"comparison.json", io::comparisonJson(study, rows)});
+  out.commit(files);
   std::cout << io::comparisonMarkdown(study, rows);
+  const std::size_t planned = study.cases.size();
+  if (stopRequested()) {
+    std::size_t done = 0;
+    for (const ComparisonRow& r : rows) done += r.status != RunStatus::Interrupted;
+    std::cerr << fmt::format("cdcr: compare: stopped by {} after {} of {} runs (those done are in {})\n", stopSignalName(), done,
+                             planned, o.out);
+    return kFailure;
+  }
   int diverged = 0;
   for (const ComparisonRow& r : rows) diverged += r.status != RunStatus::Ok;
   for (const ComparisonRow& r : rows)

@@ -8,6 +8,7 @@
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
 #include "cdcr/plant/plant.hpp"
+#include "cdcr/kinematics/model_range.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
 
@@ -67,6 +68,8 @@ int runEval(const EvalOptions& o) {
   Eigen::VectorXd L(2 * N), theta(N);
   plant->cableLengths(q, L);
   plant->moduleAngles(q, theta);
+  if (const std::string why = outsideModelRange(robot, theta); !why.empty())
+    std::cerr << "cdcr: warning: " << why << ": a cable length is negative, the numbers describe no robot\n";
 
   if (o.json) {
     nlohmann::ordered_json j;

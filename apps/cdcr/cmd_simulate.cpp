@@ -7,6 +7,7 @@
 #include "cdcr/control/sampled_controller.hpp"
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/geometry_json.hpp"
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/results.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "cli_util.hpp"
@@ -17,19 +18,21 @@ namespace {
 
 struct SimulateOptions {
   std::string scenario, out, duration, dt_out;
+  bool duration_given = false, dt_out_given = false;  // an empty value is an error, not "unset"
   std::vector<std::string> sets;
 };
 
 int runSimulate(const SimulateOptions& o) {
   std::vector<std::string> overrides = o.sets;
-  if (!o.duration.empty()) overrides.push_back("duration=" + o.duration);
-  if (!o.dt_out.empty()) overrides.push_back("output.dt=" + o.dt_out);
+  if (o.duration_given) overrides.push_back("duration=" + formatNumber(parseNumberOption("--duration", o.duration)));
+  if (o.dt_out_given) overrides.push_back("output.dt=" + formatNumber(parseNumberOption("--dt-out", o.dt_out)));
   io::ScenarioFile file;
   try {
     file = io::loadScenario(o.scenario, overrides);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
+  io::OutputDir out("--out", o.out);  // checked and prepared before the run
   const Scenario& sc = file.plant;
   Trajectory tr;
   Table series;
@@ -47,9 +50,7 @@ int runSimulate(const SimulateOptions& o) {
     summary = summarize(sc, series);
     json = io::simulationSummaryJson(sc, tr, summary);
   }
-  io::writeFilesAtomically({{o.out + "/timeseries.csv", io::formatCsv(series)},
-                           {o.out + "/geometry.json", io::geometryJson(sc.robot)},
-                           {o.out + "/summary.json", json}});
+  out.commit({{"timeseries.csv", io::formatCsv(series)}, {"geometry.json", io::geometryJson(sc.robot)}, {"summary.json", json}});
   const auto& st = tr.integration.stats;
   const std::vector<std::string> warnings = file.closed_loop ? memoryWarnings(file.closed_loop->controller, sc.duration)
                                                              : std::vector<std::string>{};
@@ -72,8 +73,8 @@ Command addSimulateCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("simulate", "Run a scenario file; write timeseries.csv and summary.json");
   sub->add_option("scenario", o->scenario, "Scenario file (YAML, see docs/scenario-file.md)")->required();
   sub->add_option("--out", o->out, "Output folder (created if missing)")->required();
-  sub->add_option("--duration", o->duration, "Override the duration [s]");
-  sub->add_option("--dt-out", o->dt_out, "Override the output grid spacing [s]");
+  sub->add_option("--duration", o->duration, "Override the duration [s]")->each([o](const std::string&) { o->duration_given = true; });
+  sub->add_option("--dt-out", o->dt_out, "Override the output grid spacing [s]")->each([o](const std::string&) { o->dt_out_given = true; });
   sub->add_option("--set", o->sets, "Override any key: key.path=value (repeatable), e.g. integrator.rtol=1e-8");
   return {sub, [o] { return runSimulate(*o); }};
 }

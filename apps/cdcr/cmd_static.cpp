@@ -7,6 +7,7 @@
 
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/geometry_json.hpp"
+#include "cdcr/io/output_dir.hpp"
 #include "cdcr/statics/equilibrium.hpp"
 #include "cdcr/plant/plant.hpp"
 #include "cli_util.hpp"
@@ -56,6 +57,7 @@ int runStatic(const StaticOptions& o) {
     if (f.size() != 3) throw UsageError(fmt::format("--tip-force: expected FX,FY,FZ [N], got '{}'", o.tip_force));
     tip_force = f;
   }
+  io::OutputDir out("--out", o.out);  // checked and prepared before the sweep
   const std::vector<SweepPoint> sweep = staticSweep(robot, cables, tensions, {}, tip_force);
 
   const int n = robot.nq();
@@ -87,7 +89,7 @@ int runStatic(const StaticOptions& o) {
       std::cerr << fmt::format("cdcr: tension {} N: {}\n", p.tension, p.status);
     }
   }
-  io::writeFilesAtomically({{o.out + "/static.csv", csv}, {o.out + "/geometry.json", io::geometryJson(robot, cables)}});
+  out.commit({{"static.csv", csv}, {"geometry.json", io::geometryJson(robot, cables)}});
   std::cout << fmt::format("static: {} points, {} flagged -> {}/static.csv\n", sweep.size(), flagged, o.out);
   return kOk;
 }

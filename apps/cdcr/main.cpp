@@ -8,9 +8,11 @@
 #include "cdcr/version.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "signals.hpp"
 
 int main(int argc, char** argv) {
   using namespace cdcr::cli;
+  installStopHandlers();  // first: a SIGINT/SIGTERM in the first milliseconds is not lost
   CLI::App app{"cdcr: modelling, simulation and control of cable-driven continuum robots"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("cdcr ") + cdcr::kVersion);
@@ -34,7 +36,10 @@ int main(int argc, char** argv) {
   }
   try {
     for (const Command& c : commands)
-      if (c.app->parsed()) return c.run();
+      if (c.app->parsed()) {
+        armStop(c.app->get_name());  // tune, compare, track stop cleanly; the others end at a signal
+        return c.run();
+      }
   } catch (const UsageError& e) {
     std::cerr << "cdcr: " << e.what() << "\n";
     return kUsage;

@@ -7,6 +7,7 @@ std::string toString(RunStatus status) {
     case RunStatus::Ok: return "ok";
     case RunStatus::Diverged: return "diverged";
     case RunStatus::Failed: return "failed";
+    case RunStatus::Interrupted: return "interrupted";
   }
   return "?";
 }

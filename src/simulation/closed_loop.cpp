@@ -14,6 +14,7 @@
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/plant/plant.hpp"
 #include "cdcr/statics/equilibrium.hpp"
+#include "cdcr/model/limits.hpp"
 
 namespace cdcr {
 
@@ -21,6 +22,9 @@ void ClosedLoopScenario::validate() const {
   plant.validate();
   if (!plant.inputs.profiles.empty()) throw std::invalid_argument("inputs: a closed-loop scenario takes its tensions from the controller");
   controller.validate(plant.robot.nq());
+  if (controller.sample_time > 0)  // one integrator restart per sample
+    limits::require("controller.sample_time", plant.duration / controller.sample_time, limits::kControllerSamples,
+                    fmt::format("{} s over {} s: the number of controller samples", controller.sample_time, plant.duration));
   validateGlMemory(controller, plant.duration);
   if (setpoint.size() != plant.robot.nq())
     throw std::invalid_argument(fmt::format("reference.theta: expected {} values, got {}", plant.robot.nq(), setpoint.size()));

@@ -10,6 +10,7 @@
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
 #include "cdcr/models/cosserat.hpp"
+#include "cdcr/kinematics/model_range.hpp"
 #include "cdcr/plant/plant.hpp"
 
 namespace cdcr {
@@ -186,7 +187,11 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
     } else {
       guess = p.equilibrium.q;
       const Equilibrium cold = solveEquilibrium(*plant, Q, tip_force, Eigen::VectorXd::Zero(n), opt);
-      if (!p.equilibrium.stable)
+      Eigen::VectorXd theta(plant->nmodules());
+      plant->moduleAngles(p.equilibrium.q, theta);  // the model's range is one of the module angles
+      if (!outsideModelRange(robot, theta).empty())
+        p.status = "out_of_range";  // a cable length would be negative: no equilibrium of the robot
+      else if (!p.equilibrium.stable)
         p.status = "unstable";
       else if (cold.converged && (cold.q - p.equilibrium.q).cwiseAbs().maxCoeff() > 1e-6)
         p.status = "multiple";

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -42,7 +43,10 @@ struct IntegratorOptions {
   /// generalized_alpha: spectral radius at infinite step, in [0, 1]: 1 keeps every mode
   /// (no numerical damping, the trapezoidal rule), 0 annihilates unresolved modes in one step [-]
   double rho_inf = 0.5;
-  long max_steps = 20'000'000;  ///< a run that needs more steps ends as Diverged
+  long max_steps = 20'000'000;  ///< a run that needs more steps ends as Diverged (at most limits::kIntegratorSteps)
+  /// Optional stop request (e.g. set by a signal handler): once true, the run ends after the
+  /// current step with status Interrupted. Not owned; not part of a scenario file.
+  const std::atomic<bool>* stop = nullptr;
   /// Throws std::invalid_argument naming the bad option and value.
   void validate() const;
 };
@@ -59,7 +63,9 @@ struct OdeSystem {
   std::function<std::string(double t, Vec x)> check;
 };
 
-enum class IntegrationStatus { Ok, Diverged };
+/// Ok: reached the end. Diverged: a non-finite state, a failed step-size control, the step
+/// limit or the system's own check. Interrupted: IntegratorOptions::stop was set.
+enum class IntegrationStatus { Ok, Diverged, Interrupted };
 
 struct IntegrationStats {
   long steps = 0;            ///< accepted steps
@@ -70,8 +76,8 @@ struct IntegrationStats {
 
 struct IntegrationResult {
   IntegrationStatus status = IntegrationStatus::Ok;
-  double end_time = 0.0;     ///< time reached: the last grid time on Ok, the failure time on Diverged [s]
-  std::string message;       ///< why it diverged
+  double end_time = 0.0;     ///< time reached: the last grid time on Ok, the failure (or stop) time otherwise [s]
+  std::string message;       ///< why it diverged or stopped
   std::size_t outputs = 0;   ///< grid points delivered to the observer
   IntegrationStats stats;
 };

@@ -11,6 +11,8 @@ namespace cdcr::io {
 
 /// Reads a comparison file into a study: every scenario loaded once with every controller's
 /// overrides, so that a typo fails before anything runs (errors name file, line and key).
+/// Labels and scenario names become folder names (runs/<label>/<scenario>/): each must pass
+/// checkPathName, and the scenarios of one controller must have different names.
 ComparisonStudy loadComparisonFile(const std::string& path);
 
 /// The table as CSV (columns controller, scenario, status, IAE, ISE, ITAE, overshoot,

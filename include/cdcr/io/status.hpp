@@ -7,7 +7,7 @@
 
 namespace cdcr::io {
 
-/// "ok", "diverged", "failed".
+/// "ok", "diverged", "failed", "interrupted".
 std::string toString(RunStatus status);
 
 }  // namespace cdcr::io

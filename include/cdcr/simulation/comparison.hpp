@@ -3,6 +3,7 @@
 // file, docs/scenario-file.md, "Comparison files"); running it is simulation.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -24,14 +25,15 @@ struct ComparisonStudy {
 
 struct ComparisonRow {
   std::string controller, scenario;
-  RunStatus status = RunStatus::Ok;  ///< Ok or Diverged
+  RunStatus status = RunStatus::Ok;  ///< Ok, Diverged or Interrupted
   ControlMetrics metrics;
   double wall_time = 0.0;     ///< [s]
   ClosedLoopScenario setup;   ///< the scenario as run
   ClosedLoopTrajectory run;
 };
 
-/// Runs every case in order.
-std::vector<ComparisonRow> runComparison(const ComparisonStudy& study);
+/// Runs every case in order. With `stop` set (a signal handler's flag), the run in progress
+/// ends early (status Interrupted) and no further one starts: the rows returned are those done.
+std::vector<ComparisonRow> runComparison(const ComparisonStudy& study, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace cdcr

@@ -17,9 +17,10 @@
 namespace cdcr {
 
 /// How a scored closed-loop run ended: integrated to the end, diverged (integration.status),
-/// or failed (an error, e.g. an order the fractional operators reject, or a non-finite cost).
-/// The files say "ok", "diverged", "failed" (io/status.hpp).
-enum class RunStatus { Ok, Diverged, Failed };
+/// or failed (an error, e.g. an order the fractional operators reject, or a non-finite cost),
+/// or interrupted (a stop request, e.g. a signal, ended it early).
+/// The files say "ok", "diverged", "failed", "interrupted" (io/status.hpp).
+enum class RunStatus { Ok, Diverged, Failed, Interrupted };
 
 struct ControlMetrics {
   double iae = 0, ise = 0, itae = 0, itse = 0;

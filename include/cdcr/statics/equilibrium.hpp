@@ -60,8 +60,9 @@ struct SweepPoint {
   Eigen::VectorXd theta;    ///< the module bending angles at the equilibrium (N) [rad]
   Eigen::VectorXd twist;    ///< cosserat: each module's twist, the integral of its torsional curvature (N) [rad]; else empty
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();  ///< robot tip [m]
-  /// "ok"; "not_converged"; "unstable" (dK/dq not positive definite); or "multiple"
-  /// (a solve from the upright pose found a different equilibrium: not unique).
+  /// "ok"; "not_converged"; "out_of_range" (some |theta_k| >= 2 l_k / d_k: a cable length
+  /// would be negative, model_range.hpp); "unstable" (dK/dq not positive definite); or
+  /// "multiple" (a solve from the upright pose found a different equilibrium: not unique).
   std::string status;
 };
 
