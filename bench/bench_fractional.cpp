@@ -1,5 +1,5 @@
 // Cost of one step of the fractional operators. Run: build/bin/cdcr_bench_fractional
-// Targets (issue 4): GL with a memory of 1000 samples under 2 us, the order-5 Oustaloup
+// Targets: GL with a memory of 1000 samples under 2 us, the order-5 Oustaloup
 // discrete filter under 100 ns, and no allocation in either step. malloc is interposed in
 // this executable (as in tests/dynamics/no_allocation_test.cpp) and every benchmark counts
 // the allocations of 1000 steps before timing; a step that allocates fails the benchmark.

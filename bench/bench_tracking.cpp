@@ -1,4 +1,4 @@
-// Trajectory tracking (issue 6): one IK solve per target point (warm-started as along a
+// Trajectory tracking: one IK solve per target point (warm-started as along a
 // path, and cold with multi-start for an unreachable target), building the spatial
 // example's reference (801 IK knots), and a 10 s tracking run of it (the figure-eight twice,
 // PID + inverse-dynamics feedforward, continuous, dopri5 at the defaults).

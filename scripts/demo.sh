@@ -24,7 +24,7 @@ echo
 echo "== Controllers on the Fig. 15 set-point tasks (continuous, sampled at 1 ms and 0.1 ms; with and without feedforward) =="
 # Exit 1 means some loops diverged (the 1 ms sampled ones are expected to): a finding, not a failure.
 "$CDCR" compare examples/paper/fig15_compare.yaml --out "$OUT/fig15_compare" ||
-  echo "(the diverged runs are marked in the table; see README.md)"
+  echo "(the diverged runs are marked in the table; see docs/studies.md, \"Controllers on the Fig. 15 tasks\")"
 echo
 echo "== PSO tuning of the OPID and FOPID on the three Fig. 15 tasks (the paper's procedure; pagmo2 pso_gen, both cores) =="
 for c in opid fopid; do
@@ -83,3 +83,5 @@ PYEOF
 echo
 echo "== Figures (matplotlib): every run above into $OUT/figures/, with an index page =="
 "$CDCR" plot --index "$OUT" --out "$OUT/figures"
+echo
+echo "What these tables show, study by study: docs/studies.md (conventions: docs/conventions.md; the paper's errata: docs/errata.md)."

@@ -15,7 +15,7 @@ controllers:
   - {label: OPID+ff,  set: [controller.preset=OPID, controller.feedforward=true]}
   - {label: FOPID+ff, set: [controller.preset=FOPID, controller.feedforward=true, integrator.method=rosenbrock4, integrator.rtol=1e-8, integrator.atol=1e-10]}
   # Sampled at 1 ms and 0.1 ms (zero-order hold; fractional terms as Grunwald-Letnikov sums
-  # over the last 10000 samples). DESIGN.md: module 2's loop is too fast for 1 ms.
+  # over the last 10000 samples). Module 2's loop is too fast for 1 ms (docs/errata.md, 10).
   - {label: PID@1ms,      set: [controller.preset=PID, controller.sample_time=1e-3]}
   - {label: OPID@1ms,     set: [controller.preset=OPID, controller.sample_time=1e-3]}
   - {label: FOPID@1ms,    set: [controller.preset=FOPID, controller.sample_time=1e-3]}

@@ -1,5 +1,5 @@
 # Paper Fig. 5 (Sec. 5.1, "static response"): released from theta = (pi/4, 0) at rest, no
-# cable tension. Module 2 stays exactly straight (DESIGN.md): the paper's "minor
+# cable tension. Module 2 stays exactly straight (docs/errata.md, 2): the paper's "minor
 # oscillations" of module 2 come from its 0.002 rad substitution.
 name: fig5_free_theta1
 robot: dcm-cdcr

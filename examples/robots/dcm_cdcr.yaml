@@ -1,5 +1,5 @@
 # The Dual-Cross-Module Cable-Driven Continuum Robot (DCM-CDCR) of
-# Djedili, Amouri, Belkhir (2025), Table 1, read in SI as in shared/DESIGN.md.
+# Djedili, Amouri, Belkhir (2025), Table 1, read in SI as in docs/conventions.md ("Table 1 in SI").
 # Identical to the built-in preset `dcm-cdcr` (a test checks it). Schema: docs/robot-file.md.
 name: dcm-cdcr
 gravity: [0, 0, -9.81]          # m/s^2 in the base frame (z up, robot upright)

@@ -4,7 +4,7 @@ backbonePose), the cross-shaped sheets along it and the cables; and animations o
     fig = cdcr.robot3d.fig_robot(cdcr.preset(), [0.5, -0.3])
     cdcr.robot3d.animate_run(robot, cdcr.plot.read_csv("run/timeseries.csv"), "run.gif")
 
-Geometry (DESIGN.md): cable (k, 1) runs at +d_k/2 along Rz(phi_k) x of the backbone frame
+Geometry (docs/conventions.md, "Signs: gravity, cables, generalized forces"): cable (k, 1) runs at +d_k/2 along Rz(phi_k) x of the backbone frame
 through modules 1..k, cable (k, 2) at -d_k/2; the sheets are crosses whose arms (length
 d_k/2 plus a margin) lie along Rz(phi_k) x and Rz(phi_k) y of the frame at their arc length.
 The number of sheets per module is a drawing choice (the paper's robot has 15). All

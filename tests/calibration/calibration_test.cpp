@@ -14,7 +14,7 @@
 namespace cdcr {
 namespace {
 
-// A bench session: each cable alone from 0 to 30 N, and pairs of the two modules.
+// A bench run: each cable alone from 0 to 30 N, and pairs of the two modules.
 std::vector<TipMeasurement> bench(const Robot& truth, const Eigen::Vector3d& offset, double noise, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> gauss(0.0, noise);

@@ -49,7 +49,8 @@ struct ControllerSpec {
   double u_min = -std::numeric_limits<double>::infinity();  ///< output limits [N]
   double u_max = std::numeric_limits<double>::infinity();
   /// Add the static feedforward tau_ff = K(theta_d), the generalized force that holds the
-  /// set-point at equilibrium, to the feedback (DESIGN.md: report with and without).
+  /// set-point at equilibrium, to the feedback (docs/conventions.md, "The Fig. 15 set-point task":
+  /// report with and without).
   bool feedforward = false;
   AllocationOptions allocation;
   OustaloupOptions fractional;  ///< band and order of the fractional operators (continuous mode)

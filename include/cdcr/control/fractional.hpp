@@ -4,7 +4,7 @@
 // [u] gives [u s^-alpha].
 //
 // Two realisations, each split into an immutable description (built once, validated, shared by
-// any number of runs) and a separate state that one run owns (STYLE.md):
+// any number of runs) and a separate state that one run owns:
 //
 // 1. Grunwald-Letnikov (GL), discrete at step h (Podlubny, "Fractional Differential Equations",
 //    1999: the GL definition Sec. 2.2, its numerical use and the weights' recurrence Ch. 7, the
@@ -98,7 +98,7 @@ OustaloupVariant parseOustaloupVariant(const std::string& name);
 
 /// Band, order and variant of an Oustaloup approximation.
 ///
-/// Defaults, chosen for this robot (DESIGN.md): its closed loops reach thousands of rad/s
+/// Defaults, chosen for this robot (docs/errata.md, 10): its closed loops reach thousands of rad/s
 /// (module 2's PID pole near -4.5e3 s^-1, OPID near -2.2e4 s^-1, the FOPID's module-2
 /// crossover a few 1e3 rad/s) and its slowest controller action, the integral, has a time
 /// constant near 20 s (0.05 rad/s). The approximation is accurate only about two decades inside

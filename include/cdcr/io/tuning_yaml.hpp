@@ -1,4 +1,4 @@
-// Tuning files (`cdcr tune`, issue 5) and the files a tuning run writes.
+// Tuning files (`cdcr tune`) and the files a tuning run writes.
 // Format, keys, units and defaults: docs/tuning-file.md.
 #pragma once
 

@@ -11,7 +11,7 @@
 //
 // Written as quotients they lose all digits to cancellation for small x (the paper
 // sidesteps x = 0 by substituting 0.002 rad, which is already far inside the region
-// where the closed forms are wrong in double precision; see shared/DESIGN.md). Here
+// where the closed forms are wrong in double precision; docs/errata.md, 1). Here
 // |x| < kSeriesThreshold uses the Maclaurin series, summed by Horner's rule to full
 // double precision, and larger |x| the closed forms, whose cancellation error is a few
 // ulp there. Both branches agree to ~1e-16 at the switch (tested to 2e-15).

@@ -1,4 +1,4 @@
-// Inverse kinematics of the tip position (issue 6, item 1) and workspace sampling.
+// Inverse kinematics of the tip position and workspace sampling (docs/model.md, "Inverse kinematics, inverse dynamics").
 //
 // Problem: minimise 1/2 |W (p(theta) - p*)|^2 over the box |theta_k| <= b_k, with p the
 // robot tip of the forward kinematics (Eqs. 1-4), W = diag(w_x, w_y, w_z) per-axis weights

@@ -1,5 +1,6 @@
 // Constant-curvature kinematics of an N-module robot: paper Eqs. (1)-(8), generalised to
-// any number of modules and bending planes as in shared/DESIGN.md, exact at zero bending.
+// any number of modules and bending planes (docs/conventions.md, "Frames and bending planes"),
+// exact at zero bending.
 //
 // Module k's local shape, in its base frame (the tip frame of module k-1):
 //   r_k,lcl(s) = s Rz(phi_k) [ f1(a), 0, f0(a) ]^T,   a = theta_k s / l_k      (Eqs. 3-4)

@@ -1,7 +1,8 @@
 // Closed-loop simulation: the robot under a feedback controller holding a set-point
 // (paper Sec. 5.4, Fig. 15), controller states integrated with the plant (continuous mode),
 // or following a time-varying reference theta_d(t) with its own feedforward (trajectory
-// tracking, issue 6: cdcr/trajectory/tracking.hpp builds that reference).
+// tracking: cdcr/trajectory/tracking.hpp builds that reference). The state layout:
+// docs/model.md, "Closed-loop state".
 #pragma once
 
 #include <Eigen/Core>
@@ -41,12 +42,12 @@ struct ClosedLoopTrajectory {
   bool saturated = false;    ///< the output limits or the allocation clipped at some sample
 };
 
-/// Integrates [q, dq, controller states] with the (FO)PID law of controller.hpp, output
+/// Integrates [q, qd, controller states] with the (FO)PID law of controller.hpp, output
 /// limits with conditional integration (anti-windup), optional static feedforward, and
 /// tension allocation. Fractional filters make the system stiff: use rosenbrock4.
 ClosedLoopTrajectory simulateClosedLoop(const ClosedLoopScenario& scenario);
 
-/// Continuous mode as an ODE in x = [q, dq, controller states] (what simulateClosedLoop
+/// Continuous mode as an ODE in x = [q, qd, controller states] (what simulateClosedLoop
 /// integrates): right-hand side, Jacobian (the law's exact derivatives and central
 /// differences of the plant), and the model-range check. Sets x0 to the initial state.
 /// The system holds a copy of the scenario and its own workspace: call it from one thread at a time.

@@ -1,4 +1,4 @@
-// Trajectory tracking (issue 6, items 3-4; paper Sec. 5.2, Figs. 8-11).
+// Trajectory tracking (paper Sec. 5.2, Figs. 8-11).
 //
 // Inverse dynamics along the reference (Eq. 14 solved for Q):
 //   tau_ff(t) = M(theta_d) ddtheta_d + c(theta_d, dtheta_d) + K(theta_d) + D dtheta_d

@@ -1,4 +1,4 @@
-// Reference trajectories for tracking (issue 6, item 2): joint space or task space, each
+// Reference trajectories for tracking: joint space or task space, each
 // giving theta_d, dtheta_d, ddtheta_d consistently.
 //
 // One representation serves all: a JointTrajectory is C^2, a quintic Hermite polynomial
