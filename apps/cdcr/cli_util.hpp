@@ -12,7 +12,7 @@
 namespace cdcr::cli {
 
 /// Exit codes of every command.
-enum ExitCode : int { kOk = 0, kFailure = 1, kUsage = 2 };
+enum ExitCode : int { kOk = 0, kFailure = 1, kUsage = 2, kInternal = 3 };
 
 /// Bad command-line input: reported as one line, exit code 2.
 class UsageError : public std::runtime_error {

@@ -68,7 +68,7 @@ int runCalibrate(const CalibrateOptions& o) {
   CalibrationResult r;
   try {
     r = calibrate(robot, data, splitNames(o.fit));
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
   nlohmann::ordered_json j;

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/status.hpp"
 #include "cdcr/statics/equilibrium.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -55,10 +56,10 @@ int runStatic(const StaticOptions& o) {
     csv += fmt::format("{:.17g}", p.tension);
     for (int k = 0; k < n; ++k) csv += fmt::format(",{:.17g}", p.equilibrium.q[k]);
     csv += fmt::format(",{:.17g},{:.17g},{:.17g},{:.3g},{},{},{}\n", p.tip.x(), p.tip.y(), p.tip.z(), p.equilibrium.residual,
-                       p.equilibrium.iterations, p.equilibrium.stable ? 1 : 0, p.status);
-    if (p.status != "ok") {
+                       p.equilibrium.iterations, p.equilibrium.stable ? 1 : 0, io::toString(p.status));
+    if (p.status != SweepStatus::Ok) {
       ++flagged;
-      std::cerr << fmt::format("cdcr: tension {} N: {}\n", p.tension, p.status);
+      std::cerr << fmt::format("cdcr: tension {} N: {}\n", p.tension, io::toString(p.status));
     }
   }
   io::writeFilesAtomically({{o.out + "/static.csv", csv}});

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/status.hpp"
 #include "cdcr/io/tuning_yaml.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -90,15 +91,15 @@ int runTune(const TuneOptions& o) {
   io::writeFilesAtomically(files);
 
   std::cout << fmt::format("{}: {} after {} generations, {} evaluations in {:.1f} s ({:.1f} evaluations/s)\n", spec.name,
-                           result.run.stopped_by == "generations" ? "done" : "stopped by " + result.run.stopped_by, result.run.generations,
+                           result.run.stopped_by == tuning::StopReason::Generations ? "done" : "stopped by " + io::toString(result.run.stopped_by), result.run.generations,
                            result.run.evaluations, result.run.wall_time, result.run.evaluations / std::max(1e-9, result.run.wall_time));
   for (std::size_t i = 0; i < result.parameter_names.size(); ++i)
     std::cout << fmt::format("  {:<8} = {:.6g}\n", result.parameter_names[i], result.run.best_x[i]);
   std::cout << fmt::format("  cost     = {:.6g}\n", result.best.cost);
   for (const tuning::ScenarioOutcome& s : result.best.scenarios)
-    std::cout << fmt::format("  {:<22} {:<8} cost {:.6g}\n", s.name, s.status, s.cost);
+    std::cout << fmt::format("  {:<22} {:<8} cost {:.6g}\n", s.name, io::toString(s.status), s.cost);
   std::cout << fmt::format("-> {}\n", o.out);
-  return result.run.stopped_by == "interrupted" ? kFailure : kOk;
+  return result.run.stopped_by == tuning::StopReason::Interrupted ? kFailure : kOk;
 }
 
 }  // namespace

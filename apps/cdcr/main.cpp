@@ -1,5 +1,7 @@
 // cdcr: the command line of the toolkit. Thin: it parses arguments, calls the library and
-// prints; no physics lives here. Exit codes: 0 ok, 1 run failed, 2 bad input.
+// prints; no physics lives here. Exit codes: 0 ok, 1 run failed, 2 bad input (a UsageError or
+// the library's InvalidParameter), 3 internal error (any other std::logic_error, e.g. a library
+// function called with arguments that do not fit: a bug, not the user's input).
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <vector>
@@ -34,9 +36,12 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "cdcr: " << e.what() << "\n";
     return kUsage;
-  } catch (const std::invalid_argument& e) {
+  } catch (const cdcr::InvalidParameter& e) {
     std::cerr << "cdcr: " << e.what() << "\n";
     return kUsage;
+  } catch (const std::logic_error& e) {
+    std::cerr << "cdcr: internal error: " << e.what() << "\n";
+    return kInternal;
   } catch (const std::exception& e) {
     std::cerr << "cdcr: error: " << e.what() << "\n";
     return kFailure;

@@ -1,6 +1,7 @@
 // Statics (include/cdcr/statics): equilibria and tension sweeps. static_sweep returns the
 // columns of the CLI's static.csv (cdcr static).
 #include "bindings.hpp"
+#include "cdcr/io/status.hpp"
 #include "cdcr/statics/equilibrium.hpp"
 
 namespace cdcr::python {
@@ -64,7 +65,7 @@ void bindStatics(py::module_& m) {
         column("iterations", [](const SweepPoint& p) { return double(p.equilibrium.iterations); });
         column("stable", [](const SweepPoint& p) { return p.equilibrium.stable ? 1.0 : 0.0; });
         py::list status;
-        for (const SweepPoint& p : sweep) status.append(p.status);
+        for (const SweepPoint& p : sweep) status.append(io::toString(p.status));
         d["status"] = py::module_::import("numpy").attr("array")(status);
         return d;
       },

@@ -1,6 +1,7 @@
 // Controller tuning (include/cdcr/tuning, include/cdcr/io/tuning_yaml.hpp): run a tuning
 // file and get what `cdcr tune` writes, as Python objects (no files).
 #include "bindings.hpp"
+#include "cdcr/io/status.hpp"
 #include "cdcr/io/tuning_yaml.hpp"
 #include "cdcr/tuning/tuning.hpp"
 
@@ -43,7 +44,7 @@ void bindTuning(py::module_& m) {
         for (const tuning::ScenarioOutcome& s : c.scenarios) {
           py::dict d;
           d["scenario"] = s.name;
-          d["status"] = s.status;
+          d["status"] = io::toString(s.status);
           d["cost"] = s.cost;
           d["message"] = s.message;
           d["ITAE"] = s.metrics.itae;

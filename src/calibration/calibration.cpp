@@ -34,13 +34,13 @@ std::vector<Param> parseParams(const Robot& robot, const std::vector<std::string
     const std::string rest = s.substr(prefix.size());
     if (rest.empty() || rest.find_first_not_of("0123456789") != std::string::npos) return -1;
     const int k = std::stoi(rest);
-    if (k < 1 || k > n) throw std::invalid_argument(fmt::format("fit: {} names module {}, the robot has 1..{}", s, k, n));
+    if (k < 1 || k > n) throw InvalidParameter("fit", fmt::format("{} names module {}, the robot has 1..{}", s, k, n));
     return k - 1;
   };
   for (const std::string& s : names) {
     for (const Param& p : out)
       if (p.name == s || (s == "offset" && p.kind == Param::Kind::Offset))
-        throw std::invalid_argument(fmt::format("fit: '{}' given twice", s));
+        throw InvalidParameter("fit", fmt::format("'{}' given twice", s));
     if (s == "bending_stiffness") out.push_back({Param::Kind::Stiffness, all, 0, s});
     else if (s == "mass") out.push_back({Param::Kind::Mass, all, 0, s});
     else if (s == "offset")
@@ -50,8 +50,7 @@ std::vector<Param> parseParams(const Robot& robot, const std::vector<std::string
     else if (s.rfind("mass", 0) == 0 && moduleOf(s, "mass") >= 0)
       out.push_back({Param::Kind::Mass, {moduleOf(s, "mass")}, 0, s});
     else
-      throw std::invalid_argument(fmt::format(
-          "fit: unknown parameter '{}' (expected bending_stiffness, bending_stiffness<k>, mass, mass<k> or offset)", s));
+      throw InvalidParameter("fit", fmt::format("unknown parameter '{}' (expected bending_stiffness, bending_stiffness<k>, mass, mass<k> or offset)", s));
   }
   // A shared and a per-module parameter on the same quantity would be redundant.
   for (std::size_t i = 0; i < out.size(); ++i)
@@ -59,8 +58,8 @@ std::vector<Param> parseParams(const Robot& robot, const std::vector<std::string
       if (out[i].kind == out[j].kind && out[i].kind != Param::Kind::Offset)
         for (int a : out[i].modules)
           for (int b : out[j].modules)
-            if (a == b) throw std::invalid_argument(fmt::format("fit: '{}' and '{}' both set module {}", out[i].name, out[j].name, a + 1));
-  if (out.empty()) throw std::invalid_argument("fit: no parameters to fit");
+            if (a == b) throw InvalidParameter("fit", fmt::format("'{}' and '{}' both set module {}", out[i].name, out[j].name, a + 1));
+  if (out.empty()) throw InvalidParameter("fit", "no parameters to fit");
   return out;
 }
 
@@ -155,14 +154,14 @@ CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement
   robot.validate();
   const std::vector<Param> params = parseParams(robot, names);
   const int p = static_cast<int>(params.size()), m = 3 * static_cast<int>(data.size());
-  if (m <= p) throw std::invalid_argument(fmt::format("data: {} measurements give {} residuals, need more than {} parameters", data.size(), m, p));
+  if (m <= p) throw InvalidParameter("data", fmt::format("{} measurements give {} residuals, need more than {} parameters", data.size(), m, p));
   for (std::size_t i = 0; i < data.size(); ++i) {
     if (data[i].tensions.size() != robot.ncables())
-      throw std::invalid_argument(fmt::format("data row {}: expected {} tensions, got {}", i + 1, robot.ncables(), data[i].tensions.size()));
+      throw InvalidParameter(fmt::format("data row {}", i + 1), fmt::format("expected {} tensions, got {}", robot.ncables(), data[i].tensions.size()));
     for (Eigen::Index c = 0; c < data[i].tensions.size(); ++c)
       if (!std::isfinite(data[i].tensions[c]) || data[i].tensions[c] < 0)
-        throw std::invalid_argument(fmt::format("data row {}: tension F{} = {} must be finite and >= 0", i + 1, cableName(static_cast<int>(c)), data[i].tensions[c]));
-    if (!data[i].tip.allFinite()) throw std::invalid_argument(fmt::format("data row {}: tip position is not finite", i + 1));
+        throw InvalidParameter(fmt::format("data row {}", i + 1), fmt::format("tension F{} = {} must be finite and >= 0", cableName(static_cast<int>(c)), data[i].tensions[c]));
+    if (!data[i].tip.allFinite()) throw InvalidParameter(fmt::format("data row {}", i + 1), "tip position is not finite");
   }
 
   const Problem problem{robot, data, params};

@@ -13,10 +13,9 @@ namespace cdcr {
 
 void AllocationOptions::validate() const {
   if (!std::isfinite(pretension) || pretension < 0)
-    throw std::invalid_argument(fmt::format("allocation.pretension: must be a finite tension >= 0 [N], got {}", pretension));
+    throw InvalidParameter("allocation.pretension", fmt::format("must be a finite tension >= 0 [N], got {}", pretension));
   if (!(max_tension > pretension))
-    throw std::invalid_argument(
-        fmt::format("allocation.max_tension: must exceed the pretension {} N, got {}", pretension, max_tension));
+    throw InvalidParameter("allocation.max_tension", fmt::format("must exceed the pretension {} N, got {}", pretension, max_tension));
 }
 
 int nonNegativeLeastSquares(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {

@@ -28,32 +28,32 @@ void massFromJacobians(const Robot& robot, Data& d) {
 }
 
 // c = sum_k m_k J_G,k^T a_k,G + J_w,k^T (I_k alpha_k + omega_k x I_k omega_k), where a, alpha
-// are the accelerations at ddq = 0, propagated base to tip. For a point x = p + R r(theta)
+// are the accelerations at qdd = 0, propagated base to tip. For a point x = p + R r(theta)
 // of module k (p, R its base frame, with angular velocity w_b and bias accelerations
 // alpha_b, a_b), ddx = a_b + alpha_b x rho + w_b x (w_b x rho) + 2 w_b x (R r' dtheta)
 // + R r'' dtheta^2 with rho = x - p.
-void coriolisFromKinematics(const Robot& robot, Data& d, Eigen::Ref<const Eigen::VectorXd> dq) {
+void coriolisFromKinematics(const Robot& robot, Data& d, Eigen::Ref<const Eigen::VectorXd> qd) {
   const int n = d.nq;
   d.c.setZero();
   Eigen::Vector3d wb = Eigen::Vector3d::Zero(), alb = Eigen::Vector3d::Zero(), ab = Eigen::Vector3d::Zero();
-  auto pointBias = [&](const Eigen::Vector3d& rho, const Eigen::Vector3d& col, const Eigen::Vector3d& col_d, double qd) {
-    return Eigen::Vector3d(ab + alb.cross(rho) + wb.cross(wb.cross(rho)) + 2.0 * qd * wb.cross(col) + (qd * qd) * col_d);
+  auto pointBias = [&](const Eigen::Vector3d& rho, const Eigen::Vector3d& col, const Eigen::Vector3d& col_d, double rate) {
+    return Eigen::Vector3d(ab + alb.cross(rho) + wb.cross(wb.cross(rho)) + 2.0 * rate * wb.cross(col) + (rate * rate) * col_d);
   };
   for (int k = 0; k < n; ++k) {
-    const double m = robot.modules[k].mass, qd = dq[k];
+    const double m = robot.modules[k].mass, rate = qd[k];
     const Eigen::Vector3d& w = d.axis[k];
     const Eigen::Matrix3d& I = d.inertia_world[k];
-    const Eigen::Vector3d aG = pointBias(d.com[k] - d.base_position[k], d.com_column[k], d.com_column_d[k], qd);
-    const Eigen::Vector3d wm = wb + (0.5 * qd) * w;
-    const Eigen::Vector3d alm = alb + wb.cross((0.5 * qd) * w);
+    const Eigen::Vector3d aG = pointBias(d.com[k] - d.base_position[k], d.com_column[k], d.com_column_d[k], rate);
+    const Eigen::Vector3d wm = wb + (0.5 * rate) * w;
+    const Eigen::Vector3d alm = alb + wb.cross((0.5 * rate) * w);
     const Eigen::Vector3d torque = I * alm + wm.cross(I * wm);
     const Eigen::Matrix3Xd& JG = d.com_jacobian[k];
     const Eigen::Matrix3Xd& Jw = d.mid_angular_jacobian[k];
     for (int j = 0; j <= k; ++j) d.c[j] += m * JG.col(j).dot(aG) + Jw.col(j).dot(torque);
     // Propagate to the tip, the base of module k+1.
-    ab = pointBias(d.tip_position[k] - d.base_position[k], d.tip_column[k], d.tip_column_d[k], qd);
-    alb += wb.cross(qd * w);
-    wb += qd * w;
+    ab = pointBias(d.tip_position[k] - d.base_position[k], d.tip_column[k], d.tip_column_d[k], rate);
+    alb += wb.cross(rate * w);
+    wb += rate * w;
   }
 }
 
@@ -88,10 +88,10 @@ const Eigen::MatrixXd& computeMassMatrix(const Robot& robot, Data& data, Eigen::
 }
 
 const Eigen::VectorXd& computeCoriolis(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q,
-                                       Eigen::Ref<const Eigen::VectorXd> dq) {
-  detail::checkSize("dq", dq.size(), robot.nq());
+                                       Eigen::Ref<const Eigen::VectorXd> qd) {
+  detail::checkSize("qd", qd.size(), robot.nq());
   computeJacobians(robot, data, q);
-  coriolisFromKinematics(robot, data, dq);
+  coriolisFromKinematics(robot, data, qd);
   return data.c;
 }
 
@@ -101,20 +101,20 @@ const Eigen::VectorXd& computePotentialForces(const Robot& robot, Data& data, Ei
   return data.K;
 }
 
-void computeAll(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q, Eigen::Ref<const Eigen::VectorXd> dq) {
-  detail::checkSize("dq", dq.size(), robot.nq());
+void computeAll(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q, Eigen::Ref<const Eigen::VectorXd> qd) {
+  detail::checkSize("qd", qd.size(), robot.nq());
   computeJacobians(robot, data, q);
   massFromJacobians(robot, data);
-  coriolisFromKinematics(robot, data, dq);
+  coriolisFromKinematics(robot, data, qd);
   potentialFromKinematics(robot, data, q);
 }
 
 const Eigen::VectorXd& forwardDynamics(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q,
-                                       Eigen::Ref<const Eigen::VectorXd> dq, Eigen::Ref<const Eigen::VectorXd> Q) {
+                                       Eigen::Ref<const Eigen::VectorXd> qd, Eigen::Ref<const Eigen::VectorXd> Q) {
   detail::checkSize("Q", Q.size(), robot.nq());
-  computeAll(robot, data, q, dq);
+  computeAll(robot, data, q, qd);
   data.tau = Q - data.c - data.K;
-  for (int k = 0; k < data.nq; ++k) data.tau[k] -= robot.modules[k].damping * dq[k];
+  for (int k = 0; k < data.nq; ++k) data.tau[k] -= robot.modules[k].damping * qd[k];
   data.llt.compute(data.M);
   if (data.llt.info() != Eigen::Success) {
     // Only reachable with non-finite states: report NaN so that the caller's divergence
@@ -127,22 +127,22 @@ const Eigen::VectorXd& forwardDynamics(const Robot& robot, Data& data, Eigen::Re
 }
 
 const Eigen::VectorXd& inverseDynamics(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q,
-                                       Eigen::Ref<const Eigen::VectorXd> dq, Eigen::Ref<const Eigen::VectorXd> ddq) {
-  detail::checkSize("ddq", ddq.size(), robot.nq());
-  computeAll(robot, data, q, dq);
-  data.tau.noalias() = data.M * ddq;
+                                       Eigen::Ref<const Eigen::VectorXd> qd, Eigen::Ref<const Eigen::VectorXd> qdd) {
+  detail::checkSize("qdd", qdd.size(), robot.nq());
+  computeAll(robot, data, q, qd);
+  data.tau.noalias() = data.M * qdd;
   data.tau += data.c + data.K;
-  for (int k = 0; k < data.nq; ++k) data.tau[k] += robot.modules[k].damping * dq[k];
+  for (int k = 0; k < data.nq; ++k) data.tau[k] += robot.modules[k].damping * qd[k];
   return data.tau;
 }
 
-double kineticEnergy(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q, Eigen::Ref<const Eigen::VectorXd> dq) {
-  detail::checkSize("dq", dq.size(), robot.nq());
+double kineticEnergy(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q, Eigen::Ref<const Eigen::VectorXd> qd) {
+  detail::checkSize("qd", qd.size(), robot.nq());
   computeJacobians(robot, data, q);
   double T = 0.0;
   for (int k = 0; k < data.nq; ++k) {
-    const Eigen::Vector3d v = data.com_jacobian[k] * dq;
-    const Eigen::Vector3d w = data.mid_angular_jacobian[k] * dq;
+    const Eigen::Vector3d v = data.com_jacobian[k] * qd;
+    const Eigen::Vector3d w = data.mid_angular_jacobian[k] * qd;
     T += 0.5 * robot.modules[k].mass * v.squaredNorm() + 0.5 * w.dot(data.inertia_world[k] * w);
   }
   return T;
@@ -221,14 +221,14 @@ const Eigen::MatrixXd& computeStiffnessMatrix(const Robot& robot, Data& d, Eigen
 }
 
 const Eigen::MatrixXd& computeCoriolisMatrix(const Robot& robot, Data& data, Eigen::Ref<const Eigen::VectorXd> q,
-                                             Eigen::Ref<const Eigen::VectorXd> dq) {
-  detail::checkSize("dq", dq.size(), robot.nq());
+                                             Eigen::Ref<const Eigen::VectorXd> qd) {
+  detail::checkSize("qd", qd.size(), robot.nq());
   computeMassMatrixDerivatives(robot, data, q);
   const int n = data.nq;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       double cij = 0.0;
-      for (int l = 0; l < n; ++l) cij += 0.5 * (data.dM[l](i, j) + data.dM[j](i, l) - data.dM[i](j, l)) * dq[l];
+      for (int l = 0; l < n; ++l) cij += 0.5 * (data.dM[l](i, j) + data.dM[j](i, l) - data.dM[i](j, l)) * qd[l];
       data.C(i, j) = cij;
     }
   return data.C;
@@ -238,18 +238,18 @@ StateSpaceForm stateSpace(const Robot& robot, Data& data, Eigen::Ref<const Eigen
   const int n = robot.nq();
   if (S.size() != 2 * n)
     throw std::invalid_argument(fmt::format("S: expected {} values (theta_k, dtheta_k per module), got {}", 2 * n, S.size()));
-  Eigen::VectorXd q(n), dq(n);
+  Eigen::VectorXd q(n), qd(n);
   for (int k = 0; k < n; ++k) {
     q[k] = S[2 * k];
-    dq[k] = S[2 * k + 1];
+    qd[k] = S[2 * k + 1];
   }
-  forwardDynamics(robot, data, q, dq, Eigen::VectorXd::Zero(n));
+  forwardDynamics(robot, data, q, qd, Eigen::VectorXd::Zero(n));
   StateSpaceForm ss;
   ss.f.resize(2 * n);
   ss.h = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   const Eigen::MatrixXd B = data.llt.solve(Eigen::MatrixXd(-cableLengthJacobian(robot).transpose()));
   for (int k = 0; k < n; ++k) {
-    ss.f[2 * k] = dq[k];
+    ss.f[2 * k] = qd[k];
     ss.f[2 * k + 1] = data.qdd[k];
     ss.h.row(2 * k + 1) = B.row(k);
   }

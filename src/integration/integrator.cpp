@@ -1,5 +1,7 @@
 #include "cdcr/integration/integrator.hpp"
 
+#include "cdcr/errors.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -34,18 +36,18 @@ IntegrationMethod parseIntegrationMethod(const std::string& name) {
   if (name == "rk4") return IntegrationMethod::Rk4;
   if (name == "rosenbrock4") return IntegrationMethod::Rosenbrock4;
   if (name == "bulirsch_stoer") return IntegrationMethod::BulirschStoer;
-  throw std::invalid_argument(
+  throw InvalidParameter(
       fmt::format("unknown integration method '{}' (expected dopri5, rk4, bulirsch_stoer or rosenbrock4)", name));
 }
 
 void IntegratorOptions::validate() const {
   auto positive = [](const char* name, double v) {
-    if (!std::isfinite(v) || !(v > 0)) throw std::invalid_argument(fmt::format("{}: must be a finite number > 0, got {}", name, v));
+    if (!std::isfinite(v) || !(v > 0)) throw InvalidParameter(name, fmt::format("must be a finite number > 0, got {}", v));
   };
   positive("rtol", rtol);
   positive("atol", atol);
   positive("step", step);
-  if (max_steps < 1) throw std::invalid_argument(fmt::format("max_steps: must be >= 1, got {}", max_steps));
+  if (max_steps < 1) throw InvalidParameter("max_steps", fmt::format("must be >= 1, got {}", max_steps));
 }
 
 namespace {

@@ -7,6 +7,7 @@
 
 #include "cdcr/io/scenario_yaml.hpp"
 #include "cdcr/io/status.hpp"
+#include "summary_json.hpp"
 #include "yaml_util.hpp"
 
 namespace cdcr::io {
@@ -110,14 +111,12 @@ std::string comparisonMarkdown(const ComparisonStudy& study, const std::vector<C
 std::string comparisonJson(const ComparisonStudy& study, const std::vector<ComparisonRow>& rows) {
   nlohmann::ordered_json j;
   j["study"] = study.name;
-  auto val = [](double v) { return std::isnan(v) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v); };
   nlohmann::ordered_json arr = nlohmann::ordered_json::array();
   for (const ComparisonRow& r : rows) {
-    const ControlMetrics& m = r.metrics;
-    arr.push_back({{"controller", r.controller}, {"scenario", r.scenario}, {"status", toString(r.status)}, {"IAE", m.iae},
-                   {"ISE", m.ise}, {"ITAE", m.itae}, {"overshoot", m.overshoot}, {"rise_time", val(m.rise_time)},
-                   {"settling_time", val(m.settling_time)}, {"steady_state_error", m.steady_state_error},
-                   {"peak_tension", m.peak_tension}, {"control_effort", m.control_effort}, {"wall_time", r.wall_time}});
+    nlohmann::ordered_json row = {{"controller", r.controller}, {"scenario", r.scenario}, {"status", toString(r.status)}};
+    putMetrics(row, r.metrics);
+    row["wall_time"] = r.wall_time;
+    arr.push_back(row);
   }
   j["rows"] = arr;
   return j.dump(2) + "\n";

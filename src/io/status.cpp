@@ -11,4 +11,24 @@ std::string toString(RunStatus status) {
   return "?";
 }
 
+std::string toString(SweepStatus status) {
+  switch (status) {
+    case SweepStatus::Ok: return "ok";
+    case SweepStatus::NotConverged: return "not_converged";
+    case SweepStatus::Unstable: return "unstable";
+    case SweepStatus::Multiple: return "multiple";
+  }
+  return "?";
+}
+
+std::string toString(tuning::StopReason reason) {
+  switch (reason) {
+    case tuning::StopReason::Generations: return "generations";
+    case tuning::StopReason::Evaluations: return "evaluations";
+    case tuning::StopReason::WallTime: return "wall_time";
+    case tuning::StopReason::Interrupted: return "interrupted";
+  }
+  return "?";
+}
+
 }  // namespace cdcr::io

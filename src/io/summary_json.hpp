@@ -1,10 +1,13 @@
 // Internal: the pieces that every run summary (summary.json of cdcr simulate and cdcr track,
-// best.json of cdcr tune) writes the same way.
+// best.json of cdcr tune, comparison.json of cdcr compare) writes the same way.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include "cdcr/control/controller.hpp"
+#include "cdcr/simulation/metrics.hpp"
 #include "cdcr/simulation/simulate.hpp"
 
 namespace cdcr::io::detail {
@@ -33,6 +36,23 @@ inline void putRunStats(ojson& j, const Scenario& sc, const Trajectory& tr) {
                      {"steps", ig.stats.steps},              {"rhs_evaluations", ig.stats.rhs_evaluations},
                      {"jacobian_evaluations", ig.stats.jacobian_evaluations}};
   j["wall_time"] = ig.stats.wall_time;
+}
+
+/// The metrics of a closed-loop run by their names in the files: IAE, ISE, ITAE, ITSE,
+/// overshoot, rise_time, settling_time (null when undefined), steady_state_error,
+/// peak_tension, control_effort; added to `j` in that order.
+inline void putMetrics(ojson& j, const ControlMetrics& m) {
+  auto finite = [](double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); };
+  j["IAE"] = m.iae;
+  j["ISE"] = m.ise;
+  j["ITAE"] = m.itae;
+  j["ITSE"] = m.itse;
+  j["overshoot"] = m.overshoot;
+  j["rise_time"] = finite(m.rise_time);
+  j["settling_time"] = finite(m.settling_time);
+  j["steady_state_error"] = m.steady_state_error;
+  j["peak_tension"] = m.peak_tension;
+  j["control_effort"] = m.control_effort;
 }
 
 /// [{kp, ki, kd, lambda, mu}] per module.

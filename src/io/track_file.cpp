@@ -207,8 +207,10 @@ TrackFile parseTrackYaml(const std::string& text_in, const std::string& source, 
     } else {
       ctx.fail(tr["type"], "trajectory.type", fmt::format("expected path or waypoints, got '{}'", type));
     }
-  } catch (const InvalidParameter&) {
-    throw;
+  } catch (const InvalidParameter& e) {
+    if (e.key().empty()) throw;  // the file's own checks: located already
+    const std::string what = e.what();
+    failValidation(ctx, tr, "trajectory", what.rfind("trajectory", 0) == 0 ? what : "trajectory: " + what);
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
     failValidation(ctx, tr, "trajectory", what.rfind("trajectory", 0) == 0 ? what : "trajectory: " + what);
@@ -219,8 +221,8 @@ TrackFile parseTrackYaml(const std::string& text_in, const std::string& source, 
   if (root["mode"]) {
     try {
       ts.mode = parseTrackingMode(text(ctx, root["mode"], "mode"));
-    } catch (const std::invalid_argument& e) {
-      ctx.fail(root["mode"], "mode", std::string(e.what()).substr(6));
+    } catch (const InvalidParameter& e) {
+      ctx.fail(root["mode"], "mode", e.problem());
     }
   }
   if (const YAML::Node c = root["controller"]) {
@@ -234,12 +236,12 @@ TrackFile parseTrackYaml(const std::string& text_in, const std::string& source, 
   }
 
   // Run settings: the initial state defaults to the reference's start, the duration to its end.
-  Eigen::VectorXd q(n), dq(n), ddq(n);
-  ts.reference.evaluate(ts.reference.startTime(), q, dq, ddq);
+  Eigen::VectorXd q(n), qd(n), qdd(n);
+  ts.reference.evaluate(ts.reference.startTime(), q, qd, qdd);
   const YAML::Node init = root["initial"];
   if (init) rejectUnknownKeys(ctx, init, "initial", {"q", "qd"});
   sc.q0 = init && init["q"] ? vectorOr(ctx, init, "q", "initial", n) : q;
-  sc.qd0 = init && init["qd"] ? vectorOr(ctx, init, "qd", "initial", n) : dq;
+  sc.qd0 = init && init["qd"] ? vectorOr(ctx, init, "qd", "initial", n) : qd;
   sc.duration = ts.reference.endTime();
   if (root["duration"]) {
     sc.duration = number(ctx, root["duration"], "duration");

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cdcr/io/scenario_yaml.hpp"
+#include "cdcr/io/status.hpp"
 #include "summary_json.hpp"
 #include "yaml_util.hpp"
 
@@ -14,34 +15,177 @@ namespace {
 using namespace detail;
 namespace fs = std::filesystem;
 
-
 std::string g17(double v) { return fmt::format("{:.17g}", v); }
-
-nlohmann::ordered_json jnum(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
-
-nlohmann::ordered_json metricsJson(const ControlMetrics& m) {
-  return {{"IAE", m.iae},
-          {"ISE", m.ise},
-          {"ITAE", m.itae},
-          {"ITSE", m.itse},
-          {"overshoot", m.overshoot},
-          {"rise_time", jnum(m.rise_time)},
-          {"settling_time", jnum(m.settling_time)},
-          {"steady_state_error", m.steady_state_error},
-          {"peak_tension", m.peak_tension},
-          {"control_effort", m.control_effort}};
-}
 
 nlohmann::ordered_json outcomeJson(const tuning::CandidateOutcome& o, const std::vector<tuning::TuningScenario>& sc) {
   nlohmann::ordered_json arr = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < o.scenarios.size(); ++i) {
     const tuning::ScenarioOutcome& s = o.scenarios[i];
-    nlohmann::ordered_json j = {{"scenario", s.name}, {"weight", sc[i].weight}, {"status", s.status}, {"cost", s.cost}};
+    nlohmann::ordered_json j = {{"scenario", s.name}, {"weight", sc[i].weight}, {"status", toString(s.status)}, {"cost", s.cost}};
     if (!s.message.empty()) j["message"] = s.message;
-    if (s.status == "ok") j["metrics"] = metricsJson(s.metrics);
+    if (s.status == RunStatus::Ok) putMetrics(j["metrics"], s.metrics);
     arr.push_back(j);
   }
   return arr;
+}
+
+// Whole numbers narrowed to int/unsigned: range-checked first.
+long bounded(const Ctx& ctx, const YAML::Node& n, const std::string& p, long lo, long hi) {
+  const long v = integer(ctx, n, p);
+  if (v < lo || v > hi) ctx.fail(n, p, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+  return v;
+}
+
+unsigned unsignedOf(const Ctx& ctx, const YAML::Node& n, const std::string& p) {
+  return static_cast<unsigned>(bounded(ctx, n, p, 0, 1000000));
+}
+
+// `scenarios`: closed-loop scenario files (or {file, weight}), each loaded with `set`.
+void parseScenarios(const Ctx& ctx, const YAML::Node& root, const std::string& base, TuningFile& f) {
+  const YAML::Node sc = root["scenarios"];
+  if (!sc || !sc.IsSequence() || sc.size() == 0) ctx.fail(sc ? sc : root, "scenarios", "expected a non-empty list of closed-loop scenario files");
+  for (std::size_t i = 0; i < sc.size(); ++i) {
+    const std::string p = fmt::format("scenarios[{}]", i);
+    std::string file;
+    double weight = 1.0;
+    if (sc[i].IsMap()) {
+      rejectUnknownKeys(ctx, sc[i], p, {"file", "weight"});
+      if (!sc[i]["file"]) ctx.fail(sc[i], p + ".file", "missing");
+      file = text(ctx, sc[i]["file"], p + ".file");
+      if (sc[i]["weight"]) weight = number(ctx, sc[i]["weight"], p + ".weight");
+      if (!(weight > 0)) ctx.fail(sc[i]["weight"], p + ".weight", fmt::format("must be > 0, got {}", weight));
+    } else {
+      file = text(ctx, sc[i], p);
+    }
+    file = resolvePath(base, file);
+    ScenarioFile loaded;
+    try {
+      loaded = loadScenario(file, f.set);
+    } catch (const InvalidParameter& e) {
+      ctx.fail(sc[i], p, e.what());
+    }
+    if (!loaded.closed_loop) ctx.fail(sc[i], p, fmt::format("{} is not a closed-loop scenario (no controller block)", file));
+    const std::string sname = loaded.closed_loop->plant.name;
+    if (sname.empty() || sname == "." || sname == ".." || sname.find_first_of("/\\") != std::string::npos)
+      ctx.fail(sc[i], p, fmt::format("scenario name '{}' cannot name the tuned file tuned/<name>.yaml", sname));
+    f.scenario_files.push_back(file);
+    f.spec.scenarios.push_back({sname, *loaded.closed_loop, weight});
+  }
+}
+
+// `parameters`: name: [min, max] or name: {min, max, scale}.
+std::vector<tuning::FreeParameter> parseParameters(const Ctx& ctx, const YAML::Node& root) {
+  const YAML::Node ps = root["parameters"];
+  if (!ps || !ps.IsMap() || ps.size() == 0) ctx.fail(ps ? ps : root, "parameters", "expected a mapping of name: [min, max]");
+  std::vector<tuning::FreeParameter> out;
+  for (const auto& kv : ps) {
+    const std::string name = kv.first.Scalar(), p = "parameters." + name;
+    tuning::FreeParameter fp;
+    fp.name = name;
+    const YAML::Node v = kv.second;
+    if (v.IsSequence()) {
+      const std::vector<double> b = numbers(ctx, v, p);
+      if (b.size() != 2) ctx.fail(v, p, fmt::format("expected [min, max], got {} numbers", b.size()));
+      fp.lower = b[0], fp.upper = b[1];
+    } else {
+      rejectUnknownKeys(ctx, v, p, {"min", "max", "scale"});
+      if (!v["min"] || !v["max"]) ctx.fail(v, p, "expected min and max");
+      fp.lower = number(ctx, v["min"], p + ".min");
+      fp.upper = number(ctx, v["max"], p + ".max");
+      if (v["scale"]) {
+        const std::string s = text(ctx, v["scale"], p + ".scale");
+        if (s != "linear" && s != "log") ctx.fail(v["scale"], p + ".scale", fmt::format("'{}' is not linear or log", s));
+        fp.log_scale = s == "log";
+      }
+    }
+    out.push_back(fp);
+  }
+  return out;
+}
+
+// `cost`: metric, penalties, diverged.
+void parseCost(const Ctx& ctx, const YAML::Node& c, tuning::CostSpec& cost) {
+  rejectUnknownKeys(ctx, c, "cost", {"metric", "penalties", "diverged"});
+  if (c["metric"]) cost.metric = text(ctx, c["metric"], "cost.metric");
+  if (c["diverged"]) cost.diverged = number(ctx, c["diverged"], "cost.diverged");
+  if (const YAML::Node pen = c["penalties"]) {
+    rejectUnknownKeys(ctx, pen, "cost.penalties", {"overshoot", "settling_time", "peak_tension", "control_effort"});
+    if (pen["overshoot"]) cost.overshoot = number(ctx, pen["overshoot"], "cost.penalties.overshoot");
+    if (pen["settling_time"]) cost.settling_time = number(ctx, pen["settling_time"], "cost.penalties.settling_time");
+    if (pen["peak_tension"]) cost.peak_tension = number(ctx, pen["peak_tension"], "cost.penalties.peak_tension");
+    if (pen["control_effort"]) cost.control_effort = number(ctx, pen["control_effort"], "cost.penalties.control_effort");
+  }
+}
+
+void parsePso(const Ctx& ctx, const YAML::Node& p, tuning::PsoOptions& pso) {
+  rejectUnknownKeys(ctx, p, "algorithm.pso", {"omega", "eta1", "eta2", "max_vel", "variant", "neighbourhood", "neighbourhood_size"});
+  if (p["omega"]) pso.omega = number(ctx, p["omega"], "algorithm.pso.omega");
+  if (p["eta1"]) pso.eta1 = number(ctx, p["eta1"], "algorithm.pso.eta1");
+  if (p["eta2"]) pso.eta2 = number(ctx, p["eta2"], "algorithm.pso.eta2");
+  if (p["max_vel"]) pso.max_vel = number(ctx, p["max_vel"], "algorithm.pso.max_vel");
+  if (p["variant"]) pso.variant = unsignedOf(ctx, p["variant"], "algorithm.pso.variant");
+  if (const YAML::Node nb = p["neighbourhood"]) {
+    const std::string s = text(ctx, nb, "algorithm.pso.neighbourhood");
+    const std::vector<std::string> names = {"gbest", "lbest", "von_neumann", "adaptive_random"};
+    const auto it = std::find(names.begin(), names.end(), s);
+    if (it == names.end()) ctx.fail(nb, "algorithm.pso.neighbourhood", fmt::format("'{}' is not one of {}", s, fmt::join(names, ", ")));
+    pso.neighbourhood = static_cast<unsigned>(it - names.begin()) + 1;
+  }
+  if (p["neighbourhood_size"]) pso.neighbourhood_size = unsignedOf(ctx, p["neighbourhood_size"], "algorithm.pso.neighbourhood_size");
+}
+
+// `algorithm`: name, population and each algorithm's settings.
+void parseAlgorithm(const Ctx& ctx, const YAML::Node& a, tuning::AlgorithmSpec& al) {
+  rejectUnknownKeys(ctx, a, "algorithm", {"name", "population", "pso", "cmaes", "de", "nsga2"});
+  if (a["name"]) {
+    try {
+      al.kind = tuning::algorithmFromName(text(ctx, a["name"], "algorithm.name"));
+    } catch (const std::invalid_argument& e) {
+      ctx.failAt(a["name"], e.what());
+    }
+  }
+  if (a["population"]) al.population = static_cast<int>(bounded(ctx, a["population"], "algorithm.population", 1, 1000000));
+  if (const YAML::Node p = a["pso"]) parsePso(ctx, p, al.pso);
+  if (const YAML::Node p = a["cmaes"]) {
+    rejectUnknownKeys(ctx, p, "algorithm.cmaes", {"sigma0"});
+    if (p["sigma0"]) al.cmaes.sigma0 = number(ctx, p["sigma0"], "algorithm.cmaes.sigma0");
+  }
+  if (const YAML::Node p = a["de"]) {
+    rejectUnknownKeys(ctx, p, "algorithm.de", {"F", "CR", "variant"});
+    if (p["F"]) al.de.F = number(ctx, p["F"], "algorithm.de.F");
+    if (p["CR"]) al.de.CR = number(ctx, p["CR"], "algorithm.de.CR");
+    if (p["variant"]) al.de.variant = unsignedOf(ctx, p["variant"], "algorithm.de.variant");
+  }
+  if (const YAML::Node p = a["nsga2"]) {
+    rejectUnknownKeys(ctx, p, "algorithm.nsga2", {"cr", "eta_c", "m", "eta_m"});
+    if (p["cr"]) al.nsga2.cr = number(ctx, p["cr"], "algorithm.nsga2.cr");
+    if (p["eta_c"]) al.nsga2.eta_c = number(ctx, p["eta_c"], "algorithm.nsga2.eta_c");
+    if (p["m"]) al.nsga2.m = number(ctx, p["m"], "algorithm.nsga2.m");
+    if (p["eta_m"]) al.nsga2.eta_m = number(ctx, p["eta_m"], "algorithm.nsga2.eta_m");
+  }
+}
+
+// `budget`: generations, evaluations, wall_time.
+void parseBudget(const Ctx& ctx, const YAML::Node& b, tuning::Budget& budget) {
+  rejectUnknownKeys(ctx, b, "budget", {"generations", "evaluations", "wall_time"});
+  if (b["generations"]) budget.generations = static_cast<int>(bounded(ctx, b["generations"], "budget.generations", 1, 100000000));
+  if (b["evaluations"]) budget.evaluations = bounded(ctx, b["evaluations"], "budget.evaluations", 0, 1000000000000L);
+  if (b["wall_time"]) budget.wall_time = number(ctx, b["wall_time"], "budget.wall_time");
+}
+
+// TuningSpec::validate on the parsed spec: its errors carry the key; name the file, or the
+// --set that gave the value.
+void checkSpec(const Ctx& ctx, const std::string& path, const tuning::TuningSpec& spec) {
+  try {
+    tuning::TuningSpec checked = spec;
+    if (checked.algorithm.kind == tuning::Algorithm::Nsga2 && checked.objectives.empty()) checked.objectives = {"cost", "control_effort"};
+    checked.validate();
+  } catch (const InvalidParameter& e) {
+    const std::string& key = e.key();
+    for (const std::string& o : ctx.overridden)
+      if (!key.empty() && (key == o || key.rfind(o + ".", 0) == 0)) throw InvalidParameter(fmt::format("--set {}", e.what()));
+    throw InvalidParameter(fmt::format("{}: {}", path, e.what()));
+  }
 }
 
 }  // namespace
@@ -58,12 +202,6 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
     rejectUnknownKeys(ctx, root, "",
                       {"name", "description", "scenarios", "set", "parameters", "cost", "objectives", "algorithm", "budget", "seed",
                        "threads"});
-    // Whole numbers narrowed to int/unsigned: range-checked first.
-    auto bounded = [&](const YAML::Node& n, const std::string& p, long lo, long hi) {
-      const long v = integer(ctx, n, p);
-      if (v < lo || v > hi) ctx.fail(n, p, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
-      return v;
-    };
     TuningFile f;
     f.source = path;
     tuning::TuningSpec& spec = f.spec;
@@ -72,145 +210,22 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
       if (!set.IsSequence()) ctx.fail(set, "set", "expected a list of key.path=value assignments");
       for (std::size_t j = 0; j < set.size(); ++j) f.set.push_back(text(ctx, set[j], fmt::format("set[{}]", j)));
     }
-    const YAML::Node sc = root["scenarios"];
-    if (!sc || !sc.IsSequence() || sc.size() == 0) ctx.fail(sc ? sc : root, "scenarios", "expected a non-empty list of closed-loop scenario files");
-    for (std::size_t i = 0; i < sc.size(); ++i) {
-      const std::string p = fmt::format("scenarios[{}]", i);
-      std::string file;
-      double weight = 1.0;
-      if (sc[i].IsMap()) {
-        rejectUnknownKeys(ctx, sc[i], p, {"file", "weight"});
-        if (!sc[i]["file"]) ctx.fail(sc[i], p + ".file", "missing");
-        file = text(ctx, sc[i]["file"], p + ".file");
-        if (sc[i]["weight"]) weight = number(ctx, sc[i]["weight"], p + ".weight");
-        if (!(weight > 0)) ctx.fail(sc[i]["weight"], p + ".weight", fmt::format("must be > 0, got {}", weight));
-      } else {
-        file = text(ctx, sc[i], p);
-      }
-      file = resolvePath(base, file);
-      ScenarioFile loaded;
-      try {
-        loaded = loadScenario(file, f.set);
-      } catch (const InvalidParameter& e) {
-        ctx.fail(sc[i], p, e.what());
-      }
-      if (!loaded.closed_loop) ctx.fail(sc[i], p, fmt::format("{} is not a closed-loop scenario (no controller block)", file));
-      const std::string sname = loaded.closed_loop->plant.name;
-      if (sname.empty() || sname == "." || sname == ".." || sname.find_first_of("/\\") != std::string::npos)
-        ctx.fail(sc[i], p, fmt::format("scenario name '{}' cannot name the tuned file tuned/<name>.yaml", sname));
-      f.scenario_files.push_back(file);
-      spec.scenarios.push_back({sname, *loaded.closed_loop, weight});
-    }
-    const YAML::Node ps = root["parameters"];
-    if (!ps || !ps.IsMap() || ps.size() == 0) ctx.fail(ps ? ps : root, "parameters", "expected a mapping of name: [min, max]");
-    for (const auto& kv : ps) {
-      const std::string name = kv.first.Scalar(), p = "parameters." + name;
-      tuning::FreeParameter fp;
-      fp.name = name;
-      const YAML::Node v = kv.second;
-      if (v.IsSequence()) {
-        const std::vector<double> b = numbers(ctx, v, p);
-        if (b.size() != 2) ctx.fail(v, p, fmt::format("expected [min, max], got {} numbers", b.size()));
-        fp.lower = b[0], fp.upper = b[1];
-      } else {
-        rejectUnknownKeys(ctx, v, p, {"min", "max", "scale"});
-        if (!v["min"] || !v["max"]) ctx.fail(v, p, "expected min and max");
-        fp.lower = number(ctx, v["min"], p + ".min");
-        fp.upper = number(ctx, v["max"], p + ".max");
-        if (v["scale"]) {
-          const std::string s = text(ctx, v["scale"], p + ".scale");
-          if (s != "linear" && s != "log") ctx.fail(v["scale"], p + ".scale", fmt::format("'{}' is not linear or log", s));
-          fp.log_scale = s == "log";
-        }
-      }
-      spec.parameters.push_back(fp);
-    }
-    if (const YAML::Node c = root["cost"]) {
-      rejectUnknownKeys(ctx, c, "cost", {"metric", "penalties", "diverged"});
-      if (c["metric"]) spec.cost.metric = text(ctx, c["metric"], "cost.metric");
-      if (c["diverged"]) spec.cost.diverged = number(ctx, c["diverged"], "cost.diverged");
-      if (const YAML::Node pen = c["penalties"]) {
-        rejectUnknownKeys(ctx, pen, "cost.penalties", {"overshoot", "settling_time", "peak_tension", "control_effort"});
-        if (pen["overshoot"]) spec.cost.overshoot = number(ctx, pen["overshoot"], "cost.penalties.overshoot");
-        if (pen["settling_time"]) spec.cost.settling_time = number(ctx, pen["settling_time"], "cost.penalties.settling_time");
-        if (pen["peak_tension"]) spec.cost.peak_tension = number(ctx, pen["peak_tension"], "cost.penalties.peak_tension");
-        if (pen["control_effort"]) spec.cost.control_effort = number(ctx, pen["control_effort"], "cost.penalties.control_effort");
-      }
-    }
+    parseScenarios(ctx, root, base, f);
+    spec.parameters = parseParameters(ctx, root);
+    if (const YAML::Node c = root["cost"]) parseCost(ctx, c, spec.cost);
     if (const YAML::Node o = root["objectives"]) {
       if (!o.IsSequence()) ctx.fail(o, "objectives", "expected a list of names");
       for (std::size_t i = 0; i < o.size(); ++i) spec.objectives.push_back(text(ctx, o[i], fmt::format("objectives[{}]", i)));
     }
-    if (const YAML::Node a = root["algorithm"]) {
-      rejectUnknownKeys(ctx, a, "algorithm", {"name", "population", "pso", "cmaes", "de", "nsga2"});
-      tuning::AlgorithmSpec& al = spec.algorithm;
-      if (a["name"]) {
-        try {
-          al.kind = tuning::algorithmFromName(text(ctx, a["name"], "algorithm.name"));
-        } catch (const std::invalid_argument& e) {
-          ctx.failAt(a["name"], e.what());
-        }
-      }
-      if (a["population"]) al.population = static_cast<int>(bounded(a["population"], "algorithm.population", 1, 1000000));
-      auto unsignedOf = [&](const YAML::Node& n, const std::string& p) { return static_cast<unsigned>(bounded(n, p, 0, 1000000)); };
-      if (const YAML::Node p = a["pso"]) {
-        rejectUnknownKeys(ctx, p, "algorithm.pso", {"omega", "eta1", "eta2", "max_vel", "variant", "neighbourhood", "neighbourhood_size"});
-        if (p["omega"]) al.pso.omega = number(ctx, p["omega"], "algorithm.pso.omega");
-        if (p["eta1"]) al.pso.eta1 = number(ctx, p["eta1"], "algorithm.pso.eta1");
-        if (p["eta2"]) al.pso.eta2 = number(ctx, p["eta2"], "algorithm.pso.eta2");
-        if (p["max_vel"]) al.pso.max_vel = number(ctx, p["max_vel"], "algorithm.pso.max_vel");
-        if (p["variant"]) al.pso.variant = unsignedOf(p["variant"], "algorithm.pso.variant");
-        if (const YAML::Node nb = p["neighbourhood"]) {
-          const std::string s = text(ctx, nb, "algorithm.pso.neighbourhood");
-          const std::vector<std::string> names = {"gbest", "lbest", "von_neumann", "adaptive_random"};
-          const auto it = std::find(names.begin(), names.end(), s);
-          if (it == names.end()) ctx.fail(nb, "algorithm.pso.neighbourhood", fmt::format("'{}' is not one of {}", s, fmt::join(names, ", ")));
-          al.pso.neighbourhood = static_cast<unsigned>(it - names.begin()) + 1;
-        }
-        if (p["neighbourhood_size"]) al.pso.neighbourhood_size = unsignedOf(p["neighbourhood_size"], "algorithm.pso.neighbourhood_size");
-      }
-      if (const YAML::Node p = a["cmaes"]) {
-        rejectUnknownKeys(ctx, p, "algorithm.cmaes", {"sigma0"});
-        if (p["sigma0"]) al.cmaes.sigma0 = number(ctx, p["sigma0"], "algorithm.cmaes.sigma0");
-      }
-      if (const YAML::Node p = a["de"]) {
-        rejectUnknownKeys(ctx, p, "algorithm.de", {"F", "CR", "variant"});
-        if (p["F"]) al.de.F = number(ctx, p["F"], "algorithm.de.F");
-        if (p["CR"]) al.de.CR = number(ctx, p["CR"], "algorithm.de.CR");
-        if (p["variant"]) al.de.variant = unsignedOf(p["variant"], "algorithm.de.variant");
-      }
-      if (const YAML::Node p = a["nsga2"]) {
-        rejectUnknownKeys(ctx, p, "algorithm.nsga2", {"cr", "eta_c", "m", "eta_m"});
-        if (p["cr"]) al.nsga2.cr = number(ctx, p["cr"], "algorithm.nsga2.cr");
-        if (p["eta_c"]) al.nsga2.eta_c = number(ctx, p["eta_c"], "algorithm.nsga2.eta_c");
-        if (p["m"]) al.nsga2.m = number(ctx, p["m"], "algorithm.nsga2.m");
-        if (p["eta_m"]) al.nsga2.eta_m = number(ctx, p["eta_m"], "algorithm.nsga2.eta_m");
-      }
-    }
-    if (const YAML::Node b = root["budget"]) {
-      rejectUnknownKeys(ctx, b, "budget", {"generations", "evaluations", "wall_time"});
-      if (b["generations"]) spec.budget.generations = static_cast<int>(bounded(b["generations"], "budget.generations", 1, 100000000));
-      if (b["evaluations"]) spec.budget.evaluations = bounded(b["evaluations"], "budget.evaluations", 0, 1000000000000L);
-      if (b["wall_time"]) spec.budget.wall_time = number(ctx, b["wall_time"], "budget.wall_time");
-    }
+    if (const YAML::Node a = root["algorithm"]) parseAlgorithm(ctx, a, spec.algorithm);
+    if (const YAML::Node b = root["budget"]) parseBudget(ctx, b, spec.budget);
     if (root["seed"]) {
       const long s = integer(ctx, root["seed"], "seed");
       if (s < 0 || s > 4294967295L) ctx.fail(root["seed"], "seed", fmt::format("must be in [0, 2^32), got {}", s));
       spec.seed = static_cast<unsigned>(s);
     }
-    if (root["threads"]) spec.threads = static_cast<int>(bounded(root["threads"], "threads", 0, 4096));
-    try {
-      tuning::TuningSpec checked = spec;
-      if (checked.algorithm.kind == tuning::Algorithm::Nsga2 && checked.objectives.empty()) checked.objectives = {"cost", "control_effort"};
-      checked.validate();
-    } catch (const std::invalid_argument& e) {
-      // Name the file; the message names the key.
-      const std::string what = e.what();
-      const std::string key = what.substr(0, what.find(':'));
-      for (const std::string& o : ctx.overridden)
-        if (key == o || key.rfind(o + ".", 0) == 0) throw InvalidParameter(fmt::format("--set {}", what));
-      throw InvalidParameter(fmt::format("{}: {}", path, what));
-    }
+    if (root["threads"]) spec.threads = static_cast<int>(bounded(ctx, root["threads"], "threads", 0, 4096));
+    checkSpec(ctx, path, spec);
     return f;
   });
 }
@@ -240,7 +255,7 @@ std::string tuningBestJson(const TuningFile& file, const tuning::TuningResult& r
   j["scenarios"] = outcomeJson(r.best, file.spec.scenarios);
   j["generations"] = r.run.generations;
   j["evaluations"] = r.run.evaluations;
-  j["stopped_by"] = r.run.stopped_by;
+  j["stopped_by"] = toString(r.run.stopped_by);
   if (!r.front.empty()) j["pareto_front_size"] = r.front.size();
   return j.dump(2) + "\n";
 }
@@ -254,7 +269,7 @@ std::string tuningRunJson(const TuningFile& file, const tuning::TuningResult& r,
   j["evaluations_per_second"] = r.run.wall_time > 0 ? r.run.evaluations / r.run.wall_time : 0.0;
   j["simulations_per_second"] = r.run.wall_time > 0 ? r.run.evaluations * file.spec.scenarios.size() / r.run.wall_time : 0.0;
   j["generations"] = r.run.generations;
-  j["stopped_by"] = r.run.stopped_by;
+  j["stopped_by"] = toString(r.run.stopped_by);
   return j.dump(2) + "\n";
 }
 

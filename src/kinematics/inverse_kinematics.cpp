@@ -25,21 +25,21 @@ std::string toString(IkStatus s) {
 void IkOptions::validate(int nq) const {
   for (int a = 0; a < 3; ++a)
     if (!std::isfinite(weights[a]) || weights[a] < 0)
-      throw std::invalid_argument(fmt::format("ik.weights[{}]: must be a finite number >= 0, got {}", a, weights[a]));
-  if (!(weights.maxCoeff() > 0)) throw std::invalid_argument("ik.weights: at least one weight must be > 0, got all 0");
+      throw InvalidParameter(fmt::format("ik.weights[{}]", a), fmt::format("must be a finite number >= 0, got {}", weights[a]));
+  if (!(weights.maxCoeff() > 0)) throw InvalidParameter("ik.weights", "at least one weight must be > 0, got all 0");
   if (limits.size() != 0) {
     if (limits.size() != nq)
-      throw std::invalid_argument(fmt::format("ik.limits: expected {} values (one per module), got {}", nq, limits.size()));
+      throw InvalidParameter("ik.limits", fmt::format("expected {} values (one per module), got {}", nq, limits.size()));
     for (int k = 0; k < nq; ++k)
       if (!std::isfinite(limits[k]) || !(limits[k] > 0))
-        throw std::invalid_argument(fmt::format("ik.limits[{}]: must be a finite angle > 0 [rad], got {}", k, limits[k]));
+        throw InvalidParameter(fmt::format("ik.limits[{}]", k), fmt::format("must be a finite angle > 0 [rad], got {}", limits[k]));
   }
   if (!std::isfinite(position_tolerance) || !(position_tolerance > 0))
-    throw std::invalid_argument(fmt::format("ik.tolerance: must be a finite distance > 0 [m], got {}", position_tolerance));
+    throw InvalidParameter("ik.tolerance", fmt::format("must be a finite distance > 0 [m], got {}", position_tolerance));
   if (!std::isfinite(gradient_tolerance) || !(gradient_tolerance > 0))
-    throw std::invalid_argument(fmt::format("ik.gradient_tolerance: must be a finite number > 0, got {}", gradient_tolerance));
-  if (max_iterations < 1) throw std::invalid_argument(fmt::format("ik.max_iterations: must be >= 1, got {}", max_iterations));
-  if (max_starts < 1) throw std::invalid_argument(fmt::format("ik.max_starts: must be >= 1, got {}", max_starts));
+    throw InvalidParameter("ik.gradient_tolerance", fmt::format("must be a finite number > 0, got {}", gradient_tolerance));
+  if (max_iterations < 1) throw InvalidParameter("ik.max_iterations", fmt::format("must be >= 1, got {}", max_iterations));
+  if (max_starts < 1) throw InvalidParameter("ik.max_starts", fmt::format("must be >= 1, got {}", max_starts));
 }
 
 Eigen::VectorXd defaultJointLimits(const Robot& robot) {
@@ -226,10 +226,10 @@ IkResult solveIk(const Robot& robot, Data& data, const Eigen::Vector3d& target, 
 
 WorkspaceSample sampleWorkspace(const Robot& robot, const Eigen::VectorXd& limits, int per_module) {
   const int n = robot.nq();
-  if (per_module < 2) throw std::invalid_argument(fmt::format("workspace.samples: must be >= 2 per module, got {}", per_module));
-  if (limits.size() != n) throw std::invalid_argument(fmt::format("workspace: expected {} limits, got {}", n, limits.size()));
+  if (per_module < 2) throw InvalidParameter("workspace.samples", fmt::format("must be >= 2 per module, got {}", per_module));
+  if (limits.size() != n) throw InvalidParameter("workspace", fmt::format("expected {} limits, got {}", n, limits.size()));
   double total = std::pow(static_cast<double>(per_module), n);
-  if (total > 1e7) throw std::invalid_argument(fmt::format("workspace.samples: {}^{} points is more than 1e7", per_module, n));
+  if (total > 1e7) throw InvalidParameter("workspace.samples", fmt::format("{}^{} points is more than 1e7", per_module, n));
   WorkspaceSample w;
   const auto rows = static_cast<Eigen::Index>(total);
   w.theta.resize(rows, n);

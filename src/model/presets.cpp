@@ -15,7 +15,7 @@ Module dcmModule(double plane_angle) {
   m.mass = 0.02621;                    // m, Table 1: 26.21e-3 kg
   const double ix = 1.7570e-7;         // Table 1: 175.70e-3 kg mm^2
   const double iy = 1.7313e-7;         // Table 1: 173.13e-3 kg mm^2
-  m.inertia = {ix, iy, ix + iy};       // I_z: thin-plate rule (DESIGN.md)
+  m.inertia = {ix, iy, ix + iy};       // I_z: thin-plate rule (docs/conventions.md, "Table 1 in SI")
   m.bending_stiffness = 2.0e11 * 8.1797e-13;  // E = 2e11 Pa, I_b = 0.81797 mm^4 = 8.1797e-13 m^4
   m.damping = 0.0;
   m.cable_distance = 0.046;            // d, Table 1: 46 mm

@@ -17,11 +17,11 @@ namespace cdcr {
 
 void ClosedLoopScenario::validate() const {
   plant.validate();
-  if (!plant.inputs.profiles.empty()) throw std::invalid_argument("inputs: a closed-loop scenario takes its tensions from the controller");
+  if (!plant.inputs.profiles.empty()) throw InvalidParameter("inputs", "a closed-loop scenario takes its tensions from the controller");
   controller.validate(plant.robot.nq());
   if (setpoint.size() != plant.robot.nq())
-    throw std::invalid_argument(fmt::format("reference.theta: expected {} values, got {}", plant.robot.nq(), setpoint.size()));
-  if (!setpoint.allFinite()) throw std::invalid_argument("reference.theta: must be finite");
+    throw InvalidParameter("reference.theta", fmt::format("expected {} values, got {}", plant.robot.nq(), setpoint.size()));
+  if (!setpoint.allFinite()) throw InvalidParameter("reference.theta", "must be finite");
 }
 
 namespace {
@@ -220,9 +220,9 @@ class SampledLoop {
   ClosedLoopTrajectory out;
 };
 
-// Continuous mode as an ODE in x = [q, dq, controller states]: the right-hand side and its
+// Continuous mode as an ODE in x = [q, qd, controller states]: the right-hand side and its
 // Jacobian. The Jacobian is assembled from the law's exact derivatives (lawJacobian) and
-// central differences of the plant alone in (q, dq) and in u (3n plant evaluations instead
+// central differences of the plant alone in (q, qd) and in u (3n plant evaluations instead
 // of 2 (2n + ns) full ones: the Oustaloup filters bring ns to 44 for the paper's FOPID).
 // Not copyable: it holds references into its own copy of the scenario.
 struct ContinuousLoop {
@@ -236,7 +236,7 @@ struct ContinuousLoop {
   Eigen::VectorXd e, edot, F, Q, qdd, fp, fm, up;
   LawOutput lo;
   ReferenceSample ref;  // the time-varying reference at the current t (tracking)
-  Eigen::MatrixXd du, dc, Pq, Pu;  // law derivatives; plant derivatives in (q, dq) and u
+  Eigen::MatrixXd du, dc, Pq, Pu;  // law derivatives; plant derivatives in (q, qd) and u
 
   explicit ContinuousLoop(const ClosedLoopScenario& s)
       : sc(s), robot(sc.plant.robot), ctl(sc.controller), n(robot.nq()), nc(robot.ncables()), laws(buildLaws(ctl)),
@@ -251,10 +251,10 @@ struct ContinuousLoop {
   ContinuousLoop& operator=(const ContinuousLoop&) = delete;
   int dim() const { return 2 * n + ns; }
 
-  // The controller and allocation at (t, q, dq, controller states): fills lo and F; true if
+  // The controller and allocation at (t, q, qd, controller states): fills lo and F; true if
   // anything saturated. With a time-varying reference, e = theta_d(t) - q and the D term's
-  // de/dt = dtheta_d(t) - dq (on the error) or -dq (on the measurement): in either case
-  // d e/d q = d edot/d dq = -I, so the Jacobian below holds unchanged (the reference depends on
+  // de/dt = dtheta_d(t) - qd (on the error) or -qd (on the measurement): in either case
+  // d e/d q = d edot/d qd = -I, so the Jacobian below holds unchanged (the reference depends on
   // t only; Rosenbrock's df/dt is taken numerically).
   bool control(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
     if (sc.reference) {
@@ -288,7 +288,7 @@ struct ContinuousLoop {
     lawJacobian(laws, lo, du, dc);
     const Eigen::VectorXd u0 = lo.u, F0 = F;
     Eigen::VectorXd xs = x.head(2 * n);
-    for (int j = 0; j < 2 * n; ++j) {  // plant in (q, dq) at fixed tensions
+    for (int j = 0; j < 2 * n; ++j) {  // plant in (q, qd) at fixed tensions
       const double h = 1e-6 * std::max(1.0, std::abs(xs[j]));
       xs[j] = x[j] + h;
       fp = plant(xs.head(n), xs.tail(n), F0);
@@ -310,7 +310,7 @@ struct ContinuousLoop {
     }
     J.setZero();
     J.block(0, n, n, n).setIdentity();
-    // e = theta_d - q and edot = -dq: the law's (e, edot) columns enter with a minus sign.
+    // e = theta_d - q and edot = -qd: the law's (e, edot) columns enter with a minus sign.
     J.block(n, 0, n, 2 * n) = Pq - Pu * du.leftCols(2 * n);
     J.block(n, 2 * n, n, ns) = Pu * du.rightCols(ns);
     J.block(2 * n, 0, ns, 2 * n) = -dc.leftCols(2 * n);

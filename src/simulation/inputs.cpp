@@ -42,7 +42,7 @@ std::vector<double> TensionProfile::breakpoints() const {
 
 void TensionProfile::validate(const std::string& where, int ncables) const {
   auto bad = [&](const std::string& field, double v, const char* rule) {
-    throw std::invalid_argument(fmt::format("{}.{}: {}, got {}", where, field, rule, v));
+    throw InvalidParameter(fmt::format("{}.{}", where, field), fmt::format("{}, got {}", rule, v));
   };
   auto finite = [&](const std::string& field, double v) {
     if (!std::isfinite(v)) bad(field, v, "must be finite");
@@ -51,7 +51,7 @@ void TensionProfile::validate(const std::string& where, int ncables) const {
     if (!std::isfinite(v) || v < 0) bad(field, v, "must be a finite tension >= 0 [N] (cables can only pull)");
   };
   if (cable < 0 || cable >= ncables)
-    throw std::invalid_argument(fmt::format("{}.cable: the robot has cables 1_1 .. {}_2, got index {}", where, ncables / 2, cable));
+    throw InvalidParameter(fmt::format("{}.cable", where), fmt::format("the robot has cables 1_1 .. {}_2, got index {}", ncables / 2, cable));
   switch (kind) {
     case Kind::Constant: tension("value", value); break;
     case Kind::Step:
@@ -76,7 +76,7 @@ void TensionProfile::validate(const std::string& where, int ncables) const {
       break;
     case Kind::Table:
       if (times.size() < 1 || times.size() != values.size())
-        throw std::invalid_argument(fmt::format("{}: a table needs at least one (time, tension) row", where));
+        throw InvalidParameter(where, "a table needs at least one (time, tension) row");
       for (std::size_t i = 0; i < times.size(); ++i) {
         finite(fmt::format("t[{}]", i), times[i]);
         tension(fmt::format("F{}[{}]", cableName(cable), i), values[i]);

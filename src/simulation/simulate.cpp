@@ -13,25 +13,26 @@ namespace cdcr {
 void Scenario::validate() const {
   robot.validate();
   const int n = robot.nq();
-  if (q0.size() != n) throw std::invalid_argument(fmt::format("initial.q: expected {} values (one per module), got {}", n, q0.size()));
-  if (qd0.size() != n) throw std::invalid_argument(fmt::format("initial.qd: expected {} values (one per module), got {}", n, qd0.size()));
+  if (q0.size() != n) throw InvalidParameter("initial.q", fmt::format("expected {} values (one per module), got {}", n, q0.size()));
+  if (qd0.size() != n) throw InvalidParameter("initial.qd", fmt::format("expected {} values (one per module), got {}", n, qd0.size()));
   for (int i = 0; i < n; ++i) {  // 1e100: the integrator's divergence bound
-    if (!(std::abs(q0[i]) < 1e100)) throw std::invalid_argument(fmt::format("initial.q[{}]: must be finite, got {}", i, q0[i]));
-    if (!(std::abs(qd0[i]) < 1e100)) throw std::invalid_argument(fmt::format("initial.qd[{}]: must be finite, got {}", i, qd0[i]));
+    if (!(std::abs(q0[i]) < 1e100)) throw InvalidParameter(fmt::format("initial.q[{}]", i), fmt::format("must be finite, got {}", q0[i]));
+    if (!(std::abs(qd0[i]) < 1e100)) throw InvalidParameter(fmt::format("initial.qd[{}]", i), fmt::format("must be finite, got {}", qd0[i]));
   }
   if (!std::isfinite(duration) || !(duration > 0))
-    throw std::invalid_argument(fmt::format("duration: must be a finite number > 0 [s], got {}", duration));
+    throw InvalidParameter("duration", fmt::format("must be a finite number > 0 [s], got {}", duration));
   if (!std::isfinite(dt_out) || !(dt_out > 0))
-    throw std::invalid_argument(fmt::format("output.dt: must be a finite number > 0 [s], got {}", dt_out));
+    throw InvalidParameter("output.dt", fmt::format("must be a finite number > 0 [s], got {}", dt_out));
   if (duration / dt_out > 1e7)  // the time series is held in memory: ~2 GB at 1e7 samples of a 2-module robot
-    throw std::invalid_argument(fmt::format("output.dt: {} s gives more than 1e7 samples over {} s", dt_out, duration));
+    throw InvalidParameter("output.dt", fmt::format("{} s gives more than 1e7 samples over {} s", dt_out, duration));
   if (inputs.ncables != robot.ncables())
-    throw std::invalid_argument(fmt::format("inputs: schedule has {} cables, the robot {}", inputs.ncables, robot.ncables()));
+    throw InvalidParameter("inputs", fmt::format("schedule has {} cables, the robot {}", inputs.ncables, robot.ncables()));
   for (std::size_t i = 0; i < inputs.profiles.size(); ++i) inputs.profiles[i].validate(fmt::format("inputs[{}]", i), inputs.ncables);
   try {
     integrator.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("integrator.") + e.what());
+  } catch (const InvalidParameter& e) {
+    if (e.key().empty()) throw InvalidParameter(std::string("integrator.") + e.what());
+    throw InvalidParameter("integrator." + e.key(), e.problem());
   }
 }
 

@@ -64,12 +64,12 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
   const int n = robot.nq();
   for (int c : cables)
     if (c < 0 || c >= robot.ncables())
-      throw std::invalid_argument(fmt::format("cables: index {} outside 0..{}", c, robot.ncables() - 1));
+      throw InvalidParameter("cables", fmt::format("index {} outside 0..{}", c, robot.ncables() - 1));
   Data data(robot);
   std::vector<SweepPoint> out;
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(n);
   for (double T : tensions) {
-    if (!std::isfinite(T) || T < 0) throw std::invalid_argument(fmt::format("tension: must be finite and >= 0 [N], got {}", T));
+    if (!std::isfinite(T) || T < 0) throw InvalidParameter("tension", fmt::format("must be finite and >= 0 [N], got {}", T));
     Eigen::VectorXd F = Eigen::VectorXd::Zero(robot.ncables());
     for (int c : cables) F[c] = T;
     const Eigen::VectorXd Q = generalizedForce(robot, F);
@@ -77,16 +77,16 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
     p.tension = T;
     p.equilibrium = solveEquilibrium(robot, data, Q, guess, opt);
     if (!p.equilibrium.converged) {
-      p.status = "not_converged";
+      p.status = SweepStatus::NotConverged;
     } else {
       guess = p.equilibrium.q;
       const Equilibrium cold = solveEquilibrium(robot, data, Q, Eigen::VectorXd::Zero(n), opt);
       if (!p.equilibrium.stable)
-        p.status = "unstable";
+        p.status = SweepStatus::Unstable;
       else if (cold.converged && (cold.q - p.equilibrium.q).cwiseAbs().maxCoeff() > 1e-6)
-        p.status = "multiple";
+        p.status = SweepStatus::Multiple;
       else
-        p.status = "ok";
+        p.status = SweepStatus::Ok;
     }
     p.tip = tipPose(robot, p.equilibrium.q).position;
     out.push_back(p);

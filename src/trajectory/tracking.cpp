@@ -23,13 +23,13 @@ TrackingMode parseTrackingMode(const std::string& name) {
   if (name == "feedforward_feedback") return TrackingMode::FeedforwardFeedback;
   if (name == "feedback") return TrackingMode::Feedback;
   if (name == "feedforward") return TrackingMode::Feedforward;
-  throw std::invalid_argument(fmt::format("mode: expected feedforward_feedback, feedback or feedforward, got '{}'", name));
+  throw InvalidParameter("mode", fmt::format("expected feedforward_feedback, feedback or feedforward, got '{}'", name));
 }
 
 RequiredActuation requiredActuation(const Robot& robot, const JointTrajectory& ref, const std::vector<double>& t,
                                     const AllocationOptions& allocation) {
   const int n = robot.nq(), nc = robot.ncables();
-  if (ref.nq() != n) throw std::invalid_argument(fmt::format("trajectory: has {} angles, the robot {} modules", ref.nq(), n));
+  if (ref.nq() != n) throw InvalidParameter("trajectory", fmt::format("has {} angles, the robot {} modules", ref.nq(), n));
   TensionAllocator alloc(robot, allocation);
   Data data(robot);
   const auto rows = static_cast<Eigen::Index>(t.size());
@@ -37,10 +37,10 @@ RequiredActuation requiredActuation(const Robot& robot, const JointTrajectory& r
   out.tau.resize(rows, n);
   out.F.resize(rows, nc);
   out.L.resize(rows, nc);
-  Eigen::VectorXd q(n), dq(n), ddq(n), tau(n), F(nc);
+  Eigen::VectorXd q(n), qd(n), qdd(n), tau(n), F(nc);
   for (Eigen::Index i = 0; i < rows; ++i) {
-    ref.evaluate(t[static_cast<std::size_t>(i)], q, dq, ddq);
-    tau = inverseDynamics(robot, data, q, dq, ddq);
+    ref.evaluate(t[static_cast<std::size_t>(i)], q, qd, qdd);
+    tau = inverseDynamics(robot, data, q, qd, qdd);
     out.saturated = alloc.allocateForce(tau, F) || out.saturated;
     out.tau.row(i) = tau.transpose();
     out.F.row(i) = F.transpose();
@@ -51,10 +51,10 @@ RequiredActuation requiredActuation(const Robot& robot, const JointTrajectory& r
 
 void TrackingScenario::validate() const {
   plant.validate();
-  if (!plant.inputs.profiles.empty()) throw std::invalid_argument("inputs: a tracking run takes its tensions from the controller");
-  if (reference.times().empty()) throw std::invalid_argument("trajectory: missing");
+  if (!plant.inputs.profiles.empty()) throw InvalidParameter("inputs", "a tracking run takes its tensions from the controller");
+  if (reference.times().empty()) throw InvalidParameter("trajectory", "missing");
   if (reference.nq() != plant.robot.nq())
-    throw std::invalid_argument(fmt::format("trajectory: has {} angles, the robot {} modules", reference.nq(), plant.robot.nq()));
+    throw InvalidParameter("trajectory", fmt::format("has {} angles, the robot {} modules", reference.nq(), plant.robot.nq()));
   controller.validate(plant.robot.nq());
 }
 
@@ -112,11 +112,11 @@ Table trackingSeries(const TrackingScenario& sc, const TrackingRun& tr) {
   const auto rows = static_cast<Eigen::Index>(p.t.size());
   table.values.resize(rows, static_cast<Eigen::Index>(table.names.size()));
   Data data(robot);
-  Eigen::VectorXd qd(n), dqd(n), ddqd(n);
+  Eigen::VectorXd q_ref(n), qd_ref(n), qdd_ref(n);
   for (Eigen::Index i = 0; i < rows; ++i) {
-    sc.reference.evaluate(p.t[static_cast<std::size_t>(i)], qd, dqd, ddqd);
+    sc.reference.evaluate(p.t[static_cast<std::size_t>(i)], q_ref, qd_ref, qdd_ref);
     const Eigen::VectorXd q = p.q.row(i).transpose();
-    forwardKinematics(robot, data, qd);
+    forwardKinematics(robot, data, q_ref);
     const Eigen::Vector3d tip_d = data.tip_position[n - 1];
     forwardKinematics(robot, data, q);
     const Eigen::Vector3d tip = data.tip_position[n - 1];
@@ -124,9 +124,9 @@ Table trackingSeries(const TrackingScenario& sc, const TrackingRun& tr) {
     Eigen::Index c = 0;
     auto put = [&](double v) { table.values(i, c++) = v; };
     put(p.t[static_cast<std::size_t>(i)]);
-    for (int k = 0; k < n; ++k) put(qd[k]);
+    for (int k = 0; k < n; ++k) put(q_ref[k]);
     for (int k = 0; k < n; ++k) put(q[k]);
-    for (int k = 0; k < n; ++k) put(dqd[k]);
+    for (int k = 0; k < n; ++k) put(qd_ref[k]);
     for (int k = 0; k < n; ++k) put(p.qd(i, k));
     for (int a = 0; a < 3; ++a) put(tip_d[a]);
     for (int a = 0; a < 3; ++a) put(tip[a]);

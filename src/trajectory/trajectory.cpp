@@ -16,18 +16,16 @@ namespace cdcr {
 JointTrajectory::JointTrajectory(std::vector<double> times, Eigen::MatrixXd theta, Eigen::MatrixXd dtheta, Eigen::MatrixXd ddtheta)
     : t_(std::move(times)), theta_(std::move(theta)), dtheta_(std::move(dtheta)), ddtheta_(std::move(ddtheta)) {
   const auto m = static_cast<Eigen::Index>(t_.size());
-  if (m < 2) throw std::invalid_argument(fmt::format("trajectory: needs at least 2 knots, got {}", m));
+  if (m < 2) throw InvalidParameter("trajectory", fmt::format("needs at least 2 knots, got {}", m));
   if (theta_.rows() != m || dtheta_.rows() != m || ddtheta_.rows() != m || dtheta_.cols() != theta_.cols() ||
       ddtheta_.cols() != theta_.cols() || theta_.cols() < 1)
-    throw std::invalid_argument(fmt::format("trajectory: {} knots but {}x{}, {}x{}, {}x{} values", m, theta_.rows(), theta_.cols(),
-                                            dtheta_.rows(), dtheta_.cols(), ddtheta_.rows(), ddtheta_.cols()));
+    throw InvalidParameter("trajectory", fmt::format("{} knots but {}x{}, {}x{}, {}x{} values", m, theta_.rows(), theta_.cols(), dtheta_.rows(), dtheta_.cols(), ddtheta_.rows(), ddtheta_.cols()));
   for (Eigen::Index i = 0; i < m; ++i) {
     if (!std::isfinite(t_[i]) || (i > 0 && !(t_[i] > t_[i - 1])))
-      throw std::invalid_argument(fmt::format("trajectory: knot times must be finite and strictly increasing, got t[{}] = {} after {}",
-                                              i, t_[i], i > 0 ? t_[i - 1] : 0.0));
+      throw InvalidParameter("trajectory", fmt::format("knot times must be finite and strictly increasing, got t[{}] = {} after {}", i, t_[i], i > 0 ? t_[i - 1] : 0.0));
   }
   if (!theta_.allFinite() || !dtheta_.allFinite() || !ddtheta_.allFinite())
-    throw std::invalid_argument("trajectory: knot values must be finite");
+    throw InvalidParameter("trajectory", "knot values must be finite");
 }
 
 void JointTrajectory::evaluate(double t, Eigen::Ref<Eigen::VectorXd> th, Eigen::Ref<Eigen::VectorXd> dth,
@@ -69,7 +67,7 @@ void JointTrajectory::evaluate(double t, Eigen::Ref<Eigen::VectorXd> th, Eigen::
 
 JointTrajectory pointToPoint(const std::vector<double>& times, const Eigen::MatrixXd& waypoints) {
   if (static_cast<Eigen::Index>(times.size()) != waypoints.rows())
-    throw std::invalid_argument(fmt::format("trajectory.waypoints: {} times for {} waypoints", times.size(), waypoints.rows()));
+    throw InvalidParameter("trajectory.waypoints", fmt::format("{} times for {} waypoints", times.size(), waypoints.rows()));
   const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(waypoints.rows(), waypoints.cols());
   return JointTrajectory(times, waypoints, zero, zero);
 }
@@ -99,8 +97,7 @@ JointTrajectory pointToPointTask(const Robot& robot, const std::vector<double>& 
     const IkResult r = solveIk(robot, data, tips.row(i).transpose(), guess, o);
     accumulate(report, r);
     if (r.status == IkStatus::NotConverged)
-      throw std::invalid_argument(fmt::format("trajectory.waypoints[{}]: the IK did not converge for tip ({}, {}, {}) m", i,
-                                              tips(i, 0), tips(i, 1), tips(i, 2)));
+      throw InvalidParameter(fmt::format("trajectory.waypoints[{}]", i), fmt::format("the IK did not converge for tip ({}, {}, {}) m", tips(i, 0), tips(i, 1), tips(i, 2)));
     q.row(i) = r.theta.transpose();
     guess = r.theta;
   }
@@ -109,20 +106,20 @@ JointTrajectory pointToPointTask(const Robot& robot, const std::vector<double>& 
 
 void PathShape::validate() const {
   if (shape != "circle" && shape != "figure_eight" && shape != "spiral")
-    throw std::invalid_argument(fmt::format("trajectory.shape: expected circle, figure_eight or spiral, got '{}'", shape));
-  if (!center.allFinite()) throw std::invalid_argument("trajectory.center: must be finite [m]");
-  if (!std::isfinite(height)) throw std::invalid_argument(fmt::format("trajectory.height: must be finite [m], got {}", height));
+    throw InvalidParameter("trajectory.shape", fmt::format("expected circle, figure_eight or spiral, got '{}'", shape));
+  if (!center.allFinite()) throw InvalidParameter("trajectory.center", "must be finite [m]");
+  if (!std::isfinite(height)) throw InvalidParameter("trajectory.height", fmt::format("must be finite [m], got {}", height));
   if (!std::isfinite(radius) || !(radius > 0))
-    throw std::invalid_argument(fmt::format("trajectory.radius: must be a finite distance > 0 [m], got {}", radius));
+    throw InvalidParameter("trajectory.radius", fmt::format("must be a finite distance > 0 [m], got {}", radius));
   if (!std::isfinite(radius_start) || radius_start < 0)
-    throw std::invalid_argument(fmt::format("trajectory.radius_start: must be a finite distance >= 0 [m], got {}", radius_start));
+    throw InvalidParameter("trajectory.radius_start", fmt::format("must be a finite distance >= 0 [m], got {}", radius_start));
   if (!std::isfinite(turns) || !(turns > 0))
-    throw std::invalid_argument(fmt::format("trajectory.turns: must be a finite number > 0, got {}", turns));
-  if (!std::isfinite(phase)) throw std::invalid_argument(fmt::format("trajectory.phase: must be finite [rad], got {}", phase));
+    throw InvalidParameter("trajectory.turns", fmt::format("must be a finite number > 0, got {}", turns));
+  if (!std::isfinite(phase)) throw InvalidParameter("trajectory.phase", fmt::format("must be finite [rad], got {}", phase));
   if (!std::isfinite(duration) || !(duration > 0))
-    throw std::invalid_argument(fmt::format("trajectory.duration: must be a finite time > 0 [s], got {}", duration));
+    throw InvalidParameter("trajectory.duration", fmt::format("must be a finite time > 0 [s], got {}", duration));
   if (timing != "min_jerk" && timing != "linear")
-    throw std::invalid_argument(fmt::format("trajectory.timing: expected min_jerk or linear, got '{}'", timing));
+    throw InvalidParameter("trajectory.timing", fmt::format("expected min_jerk or linear, got '{}'", timing));
 }
 
 TaskPath builtInPath(const PathShape& sh) {
@@ -164,16 +161,16 @@ TaskPath builtInPath(const PathShape& sh) {
 JointTrajectory followPath(const Robot& robot, const TaskPath& path, const IkOptions& ik, double knot_spacing,
                            TrajectoryIkReport* report) {
   if (!std::isfinite(knot_spacing) || !(knot_spacing > 0))
-    throw std::invalid_argument(fmt::format("trajectory.knot_spacing: must be a finite time > 0 [s], got {}", knot_spacing));
+    throw InvalidParameter("trajectory.knot_spacing", fmt::format("must be a finite time > 0 [s], got {}", knot_spacing));
   if (!std::isfinite(path.duration) || !(path.duration > 0) || !path.at)
-    throw std::invalid_argument("trajectory: the path needs a duration > 0 [s]");
+    throw InvalidParameter("trajectory", "the path needs a duration > 0 [s]");
   const double T = path.duration;
   const long m = std::max(1L, static_cast<long>(std::ceil(T / knot_spacing * (1 - 1e-12))));
-  if (m > 10'000'000) throw std::invalid_argument(fmt::format("trajectory.knot_spacing: {} s gives more than 1e7 knots", knot_spacing));
+  if (m > 10'000'000) throw InvalidParameter("trajectory.knot_spacing", fmt::format("{} s gives more than 1e7 knots", knot_spacing));
   const int n = robot.nq();
   Data data(robot);
   std::vector<double> times(m + 1);
-  Eigen::MatrixXd q(m + 1, n), dq(m + 1, n), ddq(m + 1, n);
+  Eigen::MatrixXd q(m + 1, n), qd(m + 1, n), qdd(m + 1, n);
   Eigen::Matrix3Xd J(3, n), Jp(3, n), Jm(3, n), dJ(3, n);
   const Eigen::Vector3d w2 = ik.weights.cwiseProduct(ik.weights);
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(n);
@@ -187,16 +184,14 @@ JointTrajectory followPath(const Robot& robot, const TaskPath& path, const IkOpt
     const IkResult r = solveIk(robot, data, p, guess, o);
     accumulate(report, r);
     if (r.status == IkStatus::NotConverged)
-      throw std::invalid_argument(fmt::format("trajectory: the IK did not converge at t = {} s (tip target ({}, {}, {}) m)", t, p.x(),
-                                              p.y(), p.z()));
+      throw InvalidParameter("trajectory", fmt::format("the IK did not converge at t = {} s (tip target ({}, {}, {}) m)", t, p.x(), p.y(), p.z()));
     guess = r.theta;
     // Rates from the time derivative of J^T W^2 (p(theta) - p*) = 0 (Gauss-Newton form).
     tipJacobian(robot, data, r.theta, J);
     const Eigen::MatrixXd A = J.transpose() * w2.asDiagonal() * J;
     const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
     if (lu.rank() < n || lu.rcond() < 1e-12)
-      throw std::invalid_argument(fmt::format(
-          "trajectory: the task (ik.weights) does not determine the {} angles at t = {} s (J^T W^2 J is singular); "
+      throw InvalidParameter("trajectory", fmt::format("the task (ik.weights) does not determine the {} angles at t = {} s (J^T W^2 J is singular); "
           "give at least as many weighted tip axes as modules", n, t));
     const Eigen::VectorXd v = lu.solve(J.transpose() * w2.cwiseProduct(dp));
     Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
@@ -213,10 +208,10 @@ JointTrajectory followPath(const Robot& robot, const TaskPath& path, const IkOpt
       a = lu.solve(J.transpose() * w2.cwiseProduct(rhs3));
     }
     q.row(i) = r.theta.transpose();
-    dq.row(i) = v.transpose();
-    ddq.row(i) = a.transpose();
+    qd.row(i) = v.transpose();
+    qdd.row(i) = a.transpose();
   }
-  return JointTrajectory(times, q, dq, ddq);
+  return JointTrajectory(times, q, qd, qdd);
 }
 
 }  // namespace cdcr

@@ -1,5 +1,7 @@
 #include "cdcr/tuning/optimizer.hpp"
 
+#include "cdcr/errors.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -30,7 +32,7 @@ Algorithm algorithmFromName(const std::string& name) {
   if (name == "cmaes") return Algorithm::Cmaes;
   if (name == "de") return Algorithm::De;
   if (name == "nsga2") return Algorithm::Nsga2;
-  throw std::invalid_argument(fmt::format("algorithm.name: '{}' is not one of pso, cmaes, de, nsga2", name));
+  throw InvalidParameter("algorithm.name", fmt::format("'{}' is not one of pso, cmaes, de, nsga2", name));
 }
 
 std::string algorithmName(Algorithm a) {
@@ -48,7 +50,7 @@ bool usesBatchEvaluator(Algorithm a) { return a == Algorithm::Pso || a == Algori
 void AlgorithmSpec::validate() const {
   const int np = population;
   auto bad = [](const std::string& key, auto v, const char* need) {
-    throw std::invalid_argument(fmt::format("algorithm.{}: {} (need {})", key, v, need));
+    throw InvalidParameter(fmt::format("algorithm.{}", key), fmt::format("{} (need {})", v, need));
   };
   auto in = [&](const std::string& key, double v, double lo, double hi, const char* need) {
     if (!(v >= lo && v <= hi)) bad(key, v, need);
@@ -89,10 +91,10 @@ void AlgorithmSpec::validate() const {
 }
 
 void Budget::validate() const {
-  if (generations < 1) throw std::invalid_argument(fmt::format("budget.generations: {} (need >= 1)", generations));
-  if (evaluations < 0) throw std::invalid_argument(fmt::format("budget.evaluations: {} (need >= 0; 0: no limit)", evaluations));
+  if (generations < 1) throw InvalidParameter("budget.generations", fmt::format("{} (need >= 1)", generations));
+  if (evaluations < 0) throw InvalidParameter("budget.evaluations", fmt::format("{} (need >= 0; 0: no limit)", evaluations));
   if (!(wall_time >= 0) || !std::isfinite(wall_time))
-    throw std::invalid_argument(fmt::format("budget.wall_time: {} s (need >= 0; 0: no limit)", wall_time));
+    throw InvalidParameter("budget.wall_time", fmt::format("{} s (need >= 0; 0: no limit)", wall_time));
 }
 
 void Objective::validate() const {
@@ -100,8 +102,7 @@ void Objective::validate() const {
     throw std::invalid_argument(fmt::format("objective: {} lower and {} upper bounds", lower.size(), upper.size()));
   for (std::size_t i = 0; i < lower.size(); ++i)
     if (!(std::isfinite(lower[i]) && std::isfinite(upper[i]) && lower[i] < upper[i]))
-      throw std::invalid_argument(fmt::format("objective: bounds of parameter {} are [{}, {}] (need finite lower < upper)", i,
-                                              lower[i], upper[i]));
+      throw std::invalid_argument(fmt::format("objective: bounds of parameter {} are [{}, {}] (need finite lower < upper)", i, lower[i], upper[i]));
   if (objectives < 1) throw std::invalid_argument(fmt::format("objective: {} objectives", objectives));
   if (!f) throw std::invalid_argument("objective: no cost function");
 }
@@ -120,7 +121,7 @@ struct Shared {
   bool batch = false;  // evaluations come through the batch evaluator
   Clock::time_point t0;
   std::atomic<bool> halted{false};  // every further candidate gets kHalted
-  std::string halted_by;
+  StopReason halted_by = StopReason::Generations;
   long evaluations = 0;      // real evaluations
   long in_generation = 0;    // candidates seen in the current generation
   double generation_sum = 0; // their first-objective costs (real ones)
@@ -142,25 +143,25 @@ struct Shared {
     for (std::size_t i = 0; i < u.size(); ++i) x[i] = objective->lower[i] + u[i] * (objective->upper[i] - objective->lower[i]);
     return x;
   }
-  void halt(const std::string& why) {
+  void halt(StopReason why) {
     if (halted.exchange(true)) return;
     halted_by = why;
   }
   // Before a generation starts: the budgets.
   void beforeGeneration() {
     if (halted) return;
-    if (stopRequested()) return halt("interrupted");
+    if (stopRequested()) return halt(StopReason::Interrupted);
     if (generation < 0) return;  // the initial population always runs
     const Budget& b = options->budget;
-    if (b.evaluations > 0 && evaluations + population() > b.evaluations) return halt("evaluations");
-    if (b.wall_time > 0 && elapsed() + mean_generation_time > b.wall_time) return halt("wall_time");
+    if (b.evaluations > 0 && evaluations + population() > b.evaluations) return halt(StopReason::Evaluations);
+    if (b.wall_time > 0 && elapsed() + mean_generation_time > b.wall_time) return halt(StopReason::WallTime);
   }
   // One candidate's result, in candidate order.
   void account(const std::vector<double>& u, const std::vector<double>& f) {
     ++in_generation;
     if (f[0] == kHalted) {
       generation_cut = true;
-      if (!halted) halt("interrupted");  // only a stop request skips a candidate without a halt
+      if (!halted) halt(StopReason::Interrupted);  // only a stop request skips a candidate without a halt
     } else {
       ++evaluations;
       generation_sum += f[0];
@@ -257,8 +258,8 @@ struct AccountingBfe {
 pagmo::algorithm makeAlgorithm(const AlgorithmSpec& a, int nobj, unsigned gens, unsigned seed, const pagmo::bfe& bfe) {
   const bool multi = nobj > 1;
   if (multi != (a.kind == Algorithm::Nsga2))
-    throw std::invalid_argument(multi ? fmt::format("algorithm.name: {} objectives need nsga2, not {}", nobj, algorithmName(a.kind))
-                                      : "algorithm.name: nsga2 needs two or more objectives");
+    throw InvalidParameter("algorithm.name", multi ? fmt::format("{} objectives need nsga2, not {}", nobj, algorithmName(a.kind))
+                                                   : "nsga2 needs two or more objectives");
   a.validate();  // population and settings; pagmo checks only some and crashes on others
   try {
     switch (a.kind) {
@@ -279,12 +280,12 @@ pagmo::algorithm makeAlgorithm(const AlgorithmSpec& a, int nobj, unsigned gens, 
         return pagmo::algorithm{g};
       }
     }
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    if (what.rfind("algorithm.", 0) == 0) throw;
-    throw std::invalid_argument(fmt::format("algorithm ({}): {}", algorithmName(a.kind), what));
+  } catch (const InvalidParameter&) {
+    throw;
+  } catch (const std::invalid_argument& e) {  // pagmo's own checks
+    throw InvalidParameter(fmt::format("algorithm ({}): {}", algorithmName(a.kind), e.what()));
   }
-  throw std::invalid_argument("algorithm: unknown");
+  throw std::logic_error("makeAlgorithm: unknown algorithm");
 }
 
 }  // namespace
@@ -293,7 +294,7 @@ OptimizeResult optimize(const Objective& objective, const OptimizeOptions& optio
   objective.validate();
   const Budget& b = options.budget;
   b.validate();
-  if (options.threads < 0) throw std::invalid_argument(fmt::format("threads: {} (need >= 0; 0: every core)", options.threads));
+  if (options.threads < 0) throw InvalidParameter("threads", fmt::format("{} (need >= 0; 0: every core)", options.threads));
   const int nobj = objective.objectives;
   auto shared = std::make_shared<Shared>();
   shared->objective = &objective;
@@ -315,7 +316,7 @@ OptimizeResult optimize(const Objective& objective, const OptimizeOptions& optio
   out.history = shared->history;
   out.evaluations = shared->evaluations;
   out.generations = std::max(0, shared->generation);
-  out.stopped_by = shared->halted ? shared->halted_by : "generations";
+  out.stopped_by = shared->halted ? shared->halted_by : StopReason::Generations;
   out.wall_time = shared->elapsed();
   if (shared->best_u.empty()) return out;  // interrupted before any evaluation
   if (nobj == 1) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 
@@ -65,7 +66,7 @@ ScenarioOutcome runScenario(const TuningSpec& spec, const TuningScenario& ts, co
     const ClosedLoopTrajectory tr = simulateClosedLoop(sc);
     o.end_time = tr.plant.integration.end_time;
     if (tr.plant.integration.status != IntegrationStatus::Ok) {
-      o.status = "diverged";
+      o.status = RunStatus::Diverged;
       o.message = tr.plant.integration.message;
       o.cost = divergedCost(spec.cost, o.end_time, T);
       return o;
@@ -75,13 +76,13 @@ ScenarioOutcome runScenario(const TuningSpec& spec, const TuningScenario& ts, co
     o.cost = metricValue(o.metrics, c.metric, T) + c.overshoot * o.metrics.overshoot +
              c.settling_time * metricValue(o.metrics, "settling_time", T) + c.peak_tension * o.metrics.peak_tension +
              c.control_effort * o.metrics.control_effort;
-    o.status = std::isfinite(o.cost) ? "ok" : "failed";
+    o.status = std::isfinite(o.cost) ? RunStatus::Ok : RunStatus::Failed;
     if (!std::isfinite(o.cost)) {
       o.message = "non-finite cost";
       o.cost = divergedCost(spec.cost, 0.0, T);
     }
   } catch (const std::exception& e) {  // e.g. an order the fractional operators reject
-    o.status = "failed";
+    o.status = RunStatus::Failed;
     o.message = e.what();
     o.cost = divergedCost(spec.cost, 0.0, T);
   }
@@ -91,13 +92,13 @@ ScenarioOutcome runScenario(const TuningSpec& spec, const TuningScenario& ts, co
 }  // namespace
 
 void TuningSpec::validate() const {
-  if (scenarios.empty()) throw std::invalid_argument("scenarios: at least one closed-loop scenario is needed");
+  if (scenarios.empty()) throw InvalidParameter("scenarios", "at least one closed-loop scenario is needed");
   algorithm.validate();
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j)
       if (scenarios[j].name == scenarios[i].name)
-        throw std::invalid_argument(fmt::format("scenarios[{}]: the name '{}' is also scenarios[{}]'s (the tuned files are named "
-                                                "by it; give one entry a larger weight instead)", i, scenarios[i].name, j));
+        throw InvalidParameter(fmt::format("scenarios[{}]", i), fmt::format("the name '{}' is also scenarios[{}]'s (the tuned files are named "
+                                                "by it; give one entry a larger weight instead)", scenarios[i].name, j));
     // Every output (best.json's gains, tuned/*.yaml, tuned_compare.yaml) is one set of gains:
     // the scenarios must start from the same gains for that to be what each was scored with.
     const auto& g0 = scenarios[0].scenario.controller.modules;
@@ -106,53 +107,52 @@ void TuningSpec::validate() const {
     for (std::size_t k = 0; same && k < g0.size(); ++k)
       same = g0[k].kp == gi[k].kp && g0[k].ki == gi[k].ki && g0[k].kd == gi[k].kd && g0[k].lambda == gi[k].lambda && g0[k].mu == gi[k].mu;
     if (!same)
-      throw std::invalid_argument(fmt::format("scenarios[{}]: its controller starts from other gains than scenarios[0]'s "
-                                              "(use `set` to give every scenario the same controller)", i));
+      throw InvalidParameter(fmt::format("scenarios[{}]", i), "its controller starts from other gains than scenarios[0]'s "
+                                              "(use `set` to give every scenario the same controller)");
     const double w = scenarios[i].weight;
-    if (!(w > 0) || !std::isfinite(w)) throw std::invalid_argument(fmt::format("scenarios[{}].weight: {} (need a finite number > 0)", i, w));
+    if (!(w > 0) || !std::isfinite(w)) throw InvalidParameter(fmt::format("scenarios[{}].weight", i), fmt::format("{} (need a finite number > 0)", w));
     if (scenarios[i].scenario.plant.robot.nq() != scenarios[0].scenario.plant.robot.nq())
-      throw std::invalid_argument(fmt::format("scenarios[{}]: {} modules, scenarios[0] has {}", i,
-                                              scenarios[i].scenario.plant.robot.nq(), scenarios[0].scenario.plant.robot.nq()));
+      throw InvalidParameter(fmt::format("scenarios[{}]", i), fmt::format("{} modules, scenarios[0] has {}", scenarios[i].scenario.plant.robot.nq(), scenarios[0].scenario.plant.robot.nq()));
   }
   const int nq = scenarios[0].scenario.plant.robot.nq();
-  if (parameters.empty()) throw std::invalid_argument("parameters: at least one free parameter is needed");
+  if (parameters.empty()) throw InvalidParameter("parameters", "at least one free parameter is needed");
   for (std::size_t i = 0; i < parameters.size(); ++i) {
     const FreeParameter& p = parameters[i];
     const std::string at = fmt::format("parameters.{}", p.name);
     const auto [field, module] = splitName(p.name);
     if (!contains(kGainNames, field))
-      throw std::invalid_argument(fmt::format("{}: unknown parameter (kp, ki, kd, lambda, mu, or e.g. kp_1 for one module)", at));
+      throw InvalidParameter(at, "unknown parameter (kp, ki, kd, lambda, mu, or e.g. kp_1 for one module)");
     if (module >= nq || module < -1)
-      throw std::invalid_argument(fmt::format("{}: no such module (the robot has modules 1..{})", at, nq));
+      throw InvalidParameter(at, fmt::format("no such module (the robot has modules 1..{})", nq));
     if (!(std::isfinite(p.lower) && std::isfinite(p.upper) && p.lower < p.upper))
-      throw std::invalid_argument(fmt::format("{}: bounds [{}, {}] (need finite min < max)", at, p.lower, p.upper));
+      throw InvalidParameter(at, fmt::format("bounds [{}, {}] (need finite min < max)", p.lower, p.upper));
     if ((field == "kp" || field == "ki" || field == "kd") && p.lower < 0)
-      throw std::invalid_argument(fmt::format("{}: min {}: gains must be >= 0", at, p.lower));
-    if (p.log_scale && !(p.lower > 0)) throw std::invalid_argument(fmt::format("{}: log scale needs min > 0, got {}", at, p.lower));
+      throw InvalidParameter(at, fmt::format("min {}: gains must be >= 0", p.lower));
+    if (p.log_scale && !(p.lower > 0)) throw InvalidParameter(at, fmt::format("log scale needs min > 0, got {}", p.lower));
     if ((field == "lambda" || field == "mu") && !(p.lower > 0 && p.upper < 2))
-      throw std::invalid_argument(fmt::format("{}: bounds [{}, {}]: the orders must stay in (0, 2)", at, p.lower, p.upper));
+      throw InvalidParameter(at, fmt::format("bounds [{}, {}]: the orders must stay in (0, 2)", p.lower, p.upper));
     for (std::size_t j = 0; j < i; ++j) {
       const auto [f2, m2] = splitName(parameters[j].name);
       if (f2 == field && (m2 == module || m2 == -1 || module == -1))
-        throw std::invalid_argument(fmt::format("{}: overlaps parameters.{}", at, parameters[j].name));
+        throw InvalidParameter(at, fmt::format("overlaps parameters.{}", parameters[j].name));
     }
   }
   if (!contains(kMetricNames, cost.metric))
-    throw std::invalid_argument(fmt::format("cost.metric: '{}' is not one of itae, iae, ise, itse", cost.metric));
+    throw InvalidParameter("cost.metric", fmt::format("'{}' is not one of itae, iae, ise, itse", cost.metric));
   for (auto [name, v] : {std::pair{"overshoot", cost.overshoot}, {"settling_time", cost.settling_time},
                          {"peak_tension", cost.peak_tension}, {"control_effort", cost.control_effort}})
-    if (!(v >= 0) || !std::isfinite(v)) throw std::invalid_argument(fmt::format("cost.penalties.{}: {} (need a finite number >= 0)", name, v));
+    if (!(v >= 0) || !std::isfinite(v)) throw InvalidParameter(fmt::format("cost.penalties.{}", name), fmt::format("{} (need a finite number >= 0)", v));
   if (!(cost.diverged > 0) || !std::isfinite(cost.diverged))
-    throw std::invalid_argument(fmt::format("cost.diverged: {} (need a finite number > 0)", cost.diverged));
+    throw InvalidParameter("cost.diverged", fmt::format("{} (need a finite number > 0)", cost.diverged));
   for (const std::string& o : objectives)
     if (!contains(kObjectiveNames, o))
-      throw std::invalid_argument(fmt::format("objectives: '{}' is not one of cost, itae, iae, ise, itse, overshoot, settling_time, "
+      throw InvalidParameter("objectives", fmt::format("'{}' is not one of cost, itae, iae, ise, itse, overshoot, settling_time, "
                                               "peak_tension, control_effort, steady_state_error", o));
   if (!objectives.empty() && algorithm.kind != Algorithm::Nsga2)
-    throw std::invalid_argument(fmt::format("objectives: only nsga2 takes several objectives (algorithm is {})", algorithmName(algorithm.kind)));
+    throw InvalidParameter("objectives", fmt::format("only nsga2 takes several objectives (algorithm is {})", algorithmName(algorithm.kind)));
   if (algorithm.kind == Algorithm::Nsga2 && objectives.size() == 1)
-    throw std::invalid_argument("objectives: nsga2 needs two or more");
-  if (threads < 0) throw std::invalid_argument(fmt::format("threads: {} (need >= 0; 0: every core)", threads));
+    throw InvalidParameter("objectives", "nsga2 needs two or more");
+  if (threads < 0) throw InvalidParameter("threads", fmt::format("{} (need >= 0; 0: every core)", threads));
   budget.validate();
   for (const TuningScenario& s : scenarios) s.scenario.validate();
 }
@@ -195,7 +195,7 @@ CandidateOutcome evaluateCandidate(const TuningSpec& spec, const std::vector<dou
     for (std::size_t i = 0; i < n; ++i) {
       const ScenarioOutcome& o = out.scenarios[i];
       const double T = spec.scenarios[i].scenario.plant.duration;
-      s += spec.scenarios[i].weight * (o.status == "ok" ? metricValue(o.metrics, name, T) : divergedCost(spec.cost, o.end_time, T));
+      s += spec.scenarios[i].weight * (o.status == RunStatus::Ok ? metricValue(o.metrics, name, T) : divergedCost(spec.cost, o.end_time, T));
     }
     out.objectives.push_back(s);
   }
@@ -207,11 +207,10 @@ TuningResult tune(const TuningSpec& spec_in, const std::function<void(const Gene
   TuningSpec spec = spec_in;
   if (spec.algorithm.kind == Algorithm::Nsga2 && spec.objectives.empty()) spec.objectives = {"cost", "control_effort"};
   spec.validate();
-  // Every scenario's controller must have the structure the parameters need (a gain per module).
-  for (const TuningScenario& s : spec.scenarios)
-    if (static_cast<int>(s.scenario.controller.modules.size()) != s.scenario.plant.robot.nq())
-      throw std::invalid_argument(fmt::format("{}: the controller has {} modules' gains, the robot {} modules", s.name,
-                                              s.scenario.controller.modules.size(), s.scenario.plant.robot.nq()));
+  // validate() checked every scenario (ControllerSpec::validate: a gain per module), so every
+  // controller has the structure the parameters need.
+  for ([[maybe_unused]] const TuningScenario& s : spec.scenarios)
+    assert(static_cast<int>(s.scenario.controller.modules.size()) == s.scenario.plant.robot.nq());
   const std::size_t d = spec.parameters.size();
   auto toValues = [&](const std::vector<double>& x) {
     std::vector<double> v(d);

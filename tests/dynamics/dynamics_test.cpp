@@ -1,4 +1,4 @@
-// Dynamics: the physical invariants of shared/DESIGN.md on several robots, derivatives
+// Dynamics: the physical invariants of the model (docs/model.md) on several robots, derivatives
 // against finite differences, the Christoffel form against the fast recursion, energy
 // conservation, the exact tip-moment equilibrium and the zero-bending limit.
 #include "cdcr/dynamics/dynamics.hpp"
@@ -335,7 +335,7 @@ TEST(Dynamics, PaperGeneralizedForceIsEq13) {
 
 TEST(Dynamics, StraightDistalModuleAtRestHasExactlyZeroAcceleration) {
   // Only module 1 bent and moving, no input on module 2: by the symmetry of the crossed
-  // planes module 2 stays exactly straight (DESIGN.md), not "minor oscillations".
+  // planes module 2 stays exactly straight (docs/errata.md, 2), not "minor oscillations".
   const Robot r = presets::dcmCdcr();
   Data d(r);
   for (double th1 : {-1.2, -0.3, 0.0, 0.4, 0.785398, 2.0})
@@ -386,8 +386,8 @@ TEST(Dynamics, PaperRobotNaturalFrequenciesMatchTheSmallAngleFormulas) {
   EXPECT_NEAR(Kq(0, 1), 0.0, 1e-16);
   const double f1 = std::sqrt(Kq(0, 0) / M(0, 0)) / (2 * std::numbers::pi);
   const double f2 = std::sqrt(Kq(1, 1) / M(1, 1)) / (2 * std::numbers::pi);
-  EXPECT_NEAR(f1, 14.43, 0.01);  // DESIGN.md: "near 14.5 Hz"
-  EXPECT_NEAR(f2, 87.99, 0.01);  // DESIGN.md: "near 85 Hz"
+  EXPECT_NEAR(f1, 14.43, 0.01);  // docs/model.md, "Numbers for the paper's robot"
+  EXPECT_NEAR(f2, 87.99, 0.01);
 }
 
 TEST(Dynamics, BadSizesAreRejectedWithTheSizes) {

@@ -1,5 +1,5 @@
 // Cross-checks against the paper's closed forms that are correct (Appendix A with the
-// DESIGN.md correction, Appendix B's K1 and the translational part of M22), and the
+// correction of docs/errata.md, 7), Appendix B's K1 and the translational part of M22), and the
 // demonstration that those closed forms cannot be evaluated near theta = 0 in doubles.
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ T paperK1(T t1, T t2, T EI) {
   return EI * t1 / T(kL) + T(kL * kG * kM) * (std::cos(t1) / t1 + 2 * (std::cos(t1) - 1) / (t1 * t1 * t1) +
                                             std::sin(t1) * (std::cos(t2) - 1) / (t2 * t2));
 }
-// Appendix B, K2 with the sign of its gravity term corrected (DESIGN.md).
+// Appendix B, K2 with the sign of its gravity term corrected (docs/errata.md, 4).
 template <class T>
 T correctedK2(T t1, T t2, T EI) {
   return EI * t2 / T(kL) + T(kL * kG * kM) * std::cos(t1) * (2 * std::cos(t2) + t2 * std::sin(t2) - 2) / (t2 * t2 * t2);
@@ -65,7 +65,7 @@ TEST(PaperClosedForms, TranslationalPartOfM22MatchesAppendixB) {
   Data d(r);
   for (const auto& s : kStates) {
     const Eigen::MatrixXd& M = computeMassMatrix(r, d, Eigen::Vector2d(s[0], s[1]));
-    const double rotational = r.modules[1].inertia.x() / 4;  // DESIGN.md: I_x/4
+    const double rotational = r.modules[1].inertia.x() / 4;  // docs/errata.md, 5: I_x/4
     EXPECT_LT(rel(M(1, 1) - rotational, paperM22Translational<LD>(s[1])), 1e-12) << s[1];
   }
 }
@@ -94,7 +94,7 @@ TEST(PaperClosedForms, CentreOfMassVelocitiesMatchAppendixA) {
 }
 
 TEST(PaperClosedForms, ClosedFormsLoseAllDigitsAtThePapers0002Radians) {
-  // DESIGN.md: the paper's substitution theta = 0.002 rad is far inside the region where
+  // docs/errata.md, 1: the paper's substitution theta = 0.002 rad is far inside the region where
   // the closed forms cancel catastrophically. Our M22 is exact there (series branch).
   const Robot r = presets::dcmCdcr();
   Data d(r);

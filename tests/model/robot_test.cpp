@@ -17,7 +17,7 @@ TEST(Robot, PresetIsValidAndMatchesTable1) {
   EXPECT_NO_THROW(r.validate());
   ASSERT_EQ(r.nq(), 2);
   EXPECT_EQ(r.ncables(), 4);
-  EXPECT_DOUBLE_EQ(r.modules[0].bending_stiffness / r.modules[0].length, 1.8177111111111111);  // DESIGN.md: ~1.818
+  EXPECT_DOUBLE_EQ(r.modules[0].bending_stiffness / r.modules[0].length, 1.8177111111111111);  // docs/conventions.md: ~1.818
   EXPECT_DOUBLE_EQ(r.modules[1].plane_angle, M_PI / 2);
   EXPECT_DOUBLE_EQ(r.modules[0].inertia.z(), r.modules[0].inertia.x() + r.modules[0].inertia.y());
 }

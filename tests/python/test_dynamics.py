@@ -107,7 +107,7 @@ def test_docstrings_come_from_the_header_comments(source_dir):
     for field in ("length", "mass", "bending_stiffness", "cable_distance"):
         doc = getattr(cdcr.Module, field).__doc__
         assert doc.endswith("]") and doc[:40] in header, (field, doc)  # the unit and the header's words
-    assert "M^-1 (Q - c - K - D dq)" in cdcr.forward_dynamics.__doc__
+    assert "M^-1 (Q - c - K - D qd)" in cdcr.forward_dynamics.__doc__
 
 
 def test_batch_call_releases_the_gil():

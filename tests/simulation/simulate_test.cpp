@@ -71,7 +71,7 @@ TEST(Simulate, TwoNewtonStepOscillatesAboutTheStaticEquilibrium) {
   const Equilibrium eq = solveEquilibrium(sc.robot, data, generalizedForce(sc.robot, F), Eigen::Vector2d::Zero());
   ASSERT_TRUE(eq.converged);
   EXPECT_LT((computePotentialForces(sc.robot, data, eq.q) - generalizedForce(sc.robot, F)).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_NEAR(eq.q[0], 0.0256, 5e-4);  // DESIGN.md: "about 0.026 rad"
+  EXPECT_NEAR(eq.q[0], 0.0256, 5e-4);  // docs/conventions.md, "Table 1 in SI": about 0.026 rad
   const Trajectory tr = simulate(sc);
   // Released at rest from 0, a nearly linear oscillator swings between 0 and 2 theta_eq
   // and its mean over whole periods is theta_eq.

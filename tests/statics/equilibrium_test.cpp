@@ -45,7 +45,7 @@ TEST(Equilibrium, SweepOfThePaperRobotIsSmoothAndMonotonic) {
   const auto sweep = staticSweep(r, {0}, T);
   ASSERT_EQ(sweep.size(), T.size());
   for (std::size_t i = 0; i < sweep.size(); ++i) {
-    EXPECT_EQ(sweep[i].status, "ok") << T[i];
+    EXPECT_EQ(sweep[i].status, SweepStatus::Ok) << T[i];
     EXPECT_EQ(sweep[i].equilibrium.q[1], 0.0);  // module 2 untouched
     if (i > 0) {
       EXPECT_GT(sweep[i].equilibrium.q[0], sweep[i - 1].equilibrium.q[0]);
@@ -64,7 +64,7 @@ TEST(Equilibrium, UprightPoseOfAnOverloadedRobotIsFlaggedUnstable) {
   ASSERT_EQ(sweep.size(), 1u);
   EXPECT_TRUE(sweep[0].equilibrium.converged);
   EXPECT_FALSE(sweep[0].equilibrium.stable);
-  EXPECT_EQ(sweep[0].status, "unstable");
+  EXPECT_EQ(sweep[0].status, SweepStatus::Unstable);
 }
 
 TEST(Equilibrium, ReportsNotConverged) {
@@ -73,7 +73,7 @@ TEST(Equilibrium, ReportsNotConverged) {
   opt.max_iterations = 1;  // one Newton step cannot reach 1e-12 at 30 N
   const auto sweep = staticSweep(r, {0}, {30.0}, opt);
   EXPECT_FALSE(sweep[0].equilibrium.converged);
-  EXPECT_EQ(sweep[0].status, "not_converged");
+  EXPECT_EQ(sweep[0].status, SweepStatus::NotConverged);
 }
 
 TEST(Equilibrium, ToleranceScalesWithHeavyLoads) {

@@ -25,10 +25,10 @@ JointTrajectory circle(double duration) {
 TrackingScenario scenario(const JointTrajectory& ref, TrackingMode mode, double duration) {
   TrackingScenario s;
   s.plant.robot = presets::dcmCdcr();
-  Eigen::VectorXd q(2), dq(2), ddq(2);
-  ref.evaluate(0.0, q, dq, ddq);
+  Eigen::VectorXd q(2), qd(2), qdd(2);
+  ref.evaluate(0.0, q, qd, qdd);
   s.plant.q0 = q;
-  s.plant.qd0 = dq;
+  s.plant.qd0 = qd;
   s.plant.inputs.ncables = 4;
   s.plant.duration = duration;
   s.plant.dt_out = 1e-3;

@@ -18,14 +18,14 @@ namespace {
 void expectConsistentRates(const JointTrajectory& tr, const std::vector<double>& times, double tol_rate, double tol_acc,
                            double h = 1e-5) {
   const int n = tr.nq();
-  Eigen::VectorXd q(n), dq(n), ddq(n), qp(n), dqp(n), ddqp(n), qm(n), dqm(n), ddqm(n);
+  Eigen::VectorXd q(n), qd(n), qdd(n), qp(n), qdp(n), qddp(n), qm(n), qdm(n), qddm(n);
   for (double t : times) {
-    tr.evaluate(t, q, dq, ddq);
-    tr.evaluate(t + h, qp, dqp, ddqp);
-    tr.evaluate(t - h, qm, dqm, ddqm);
-    const double scale_v = std::max(1.0, dq.cwiseAbs().maxCoeff()), scale_a = std::max(1.0, ddq.cwiseAbs().maxCoeff());
-    EXPECT_LT(((qp - qm) / (2 * h) - dq).cwiseAbs().maxCoeff(), tol_rate * scale_v) << "t = " << t;
-    EXPECT_LT(((dqp - dqm) / (2 * h) - ddq).cwiseAbs().maxCoeff(), tol_acc * scale_a) << "t = " << t;
+    tr.evaluate(t, q, qd, qdd);
+    tr.evaluate(t + h, qp, qdp, qddp);
+    tr.evaluate(t - h, qm, qdm, qddm);
+    const double scale_v = std::max(1.0, qd.cwiseAbs().maxCoeff()), scale_a = std::max(1.0, qdd.cwiseAbs().maxCoeff());
+    EXPECT_LT(((qp - qm) / (2 * h) - qd).cwiseAbs().maxCoeff(), tol_rate * scale_v) << "t = " << t;
+    EXPECT_LT(((qdp - qdm) / (2 * h) - qdd).cwiseAbs().maxCoeff(), tol_acc * scale_a) << "t = " << t;
   }
 }
 
@@ -33,24 +33,24 @@ TEST(Trajectory, PointToPointIsMinimumJerkRestToRestThroughTheWaypoints) {
   Eigen::MatrixXd w(3, 2);
   w << 0.0, 0.0, 0.4, -0.2, -0.1, 0.3;
   const JointTrajectory tr = pointToPoint({0.0, 1.0, 3.0}, w);
-  Eigen::VectorXd q(2), dq(2), ddq(2);
+  Eigen::VectorXd q(2), qd(2), qdd(2);
   const double times[] = {0.0, 1.0, 3.0};
   for (int i = 0; i < 3; ++i) {
-    tr.evaluate(times[i], q, dq, ddq);
+    tr.evaluate(times[i], q, qd, qdd);
     EXPECT_EQ(q, w.row(i).transpose());
-    EXPECT_EQ(dq.norm(), 0.0);
-    EXPECT_EQ(ddq.norm(), 0.0);
+    EXPECT_EQ(qd.norm(), 0.0);
+    EXPECT_EQ(qdd.norm(), 0.0);
   }
-  tr.evaluate(2.0, q, dq, ddq);  // the middle of a minimum-jerk segment: half way, peak speed 15/8 of the mean
+  tr.evaluate(2.0, q, qd, qdd);  // the middle of a minimum-jerk segment: half way, peak speed 15/8 of the mean
   EXPECT_NEAR(q[0], 0.15, 1e-15);
-  EXPECT_NEAR(dq[0], 1.875 * (-0.5) / 2.0, 1e-14);
-  EXPECT_NEAR(ddq[0], 0.0, 1e-14);
-  tr.evaluate(1.25, q, dq, ddq);  // s = 1/8 of the second segment
+  EXPECT_NEAR(qd[0], 1.875 * (-0.5) / 2.0, 1e-14);
+  EXPECT_NEAR(qdd[0], 0.0, 1e-14);
+  tr.evaluate(1.25, q, qd, qdd);  // s = 1/8 of the second segment
   const double s = 0.125;
   EXPECT_NEAR(q[1], -0.2 + 0.5 * s * s * s * (10 - 15 * s + 6 * s * s), 1e-15);
-  tr.evaluate(5.0, q, dq, ddq);  // held after the end
+  tr.evaluate(5.0, q, qd, qdd);  // held after the end
   EXPECT_EQ(q, w.row(2).transpose());
-  EXPECT_EQ(dq.norm(), 0.0);
+  EXPECT_EQ(qd.norm(), 0.0);
   std::vector<double> probe;
   for (int i = 1; i < 60; ++i) probe.push_back(0.05 * i + 0.0013);
   expectConsistentRates(tr, probe, 1e-9, 1e-8);
@@ -61,28 +61,28 @@ TEST(Trajectory, QuinticHermiteIsTwiceContinuouslyDifferentiableAtRandomKnots) {
   const int m = 7, n = 3;
   std::vector<double> t = {0.0};
   for (int i = 1; i < m; ++i) t.push_back(t.back() + 0.1 + 0.3 * std::uniform_real_distribution<double>(0, 1)(rng));
-  Eigen::MatrixXd q(m, n), dq(m, n), ddq(m, n);
+  Eigen::MatrixXd q(m, n), qd(m, n), qdd(m, n);
   for (int i = 0; i < m; ++i) {
     q.row(i) = test::randomVector(rng, n, 1.0).transpose();
-    dq.row(i) = test::randomVector(rng, n, 2.0).transpose();
-    ddq.row(i) = test::randomVector(rng, n, 5.0).transpose();
+    qd.row(i) = test::randomVector(rng, n, 2.0).transpose();
+    qdd.row(i) = test::randomVector(rng, n, 5.0).transpose();
   }
-  const JointTrajectory tr(t, q, dq, ddq);
+  const JointTrajectory tr(t, q, qd, qdd);
   Eigen::VectorXd a(n), da(n), dda(n), b(n), db(n), ddb(n);
   for (int i = 1; i + 1 < m; ++i) {  // both sides of every inner knot agree with the knot values
     tr.evaluate(t[i] - 1e-10, a, da, dda);
     tr.evaluate(t[i] + 1e-10, b, db, ddb);
     EXPECT_LT((a - q.row(i).transpose()).norm(), 1e-8);
     EXPECT_LT((b - q.row(i).transpose()).norm(), 1e-8);
-    EXPECT_LT((da - dq.row(i).transpose()).norm(), 1e-7);
-    EXPECT_LT((db - dq.row(i).transpose()).norm(), 1e-7);
-    EXPECT_LT((dda - ddq.row(i).transpose()).norm(), 1e-5);
-    EXPECT_LT((ddb - ddq.row(i).transpose()).norm(), 1e-5);
+    EXPECT_LT((da - qd.row(i).transpose()).norm(), 1e-7);
+    EXPECT_LT((db - qd.row(i).transpose()).norm(), 1e-7);
+    EXPECT_LT((dda - qdd.row(i).transpose()).norm(), 1e-5);
+    EXPECT_LT((ddb - qdd.row(i).transpose()).norm(), 1e-5);
   }
   std::vector<double> probe;
   for (int i = 1; i < 40; ++i) probe.push_back(t.back() * i / 40.0 + 1e-4);
   expectConsistentRates(tr, probe, 1e-8, 1e-7, 1e-6);  // large jerks: a short difference step
-  EXPECT_THROW(JointTrajectory({0.0, 0.0}, q.topRows(2), dq.topRows(2), ddq.topRows(2)), std::invalid_argument);
+  EXPECT_THROW(JointTrajectory({0.0, 0.0}, q.topRows(2), qd.topRows(2), qdd.topRows(2)), std::invalid_argument);
 }
 
 IkOptions horizontal() {
@@ -105,12 +105,12 @@ TEST(Trajectory, CircleFollowsTheCurveAndTheKnotRatesAreTheIkDerivatives) {
   EXPECT_EQ(rep.nearest_points, 0);
   EXPECT_LT(rep.max_distance, 1e-12);
   Data d(r);
-  Eigen::VectorXd q(2), dq(2), ddq(2);
+  Eigen::VectorXd q(2), qd(2), qdd(2);
   Eigen::Vector3d p, dp, ddp;
   double worst = 0;
   for (int i = 0; i <= 997; ++i) {  // between the knots too
     const double t = 2.0 * i / 997.0;
-    tr.evaluate(t, q, dq, ddq);
+    tr.evaluate(t, q, qd, qdd);
     path.at(t, p, dp, ddp);
     worst = std::max(worst, (tipPose(r, q).position.head<2>() - p.head<2>()).norm());
   }
@@ -176,11 +176,11 @@ TEST(InverseDynamics, ForwardDynamicsOfTheInverseReturnsTheAcceleration) {
     Data d(r);
     std::mt19937 rng(3);
     for (int trial = 0; trial < 10; ++trial) {
-      const Eigen::VectorXd q = test::randomVector(rng, r.nq(), 1.5), dq = test::randomVector(rng, r.nq(), 3.0),
-                            ddq = test::randomVector(rng, r.nq(), 50.0);
-      const Eigen::VectorXd Q = inverseDynamics(r, d, q, dq, ddq);
-      const Eigen::VectorXd back = forwardDynamics(r, d, q, dq, Q);
-      EXPECT_LT((back - ddq).norm(), 1e-9 * ddq.norm()) << nr.name;
+      const Eigen::VectorXd q = test::randomVector(rng, r.nq(), 1.5), qd = test::randomVector(rng, r.nq(), 3.0),
+                            qdd = test::randomVector(rng, r.nq(), 50.0);
+      const Eigen::VectorXd Q = inverseDynamics(r, d, q, qd, qdd);
+      const Eigen::VectorXd back = forwardDynamics(r, d, q, qd, Q);
+      EXPECT_LT((back - qdd).norm(), 1e-9 * qdd.norm()) << nr.name;
     }
   }
 }
@@ -201,9 +201,9 @@ TEST(RequiredActuation, TensionsAreNonNegativeAndCableLengthsAreConstantCurvatur
   EXPECT_FALSE(req.saturated);
   const double l = 0.09, hd = 0.023;
   const Eigen::MatrixXd B = -cableLengthJacobian(r).transpose();
-  Eigen::VectorXd q(2), dq(2), ddq(2);
+  Eigen::VectorXd q(2), qd(2), qdd(2);
   for (std::size_t i = 0; i < t.size(); ++i) {
-    tr.evaluate(t[i], q, dq, ddq);
+    tr.evaluate(t[i], q, qd, qdd);
     const auto L = req.L.row(static_cast<Eigen::Index>(i));
     EXPECT_NEAR(L[0], l - hd * q[0], 1e-15);
     EXPECT_NEAR(L[1], l + hd * q[0], 1e-15);

@@ -49,7 +49,7 @@ TEST(Optimizer, PsoFindsTheRosenbrockMinimum) {
   EXPECT_NEAR(r.best_x[1], 1.0, 2e-3);
   EXPECT_LT(r.best_f[0], 1e-6);
   EXPECT_DOUBLE_EQ(r.best_f[0], rosenbrock(r.best_x));  // the reported cost is the cost of the reported point
-  EXPECT_EQ(r.stopped_by, "generations");
+  EXPECT_EQ(r.stopped_by, StopReason::Generations);
   EXPECT_EQ(r.generations, 400);
   EXPECT_EQ(r.evaluations, 30L * 401);  // the initial swarm plus one evaluation per particle and generation
   ASSERT_EQ(r.history.size(), 401u);
@@ -130,7 +130,7 @@ TEST(Optimizer, EvaluationBudgetEndsTheRun) {
   OptimizeOptions o = opts(Algorithm::Pso, 10, 1000);
   o.budget.evaluations = 95;
   const OptimizeResult r = optimize(rosenbrockObjective(2), o);
-  EXPECT_EQ(r.stopped_by, "evaluations");
+  EXPECT_EQ(r.stopped_by, StopReason::Evaluations);
   EXPECT_EQ(r.evaluations, 90);  // a generation starts only if it fits: 10 initial + 8 generations
   EXPECT_EQ(r.generations, 8);
   EXPECT_EQ(r.history.size(), 9u);
@@ -151,7 +151,7 @@ TEST(Optimizer, StopRequestKeepsTheLastCompletedGeneration) {
     }
   };
   const OptimizeResult r = optimize(rosenbrockObjective(2), o);
-  EXPECT_EQ(r.stopped_by, "interrupted");
+  EXPECT_EQ(r.stopped_by, StopReason::Interrupted);
   EXPECT_EQ(r.generations, 3);
   ASSERT_EQ(best_at_gen3.size(), 1u);
   EXPECT_EQ(r.best_f[0], best_at_gen3[0]);
@@ -170,7 +170,7 @@ TEST(Optimizer, StopDuringTheLastGenerationIsReportedAsInterrupted) {
     OptimizeOptions opt = opts(a, 10, 3);
     opt.stop = &stop;
     const OptimizeResult r = optimize(o, opt);
-    EXPECT_EQ(r.stopped_by, "interrupted") << algorithmName(a);
+    EXPECT_EQ(r.stopped_by, StopReason::Interrupted) << algorithmName(a);
     EXPECT_EQ(r.generations, 2) << algorithmName(a);
     EXPECT_EQ(r.evaluations, 35) << algorithmName(a);
   }
@@ -182,7 +182,7 @@ TEST(Optimizer, RealCostsNeverCollideWithTheSkipMarker) {
     return std::vector<double>{x[0] > 0 ? std::numeric_limits<double>::max() : std::numeric_limits<double>::quiet_NaN()};
   };
   const OptimizeResult r = optimize(o, opts(Algorithm::Pso, 6, 4));
-  EXPECT_EQ(r.stopped_by, "generations");
+  EXPECT_EQ(r.stopped_by, StopReason::Generations);
   EXPECT_EQ(r.generations, 4);
   EXPECT_EQ(r.evaluations, 30);
   EXPECT_EQ(r.history.size(), 5u);

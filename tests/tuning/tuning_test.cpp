@@ -52,7 +52,7 @@ TEST(Tuning, CostIsTheWeightedSumOfTheSimulatedMetrics) {
     EXPECT_EQ(sc.controller.modules[1].kd, 1.5);
     EXPECT_EQ(sc.controller.modules[0].lambda, 1.0);  // not a free parameter: the preset's
     const ControlMetrics m = controlMetrics(sc, simulateClosedLoop(sc));
-    EXPECT_EQ(c.scenarios[i].status, "ok");
+    EXPECT_EQ(c.scenarios[i].status, RunStatus::Ok);
     EXPECT_EQ(c.scenarios[i].metrics.itae, m.itae);
     EXPECT_GT(m.control_effort, 0.0);
     expect += f.spec.scenarios[i].weight * (m.itae + 0.01 * m.control_effort);
@@ -64,14 +64,14 @@ TEST(Tuning, CostIsTheWeightedSumOfTheSimulatedMetrics) {
 TEST(Tuning, UnstableAndInvalidCandidatesAreFiniteBadCosts) {
   const io::TuningFile f = io::loadTuningFile(writeTuningFile("unstable", ""));
   TuningSpec spec = f.spec;
-  // Sampled at 1 ms, module 2's loop with a large K_D is unstable (DESIGN.md).
+  // Sampled at 1 ms, module 2's loop with a large K_D is unstable (docs/errata.md, 10).
   for (TuningScenario& s : spec.scenarios) s.scenario.controller.sample_time = 1e-3;
   const CandidateOutcome bad = evaluateCandidate(spec, {6.0, 3.0, 10.0});
   // Task a never excites module 2 (theta2 stays exactly 0), so only task b sees it.
-  EXPECT_EQ(bad.scenarios[0].status, "ok");
+  EXPECT_EQ(bad.scenarios[0].status, RunStatus::Ok);
   {
     const ScenarioOutcome& s = bad.scenarios[1];
-    EXPECT_EQ(s.status, "diverged") << s.name << ": " << s.message;
+    EXPECT_EQ(s.status, RunStatus::Diverged) << s.name << ": " << s.message;
     EXPECT_NE(s.message.find("left the model's range"), std::string::npos) << s.message;
     EXPECT_LT(s.end_time, 0.3);
     EXPECT_GT(s.cost, spec.cost.diverged);
@@ -80,7 +80,7 @@ TEST(Tuning, UnstableAndInvalidCandidatesAreFiniteBadCosts) {
   // An order the operators reject is a failed run, not an exception.
   spec.parameters.push_back({"lambda", 0.5, 1.5});
   const CandidateOutcome invalid = evaluateCandidate(spec, {6.0, 3.0, 1.0, -0.5});
-  EXPECT_EQ(invalid.scenarios[0].status, "failed");
+  EXPECT_EQ(invalid.scenarios[0].status, RunStatus::Failed);
   EXPECT_EQ(invalid.scenarios[0].cost, 2 * spec.cost.diverged);
   EXPECT_TRUE(std::isfinite(invalid.cost));
 }

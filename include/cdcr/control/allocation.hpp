@@ -1,4 +1,5 @@
-// Tension allocation: from controller outputs to non-negative cable tensions (issue 4, item 3).
+// Tension allocation: from controller outputs to non-negative cable tensions
+// (docs/conventions.md, "Controller output and tensions").
 //
 // A controller's output for module k is a differential tension u_k [N] (the paper's Eq. 17
 // with gains in N/rad), i.e. the generalized force tau_k = (d_k/2) u_k it asks for. The

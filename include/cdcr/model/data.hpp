@@ -41,16 +41,16 @@ struct Data {
 
   // --- dynamics ------------------------------------------------------------------------
   Eigen::MatrixXd M;    ///< M(q), Eq. (14), N x N [kg m^2/rad^2]
-  Eigen::VectorXd c;    ///< c(q, dq) = C(q, dq) dq, Coriolis and centripetal terms [N m]
+  Eigen::VectorXd c;    ///< c(q, qd) = C(q, qd) qd, Coriolis and centripetal terms [N m]
   Eigen::VectorXd K;    ///< K(q) = dU/dq, gravity + elasticity [N m]
-  Eigen::VectorXd tau;  ///< scratch: Q - c - K - D dq [N m]
+  Eigen::VectorXd tau;  ///< scratch: Q - c - K - D qd [N m]
   Eigen::VectorXd qdd;  ///< forwardDynamics result [rad/s^2]
   Eigen::LLT<Eigen::MatrixXd> llt;  ///< Cholesky factor of M (forwardDynamics)
 
   // --- computeMassMatrixDerivatives / computeCoriolisMatrix (analysis, O(N^4)) --------
   std::vector<Eigen::MatrixXd> dM;  ///< dM/dq_i, i = 0..N-1, each N x N [kg m^2/rad^3]
   Eigen::MatrixXd dK;               ///< computeStiffnessMatrix: dK/dq = d^2U/dq^2, N x N [N m/rad]
-  Eigen::MatrixXd C;                ///< Christoffel matrix C(q, dq): c = C dq, N x N [kg m^2/(rad s)]
+  Eigen::MatrixXd C;                ///< Christoffel matrix C(q, qd): c = C qd, N x N [kg m^2/(rad s)]
 
   // --- cache of the bending-plane trigonometry (refreshed when a plane angle changes) ---
   std::vector<double> plane_angle;  ///< phi_k the cache was computed for [rad]

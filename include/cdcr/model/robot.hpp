@@ -4,25 +4,19 @@
 // Algorithms take it by const reference together with a `Data` workspace built from it
 // (see data.hpp), so that many simulations can share one description.
 //
-// Conventions (shared/DESIGN.md): SI units; base frame z up, the robot stands along +z;
+// Conventions (docs/conventions.md): SI units; base frame z up, the robot stands along +z;
 // module k bends in the plane at angle phi_k about its local z axis,
 //   R_k,lcl(s) = Rz(phi_k) Ry(theta_k s / l_k) Rz(-phi_k),
 // which is the paper's Eq. (2) for phi = (0, 90 deg).
 #pragma once
 
 #include <Eigen/Core>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace cdcr {
+#include "cdcr/errors.hpp"
 
-/// Raised by validate() and by the loaders for a non-physical or malformed value.
-/// The message names the field (as a key path such as `modules[1].mass`) and the value.
-class InvalidParameter : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
+namespace cdcr {
 
 /// One constant-curvature module: a bendable backbone with its movable mass and one
 /// antagonistic cable pair in its bending plane.

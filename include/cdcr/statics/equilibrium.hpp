@@ -31,14 +31,21 @@ struct Equilibrium {
 Equilibrium solveEquilibrium(const Robot& robot, Data& data, const Eigen::VectorXd& Q, const Eigen::VectorXd& guess,
                              const EquilibriumOptions& options = {});
 
+/// How a sweep point's equilibrium was judged. The files say "ok", "not_converged",
+/// "unstable", "multiple" (io/status.hpp).
+enum class SweepStatus {
+  Ok,
+  NotConverged,  ///< Newton did not meet the tolerance
+  Unstable,      ///< dK/dq is not positive definite there
+  Multiple,      ///< a solve from the upright pose found a different equilibrium: not unique
+};
+
 /// One point of a tension sweep.
 struct SweepPoint {
   double tension = 0.0;     ///< tension on every swept cable [N]
   Equilibrium equilibrium;  ///< continued from the previous point (the physical branch)
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();  ///< robot tip [m]
-  /// "ok"; "not_converged"; "unstable" (dK/dq not positive definite); or "multiple"
-  /// (a solve from the upright pose found a different equilibrium: not unique).
-  std::string status;
+  SweepStatus status = SweepStatus::Ok;
 };
 
 /// Sweeps the tension of the cables `cables` (0-based indices, all at the same value)

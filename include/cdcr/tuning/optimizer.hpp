@@ -114,6 +114,11 @@ struct OptimizeOptions {
   const std::atomic<bool>* stop = nullptr;
 };
 
+/// Why a run stopped: every generation ran, or a budget (evaluations, wall time) or a stop
+/// request ended it first. The files say "generations", "evaluations", "wall_time",
+/// "interrupted" (io/status.hpp).
+enum class StopReason { Generations, Evaluations, WallTime, Interrupted };
+
 struct OptimizeResult {
   /// Single objective: the best candidate evaluated (ties: the first evaluated).
   /// Multi-objective: the front's member with the lowest first objective.
@@ -124,7 +129,7 @@ struct OptimizeResult {
   std::vector<std::vector<double>> front_x, front_f;
   long evaluations = 0;  ///< cost evaluations made
   int generations = 0;   ///< completed generations after the initial population
-  std::string stopped_by;  ///< "generations", "evaluations", "wall_time" or "interrupted"
+  StopReason stopped_by = StopReason::Generations;
   double wall_time = 0;    ///< [s]
 };
 

@@ -1,4 +1,4 @@
-// Controller tuning (issue 5; the paper tunes OPID and FOPID by PSO, Sec. 4): free gains
+// Controller tuning (the paper tunes OPID and FOPID by PSO, Sec. 4): free gains
 // and orders with bounds, a cost over weighted closed-loop scenarios, and a pagmo2
 // optimiser (optimizer.hpp). File format: docs/tuning-file.md.
 //
@@ -64,7 +64,7 @@ struct TuningSpec {
 /// One scenario's outcome for one candidate.
 struct ScenarioOutcome {
   std::string name;
-  std::string status;  ///< "ok", "diverged" or "failed" (an exception; message kept)
+  RunStatus status = RunStatus::Ok;  ///< Failed: an exception (message kept) or a non-finite cost
   std::string message;
   ControlMetrics metrics;
   double cost = 0;     ///< J_s
