@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(cdcr_tests
   model/robot_test.cpp
+  model/data_test.cpp
   kinematics/arc_functions_test.cpp
   kinematics/kinematics_test.cpp
   dynamics/dynamics_test.cpp
@@ -11,6 +12,8 @@ add_executable(cdcr_tests
   io/robot_yaml_test.cpp
   io/scenario_yaml_test.cpp
   io/comparison_test.cpp
+  io/files_test.cpp
+  io/status_test.cpp
   integration/integrator_test.cpp
   simulation/simulate_test.cpp
   statics/equilibrium_test.cpp
@@ -18,8 +21,12 @@ add_executable(cdcr_tests
   calibration/calibration_test.cpp
   control/allocation_test.cpp
   control/fractional_test.cpp
+  control/controller_test.cpp
+  control/continuous_controller_test.cpp
+  control/sampled_controller_test.cpp
   simulation/closed_loop_test.cpp
   simulation/metrics_test.cpp
+  simulation/inputs_test.cpp
   cli/cli_eval_test.cpp
   tuning/optimizer_test.cpp
   tuning/tuning_test.cpp

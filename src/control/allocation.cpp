@@ -83,6 +83,7 @@ TensionAllocator::TensionAllocator(const Robot& robot, const AllocationOptions& 
       if (c / 2 != j && B_(j, c) != 0.0) decoupled_ = false;
     if (!(B_(j, 2 * j) * B_(j, 2 * j + 1) < 0)) decoupled_ = false;
   }
+  pretension_force_ = B_ * Eigen::VectorXd::Constant(2 * n, opt_.pretension);
   tau_.resize(n);
   r_.resize(n);
   g_.resize(2 * n);
@@ -111,11 +112,12 @@ bool TensionAllocator::allocateForce(const Eigen::VectorXd& tau, Eigen::Ref<Eige
   const Eigen::Index n = half_d_.size();
   if (tau.size() != n) throw std::invalid_argument(fmt::format("allocate: expected {} forces, got {}", n, tau.size()));
   // G = F - p >= 0 with B G = tau - B p.
-  r_ = tau - B_ * Eigen::VectorXd::Constant(2 * n, opt_.pretension);
+  r_ = tau - pretension_force_;
   if (decoupled_) {
     // Each row of B has its two non-zero entries (opposite signs) in the module's own pair:
     // the NNLS solution is the cable whose coefficient has the sign of r_k, the other at 0.
-    // Closed form, exact residual 0, no allocation (the NNLS below allocates).
+    // Closed form, exact residual 0, no allocation (the NNLS below allocates: its passive
+    // set changes size from one iteration to the next).
     bool saturated = false;
     for (Eigen::Index k = 0; k < n; ++k) {
       const double b1 = B_(k, 2 * k), b2 = B_(k, 2 * k + 1), r = r_[k];

@@ -63,7 +63,7 @@ TEST(ClosedLoop, ProportionalControlLeavesTheStaticError) {
 
 TEST(ClosedLoop, IntegralActionRemovesTheError) {
   // K_I large enough that the integral time constant (~0.2 s) fits a short test; Table 2's
-  // K_I = 3.725 gives ~20 s (DESIGN.md). Routh: still stable (c k > J K_I (d/2)).
+  // K_I = 3.725 gives ~20 s (docs/errata.md, 10). Routh: still stable (c k > J K_I (d/2)).
   const ControllerSpec c = pid(6.186, 400.0, 1.175);
   const Eigen::Vector2d target(0.0256, 0.02);
   const ClosedLoopTrajectory tr = simulateClosedLoop(scenario(c, target, 4.0));
@@ -92,7 +92,7 @@ TEST(ClosedLoop, ModuleTwoStaysExactlyStraightWhenOnlyModuleOneMoves) {
 }
 
 TEST(ClosedLoop, StiffPaperGainsAgreeAcrossExplicitAndImplicitIntegrators) {
-  // Table 2's OPID makes module 2's loop stiff (pole near -2.2e4 1/s, DESIGN.md).
+  // Table 2's OPID makes module 2's loop stiff (pole near -2.2e4 1/s, docs/errata.md, 10).
   ClosedLoopScenario s = scenario(paperController("OPID"), Eigen::Vector2d(0.0256, 0.0253), 0.5);
   s.plant.integrator.rtol = 1e-9;
   s.plant.integrator.atol = 1e-11;
@@ -205,7 +205,7 @@ TEST(SampledLoop, OutputIsHeldBetweenSamples) {
 }
 
 TEST(SampledLoop, UnstableSampledLoopEndsAsDivergedWithFiniteSamples) {
-  // DESIGN.md: Table 2's gains make module 2's loop too fast for 1 ms sampling.
+  // Table 2's gains make module 2's loop too fast for 1 ms sampling (docs/errata.md, 10).
   ClosedLoopScenario s = scenario(paperController("OPID"), Eigen::Vector2d(0.0, 0.0253), 2.0);
   s.controller.sample_time = 1e-3;
   const ClosedLoopTrajectory tr = simulateClosedLoop(s);
@@ -280,30 +280,6 @@ TEST(SampledLoop, OustaloupAndGrunwaldLetnikovRealisationsAgree) {
   const double d = (gl.plant.q - ou.plant.q).cwiseAbs().maxCoeff();
   EXPECT_LT(d, 0.1 * 0.0256);
   EXPECT_GT(d, 0.0);  // two different realisations
-}
-
-TEST(SampledLaw, UnitOrdersAreTheIntegerPidAndStateIsSeparate) {
-  // One description, two independent states: the same inputs give the same outputs.
-  const SampledLaw law(PidGains{2.0, 3.0, 0.5, 1.0, 1.0}, 1e-3, 100, 0.0);
-  SampledLawState a(law), b(law);
-  double sum = 0, prev = 0;
-  for (int n = 0; n < 50; ++n) {
-    const double e = std::sin(0.1 * n), d = -0.3 * n;
-    sum += 1e-3 * e;
-    const double expected = 2.0 * e + 3.0 * sum + 0.5 * (n == 0 ? 0.0 : (d - prev) / 1e-3);
-    prev = d;
-    const double ua = step(law, a, e, d, false);
-    EXPECT_NEAR(ua, expected, 1e-12 * (1 + std::abs(expected)));
-    if (n % 2 == 0) {
-      EXPECT_EQ(step(law, b, e, d, false), ua);  // b follows a on even samples...
-    } else {
-      step(law, b, e, d, false);  // ...and on odd ones too, without being compared
-    }
-  }
-  // A third state fed different inputs does not disturb the others' history.
-  SampledLawState c(law);
-  step(law, c, 100.0, 100.0, false);
-  EXPECT_EQ(step(law, a, 0.0, 0.0, false), step(law, b, 0.0, 0.0, false));
 }
 
 // The continuous loop's Jacobian (the law's exact derivatives, central differences of the

@@ -23,7 +23,9 @@ struct AllocationOptions {
   void validate() const;      ///< throws std::invalid_argument naming the field
 };
 
-/// Precomputed matrices and scratch for one robot: allocation allocates nothing per call.
+/// Precomputed matrices and scratch for one robot. When each module's cables load only that
+/// module (the paper's crossed planes, one module) a call is closed form and allocates
+/// nothing; a coupled routing solves an NNLS, which allocates its working matrices.
 class TensionAllocator {
  public:
   TensionAllocator(const Robot& robot, const AllocationOptions& options);
@@ -44,6 +46,7 @@ class TensionAllocator {
   Eigen::MatrixXd B_;           // N x 2N
   Eigen::VectorXd half_d_;      // d_k / 2
   bool decoupled_ = false;      // each module's cables load only that module: closed form
+  Eigen::VectorXd pretension_force_;  // B p: the generalized force of the pretension alone [N m]
   // NNLS workspace
   Eigen::VectorXd r_, tau_, g_, w_, z_;
   Eigen::MatrixXd Bp_;
