@@ -6,7 +6,7 @@ JOBS       ?= $(shell nproc)
 # ccache (when installed) shares compiled objects between checkouts at different paths.
 export CCACHE_BASEDIR ?= $(CURDIR)
 
-.PHONY: all deps build test test-release test-sanitize demo bench bench-tune format clean
+.PHONY: all deps build test test-release test-sanitize demo bench bench-tune format format-check format-changed tidy clean
 
 all: build
 
@@ -18,6 +18,7 @@ build: deps
 	@cmake --build $(BUILD) -j$(JOBS)
 
 # All tests: the optimised build, then the same suite under AddressSanitizer + UBSan.
+# (`make format-check` and `make tidy` are separate: see docs/testing.md, "Static checks".)
 test: test-release test-sanitize
 
 test-release: build
@@ -48,8 +49,23 @@ bench-tune: build
 	@cat out/bench/tune_fopid/run.json
 	$(BUILD)/bin/cdcr_bench_tracking
 
+# C++ formatting (.clang-format): `format` rewrites the tree, `format-check` fails on any
+# file that `format` would change; `format-changed` checks only the lines changed since
+# BASE (default main), which is what new code is held to.
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+format-check: deps
+	@clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.hpp') && echo "format-check: clean"
+
+BASE ?= main
+format-changed: deps
+	@out=$$(git clang-format --diff --extensions cpp,hpp $$(git merge-base HEAD $(BASE)) -- $$(git ls-files '*.cpp' '*.hpp')); \
+	  case "$$out" in *"no modified files"*|*"did not modify"*|"") echo "format-changed: clean";; *) echo "$$out"; exit 1;; esac
+
+# clang-tidy (.clang-tidy) on the library and the command line, two files at a time.
+tidy: build
+	@bash scripts/tidy.sh $(BUILD) $(JOBS)
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD)

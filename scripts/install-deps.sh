@@ -5,6 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   g++ cmake make                    # toolchain
+  clang-format clang-tidy           # format and static checks (make format-check, make tidy)
   ccache                            # compiler cache (rebuilds, fresh clones)
   libeigen3-dev                     # linear algebra
   libboost-dev                      # Boost.Odeint (header-only)
