@@ -8,13 +8,19 @@ add_executable(cdcr_tests
   kinematics/kinematics_test.cpp
   dynamics/dynamics_test.cpp
   dynamics/paper_closed_forms_test.cpp
+  models/pcc_test.cpp
+  verification/verification_test.cpp
+  plant/plant_test.cpp
+  cli/cli_models_test.cpp
   dynamics/modes_test.cpp
   io/robot_yaml_test.cpp
   io/scenario_yaml_test.cpp
   io/comparison_test.cpp
   io/files_test.cpp
   io/status_test.cpp
+  io/unknown_keys_test.cpp
   integration/integrator_test.cpp
+  integration/divergence_bounds_test.cpp
   simulation/simulate_test.cpp
   statics/equilibrium_test.cpp
   cli/cli_simulate_test.cpp
@@ -24,17 +30,23 @@ add_executable(cdcr_tests
   control/controller_test.cpp
   control/continuous_controller_test.cpp
   control/sampled_controller_test.cpp
+  control/features_both_modes_test.cpp
   simulation/closed_loop_test.cpp
+  simulation/closed_loop_models_test.cpp
   simulation/metrics_test.cpp
   simulation/inputs_test.cpp
+  simulation/metrics_cases_test.cpp
   cli/cli_eval_test.cpp
   tuning/optimizer_test.cpp
   tuning/tuning_test.cpp
+  tuning/seed_test.cpp
   kinematics/inverse_kinematics_test.cpp
   trajectory/trajectory_test.cpp
   trajectory/tracking_test.cpp
   io/track_file_test.cpp
   cli/cli_track_test.cpp
+  io/geometry_json_test.cpp
+  control/sampled_fopid_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main nlohmann_json::nlohmann_json)
@@ -59,4 +71,17 @@ if(CDCR_WITH_PYTHON)
   set_tests_properties(python.pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CDCR_PYTHON_DIR};CDCR_CLI=$<TARGET_FILE:cdcr_cli>;CDCR_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg"
     TIMEOUT 300)
+endif()
+
+# The 3D viewer in headless Chromium (node's test runner, playwright-core from
+# viewer/node_modules, Debian's chromium): pages made by `cdcr view` from runs of every kind.
+if(CDCR_WITH_PYTHON AND CDCR_WITH_VIEWER)
+  find_program(CDCR_CHROMIUM chromium)
+  if(NOT CDCR_CHROMIUM)
+    set(CDCR_CHROMIUM /usr/bin/chromium)  # the test then fails and says so: scripts/install-deps.sh installs it
+  endif()
+  add_test(NAME viewer.browser COMMAND ${CDCR_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.test.mjs)
+  set_tests_properties(viewer.browser PROPERTIES
+    ENVIRONMENT "CDCR_CLI=$<TARGET_FILE:cdcr_cli>;CDCR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDCR_CHROMIUM=${CDCR_CHROMIUM}"
+    TIMEOUT 180)
 endif()

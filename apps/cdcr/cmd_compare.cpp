@@ -4,8 +4,10 @@
 #include <iostream>
 #include <memory>
 
+#include "cdcr/control/sampled_controller.hpp"
 #include "cdcr/io/comparison.hpp"
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/geometry_json.hpp"
 #include "cdcr/io/results.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -31,6 +33,7 @@ int runCompare(const CompareOptions& o) {
     const Table series = closedLoopSeries(r.setup, r.run);
     const RunSummary s = summarize(r.setup, series);
     files.push_back({dir + "/timeseries.csv", io::formatCsv(series)});
+    files.push_back({dir + "/geometry.json", io::geometryJson(r.setup.plant.robot)});
     files.push_back({dir + "/summary.json", io::simulationSummaryJson(r.setup.plant, r.run.plant, s, &r.setup, r.run.saturated)});
   }
   files.push_back({o.out + "/comparison.csv", io::comparisonCsv(rows)});
@@ -40,6 +43,9 @@ int runCompare(const CompareOptions& o) {
   std::cout << io::comparisonMarkdown(study, rows);
   int diverged = 0;
   for (const ComparisonRow& r : rows) diverged += r.status != RunStatus::Ok;
+  for (const ComparisonRow& r : rows)
+    for (const std::string& w : memoryWarnings(r.setup.controller, r.setup.plant.duration))
+      std::cerr << fmt::format("cdcr: warning: {} on {}: {}\n", r.controller, r.scenario, w);
   if (diverged) std::cerr << fmt::format("cdcr: {} of {} runs diverged (rows marked)\n", diverged, rows.size());
   return diverged ? kFailure : kOk;
 }

@@ -32,8 +32,9 @@ void ControllerSpec::validate(int nq) const {
     throw InvalidParameter("controller.derivative_filter", fmt::format("must be a finite time >= 0 [s], got {}", derivative_filter));
   if (!std::isfinite(sample_time) || sample_time < 0)
     throw InvalidParameter("controller.sample_time", fmt::format("must be a finite time >= 0 [s], got {}", sample_time));
-  if (gl_memory < 1 || gl_memory > GrunwaldLetnikov::kMaxMemory)
-    throw InvalidParameter("controller.gl_memory", fmt::format("must be in 1..{} samples, got {}", GrunwaldLetnikov::kMaxMemory, gl_memory));
+  if (gl_memory < 0 || gl_memory > GrunwaldLetnikov::kMaxMemory)
+    throw InvalidParameter("controller.gl_memory",
+                           fmt::format("must be 0 (the whole run) or in 1..{} samples, got {}", GrunwaldLetnikov::kMaxMemory, gl_memory));
 }
 
 ControllerSpec paperController(const std::string& name, int nq) {

@@ -71,8 +71,12 @@ TEST(Controller, ValidationNamesTheKeyAndTheValue) {
   c.sample_time = std::numeric_limits<double>::infinity();
   EXPECT_EQ(rejection(c).first, "controller.sample_time");
   c = ok;
-  c.gl_memory = 0;
+  c.gl_memory = -1;
   EXPECT_EQ(rejection(c).first, "controller.gl_memory");
+  c.gl_memory = GrunwaldLetnikov::kMaxMemory + 1;
+  EXPECT_EQ(rejection(c).first, "controller.gl_memory");
+  c.gl_memory = 0;  // the whole run
+  EXPECT_EQ(rejection(c).first, "");
   c.gl_memory = GrunwaldLetnikov::kMaxMemory;
   EXPECT_EQ(rejection(c).first, "");
 }
