@@ -139,7 +139,7 @@ TEST_P(PaperTask, SampledFopidConvergesToTheContinuousOneAtEverySample) {
   const Convergence c = converge(s);
   report(fmt::format("{}{}", p.file, p.feedforward ? " + feedforward" : ""), c);
   expectConvergence(c);
-  // theta(2 s) at 0.1 ms within 0.5 % of the continuous loop's (the measure: 36 % off
+  // theta(2 s) at 0.1 ms within 0.5 % of the continuous loop's (the measure of docs/fractional.md: 36 % off
   // with a memory of 1 s), and the whole trajectory within 0.5 % of the step at 0.1 ms...
   EXPECT_LT(c.final_distance[1], 5e-3) << describe(c);
   const bool fast_transient = p.feedforward && std::string(p.file) != "fig15a_module1.yaml";
