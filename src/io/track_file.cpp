@@ -24,16 +24,30 @@ const std::vector<std::string> kPathKeys = {"type",  "shape", "center",   "heigh
 
 
 // A validate() message "<prefix>.<key>[i]: what" located at map[key] (and honouring --set).
-[[noreturn]] void failValidation(const Ctx& ctx, const YAML::Node& map, const std::string& prefix, const std::string& message) {
-  const auto colon = message.find(": ");
-  const std::string path = colon == std::string::npos ? prefix : message.substr(0, colon);
-  const std::string what = colon == std::string::npos ? message : message.substr(colon + 2);
+[[noreturn]] void failAtKey(const Ctx& ctx, const YAML::Node& map, const std::string& prefix, const std::string& path,
+                            const std::string& what) {
   if (path.rfind(prefix + ".", 0) == 0 && map.IsMap()) {
     const std::string key = path.substr(prefix.size() + 1, path.find('[') == std::string::npos ? std::string::npos
                                                                                               : path.find('[') - prefix.size() - 1);
     if (map[key]) ctx.fail(map[key], path, what);
   }
   ctx.fail(map, path, what);
+}
+
+// A message without a key of its own: "<path>: what" read from the text.
+[[noreturn]] void failValidation(const Ctx& ctx, const YAML::Node& map, const std::string& prefix, const std::string& message) {
+  const auto colon = message.find(": ");
+  const std::string path = colon == std::string::npos ? prefix : message.substr(0, colon);
+  const std::string what = colon == std::string::npos ? message : message.substr(colon + 2);
+  failAtKey(ctx, map, prefix, path, what);
+}
+
+// The library's InvalidParameter carries its key path: used as is when it lies under `prefix`.
+[[noreturn]] void failValidation(const Ctx& ctx, const YAML::Node& map, const std::string& prefix, const std::invalid_argument& e) {
+  const auto* p = dynamic_cast<const InvalidParameter*>(&e);
+  if (p && (p->key() == prefix || p->key().rfind(prefix + ".", 0) == 0)) failAtKey(ctx, map, prefix, p->key(), p->problem());
+  const std::string what = e.what();
+  failValidation(ctx, map, prefix, what.rfind(prefix, 0) == 0 ? what : prefix + ": " + what);
 }
 
 bool boolean(const Ctx& ctx, const YAML::Node& n, const std::string& path) {
@@ -61,7 +75,7 @@ IkOptions parseIk(const Ctx& ctx, const YAML::Node& n, int nq, IkOptions o) {
   try {
     o.validate(nq);
   } catch (const std::invalid_argument& e) {
-    failValidation(ctx, n, "ik", e.what());
+    failValidation(ctx, n, "ik", e);
   }
   return o;
 }
@@ -152,7 +166,7 @@ PathShape parsePath(const Ctx& ctx, const YAML::Node& tr, double default_height,
   try {
     s.validate();
   } catch (const std::invalid_argument& e) {
-    failValidation(ctx, tr, "trajectory", e.what());
+    failValidation(ctx, tr, "trajectory", e);
   }
   return s;
 }
@@ -210,11 +224,9 @@ TrackFile parseTrackYaml(const std::string& text_in, const std::string& source, 
     }
   } catch (const InvalidParameter& e) {
     if (e.key().empty()) throw;  // the file's own checks: located already
-    const std::string what = e.what();
-    failValidation(ctx, tr, "trajectory", what.rfind("trajectory", 0) == 0 ? what : "trajectory: " + what);
+    failValidation(ctx, tr, "trajectory", e);
   } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    failValidation(ctx, tr, "trajectory", what.rfind("trajectory", 0) == 0 ? what : "trajectory: " + what);
+    failValidation(ctx, tr, "trajectory", e);
   }
   file.build_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
