@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cdcr/io/files.hpp"
+#include "cdcr/io/status.hpp"
 #include "cdcr/io/geometry_json.hpp"
 #include "cdcr/io/output_dir.hpp"
 #include "cdcr/statics/equilibrium.hpp"
@@ -78,15 +79,15 @@ int runStatic(const StaticOptions& o) {
     csv += fmt::format("{:.17g}", p.tension);
     for (int k = 0; k < n; ++k) csv += fmt::format(",{:.17g}", p.theta[k]);
     csv += fmt::format(",{:.17g},{:.17g},{:.17g},{:.3g},{},{},{}", p.tip.x(), p.tip.y(), p.tip.z(), p.equilibrium.residual,
-                       p.equilibrium.iterations, p.equilibrium.stable ? 1 : 0, p.status);
+                       p.equilibrium.iterations, p.equilibrium.stable ? 1 : 0, io::toString(p.status));
     if (resolved)
       for (Eigen::Index j = 0; j < p.equilibrium.q.size(); ++j) csv += fmt::format(",{:.17g}", p.equilibrium.q[j]);
     if (cosserat)
       for (int k = 0; k < n; ++k) csv += fmt::format(",{:.17g}", p.twist[k]);
     csv += "\n";
-    if (p.status != "ok") {
+    if (p.status != SweepStatus::Ok) {
       ++flagged;
-      std::cerr << fmt::format("cdcr: tension {} N: {}\n", p.tension, p.status);
+      std::cerr << fmt::format("cdcr: tension {} N: {}\n", p.tension, io::toString(p.status));
     }
   }
   out.commit({{"static.csv", csv}, {"geometry.json", io::geometryJson(robot, cables)}});

@@ -147,7 +147,7 @@ std::string toString(OustaloupVariant v) { return v == OustaloupVariant::Classic
 OustaloupVariant parseOustaloupVariant(const std::string& name) {
   if (name == "classic") return OustaloupVariant::Classic;
   if (name == "refined") return OustaloupVariant::Refined;
-  throw std::invalid_argument(fmt::format("unknown Oustaloup variant '{}' (expected classic or refined)", name));
+  throw InvalidParameter(fmt::format("unknown Oustaloup variant '{}' (expected classic or refined)", name));
 }
 
 void OustaloupOptions::validate() const {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cdcr/errors.hpp"
+
 namespace cdcr {
 
 SampledLaw::SampledLaw(const PidGains& gains, double Ts, int gl_memory, double derivative_filter,
@@ -104,10 +106,10 @@ void validateGlMemory(const ControllerSpec& c, double duration) {
   for (const PidGains& g : c.modules) gl = gl || g.lambda != 1.0 || g.mu != 1.0;
   const long run = sampledSteps(duration, c.sample_time);
   if (gl && run > GrunwaldLetnikov::kMaxMemory)
-    throw std::invalid_argument(fmt::format(
-        "controller.gl_memory: the default keeps the whole run, {} samples here, more than the largest memory {}; "
-        "set controller.gl_memory to at most {} samples, or controller.sampled_fractional: oustaloup, got 0",
-        run, GrunwaldLetnikov::kMaxMemory, GrunwaldLetnikov::kMaxMemory));
+    throw InvalidParameter("controller.gl_memory",
+                           fmt::format("the default keeps the whole run, {} samples here, more than the largest memory {}; "
+                                       "set controller.gl_memory to at most {} samples, or controller.sampled_fractional: oustaloup, got 0",
+                                       run, GrunwaldLetnikov::kMaxMemory, GrunwaldLetnikov::kMaxMemory));
 }
 
 }  // namespace cdcr

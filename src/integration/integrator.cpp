@@ -1,5 +1,7 @@
 #include "cdcr/integration/integrator.hpp"
 
+#include "cdcr/errors.hpp"
+
 #include <fmt/format.h>
 
 #include <Eigen/LU>
@@ -39,19 +41,19 @@ IntegrationMethod parseIntegrationMethod(const std::string& name) {
   if (name == "rosenbrock4") return IntegrationMethod::Rosenbrock4;
   if (name == "bulirsch_stoer") return IntegrationMethod::BulirschStoer;
   if (name == "generalized_alpha") return IntegrationMethod::GeneralizedAlpha;
-  throw std::invalid_argument(fmt::format(
+  throw InvalidParameter(fmt::format(
       "unknown integration method '{}' (expected dopri5, rk4, bulirsch_stoer, rosenbrock4 or generalized_alpha)", name));
 }
 
 void IntegratorOptions::validate() const {
   auto positive = [](const char* name, double v) {
-    if (!std::isfinite(v) || !(v > 0)) throw std::invalid_argument(fmt::format("{}: must be a finite number > 0, got {}", name, v));
+    if (!std::isfinite(v) || !(v > 0)) throw InvalidParameter(name, fmt::format("must be a finite number > 0, got {}", v));
   };
   positive("rtol", rtol);
   positive("atol", atol);
   positive("step", step);
-  if (max_steps < 1) throw std::invalid_argument(fmt::format("max_steps: must be >= 1, got {}", max_steps));
-  if (!(rho_inf >= 0 && rho_inf <= 1)) throw std::invalid_argument(fmt::format("rho_inf: must be in [0, 1], got {}", rho_inf));
+  if (max_steps < 1) throw InvalidParameter("max_steps", fmt::format("must be >= 1, got {}", max_steps));
+  if (!(rho_inf >= 0 && rho_inf <= 1)) throw InvalidParameter("rho_inf", fmt::format("must be in [0, 1], got {}", rho_inf));
   limits::require("max_steps", static_cast<double>(max_steps), static_cast<double>(limits::kIntegratorSteps), "the step budget");
 }
 

@@ -134,9 +134,9 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
   robot.validate();
   for (int c : cables)
     if (c < 0 || c >= robot.ncables())
-      throw std::invalid_argument(fmt::format("cables: index {} outside 0..{}", c, robot.ncables() - 1));
+      throw InvalidParameter("cables", fmt::format("index {} outside 0..{}", c, robot.ncables() - 1));
   if (!tip_force.allFinite())
-    throw std::invalid_argument(fmt::format("tip force: must be finite [N], got ({}, {}, {})", tip_force.x(), tip_force.y(), tip_force.z()));
+    throw InvalidParameter("tip force", fmt::format("must be finite [N], got ({}, {}, {})", tip_force.x(), tip_force.y(), tip_force.z()));
   if (robot.model.type == ModelType::cosserat) {
     std::vector<CosseratSection> sections;
     for (const Module& m : robot.modules) sections.push_back({m.bending_stiffness_out, m.torsional_stiffness});
@@ -144,7 +144,7 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
     std::vector<SweepPoint> out;
     Eigen::Vector3d guess = Eigen::Vector3d::Zero();
     for (double T : tensions) {
-      if (!std::isfinite(T) || T < 0) throw std::invalid_argument(fmt::format("tension: must be finite and >= 0 [N], got {}", T));
+      if (!std::isfinite(T) || T < 0) throw InvalidParameter("tension", fmt::format("must be finite and >= 0 [N], got {}", T));
       Eigen::VectorXd F = Eigen::VectorXd::Zero(robot.ncables());
       for (int c : cables) F[c] = T;
       const CosseratStatics st = rod.solve(F, tip_force, Eigen::Vector3d::Zero(), guess);
@@ -154,7 +154,7 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
       p.equilibrium.residual = st.residual;
       p.equilibrium.iterations = st.iterations;
       p.equilibrium.stable = st.converged;  // the shooting does not test stability: reported as found
-      p.status = st.converged ? "ok" : "not_converged";
+      p.status = st.converged ? SweepStatus::Ok : SweepStatus::NotConverged;
       if (st.converged) guess = st.base_moment;
       p.theta = st.theta;
       p.twist = st.twist;
@@ -163,7 +163,7 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
         p.theta = Eigen::VectorXd::Zero(robot.nq());
         p.twist = Eigen::VectorXd::Zero(robot.nq());
         p.tip = Eigen::Vector3d::Zero();
-        p.status = "not_converged";
+        p.status = SweepStatus::NotConverged;
         p.equilibrium.converged = false;
       }
       out.push_back(p);
@@ -175,7 +175,7 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
   std::vector<SweepPoint> out;
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(n);
   for (double T : tensions) {
-    if (!std::isfinite(T) || T < 0) throw std::invalid_argument(fmt::format("tension: must be finite and >= 0 [N], got {}", T));
+    if (!std::isfinite(T) || T < 0) throw InvalidParameter("tension", fmt::format("must be finite and >= 0 [N], got {}", T));
     Eigen::VectorXd F = Eigen::VectorXd::Zero(robot.ncables());
     for (int c : cables) F[c] = T;
     const Eigen::VectorXd Q = plant->inputMatrix() * F;
@@ -183,20 +183,20 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
     p.tension = T;
     p.equilibrium = solveEquilibrium(*plant, Q, tip_force, guess, opt);
     if (!p.equilibrium.converged) {
-      p.status = "not_converged";
+      p.status = SweepStatus::NotConverged;
     } else {
       guess = p.equilibrium.q;
       const Equilibrium cold = solveEquilibrium(*plant, Q, tip_force, Eigen::VectorXd::Zero(n), opt);
       Eigen::VectorXd theta(plant->nmodules());
       plant->moduleAngles(p.equilibrium.q, theta);  // the model's range is one of the module angles
       if (!outsideModelRange(robot, theta).empty())
-        p.status = "out_of_range";  // a cable length would be negative: no equilibrium of the robot
+        p.status = SweepStatus::OutOfRange;  // a cable length would be negative: no equilibrium of the robot
       else if (!p.equilibrium.stable)
-        p.status = "unstable";
+        p.status = SweepStatus::Unstable;
       else if (cold.converged && (cold.q - p.equilibrium.q).cwiseAbs().maxCoeff() > 1e-6)
-        p.status = "multiple";
+        p.status = SweepStatus::Multiple;
       else
-        p.status = "ok";
+        p.status = SweepStatus::Ok;
     }
     p.theta.resize(plant->nmodules());
     plant->moduleAngles(p.equilibrium.q, p.theta);

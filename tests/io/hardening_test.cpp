@@ -400,10 +400,10 @@ TEST(ModelRange, OpenLoopAndStaticRunsFlagNegativeCableLengths) {
                        "initial.q[0]: 9 rad is outside the model's range"));
   // Statics: the sweep flags every equilibrium beyond the range.
   const std::vector<SweepPoint> sweep = staticSweep(robot, {0}, {2.0, 500.0, 1000.0});
-  EXPECT_EQ(sweep[0].status, "ok");
+  EXPECT_EQ(sweep[0].status, SweepStatus::Ok);
   for (std::size_t i = 1; i < sweep.size(); ++i) {
     if (!sweep[i].equilibrium.converged) continue;
-    EXPECT_EQ(sweep[i].status, "out_of_range") << sweep[i].tension << " N: theta1 = " << sweep[i].equilibrium.q[0];
+    EXPECT_EQ(sweep[i].status, SweepStatus::OutOfRange) << sweep[i].tension << " N: theta1 = " << sweep[i].equilibrium.q[0];
   }
 }
 

@@ -76,7 +76,7 @@ TEST(Plant, PccUnderTensionWithoutGravityBendsIntoOneExactArc) {
     const Module& m = robot.modules[0];
     const double exact = 0.5 * m.cable_distance * F * m.length / m.bending_stiffness;
     const std::vector<SweepPoint> sweep = staticSweep(robot, {0}, {F});
-    ASSERT_EQ(sweep[0].status, "ok");
+    ASSERT_EQ(sweep[0].status, SweepStatus::Ok);
     EXPECT_NEAR(sweep[0].theta(0), exact, 1e-13) << n;
     EXPECT_NEAR(sweep[0].theta(1), 0.0, 1e-15) << n;
     for (int j = 0; j < n; ++j) EXPECT_NEAR(sweep[0].equilibrium.q(j), exact / n, 1e-13) << n;

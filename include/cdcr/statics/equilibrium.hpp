@@ -31,6 +31,16 @@ struct Equilibrium {
 Equilibrium solveEquilibrium(const Robot& robot, Data& data, const Eigen::VectorXd& Q, const Eigen::VectorXd& guess,
                              const EquilibriumOptions& options = {});
 
+/// How a sweep point's equilibrium was judged. The files say "ok", "not_converged",
+/// "unstable", "multiple" (io/status.hpp).
+enum class SweepStatus {
+  Ok,
+  NotConverged,  ///< Newton did not meet the tolerance
+  OutOfRange,    ///< some |theta_k| >= 2 l_k / d_k: a cable length would be negative (model_range.hpp)
+  Unstable,      ///< dK/dq is not positive definite there
+  Multiple,      ///< a solve from the upright pose found a different equilibrium: not unique
+};
+
 class Plant;
 /// The same Newton method on any model through the plant interface, with a dead tip load
 /// f [N, base frame]: K(q) - J_tip^T f = Q; tolerance relative to max(1, |Q|, |f| l).
@@ -60,10 +70,7 @@ struct SweepPoint {
   Eigen::VectorXd theta;    ///< the module bending angles at the equilibrium (N) [rad]
   Eigen::VectorXd twist;    ///< cosserat: each module's twist, the integral of its torsional curvature (N) [rad]; else empty
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();  ///< robot tip [m]
-  /// "ok"; "not_converged"; "out_of_range" (some |theta_k| >= 2 l_k / d_k: a cable length
-  /// would be negative, model_range.hpp); "unstable" (dK/dq not positive definite); or
-  /// "multiple" (a solve from the upright pose found a different equilibrium: not unique).
-  std::string status;
+  SweepStatus status = SweepStatus::Ok;
 };
 
 /// Sweeps the tension of the cables `cables` (0-based indices, all at the same value)
