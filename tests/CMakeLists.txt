@@ -39,6 +39,7 @@ add_executable(cdcr_tests
   cli/cli_track_test.cpp
   io/hardening_test.cpp
   cli/cli_hardening_test.cpp
+  cli/cli_model_hardening_test.cpp
   io/geometry_json_test.cpp
   control/sampled_fopid_test.cpp
 )

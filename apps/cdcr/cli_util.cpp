@@ -18,6 +18,16 @@ std::string warningCount(const std::vector<std::string>& warnings) {
   return fmt::format(" with {} warning{}", warnings.size(), warnings.size() == 1 ? "" : "s");
 }
 
+void rejectEmptyValues(const CLI::App& sub) {
+  for (const CLI::Option* opt : sub.get_options()) {
+    if (opt->get_type_size() == 0) continue;  // a flag (--json): no value
+    for (const std::string& r : opt->results())
+      if (r.empty())
+        throw UsageError(fmt::format("{}: an empty value; give one (cdcr {} --help) or leave the option out",
+                                     opt->get_name(), sub.get_name()));
+  }
+}
+
 Eigen::VectorXd parseList(const std::string& flag, const std::string& text) {
   std::vector<double> values;
   std::size_t start = 0;

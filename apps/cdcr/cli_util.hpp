@@ -40,6 +40,10 @@ std::vector<int> parseCables(const std::string& flag, const std::string& text, i
 /// when warning lines follow it.
 std::string warningCount(const std::vector<std::string>& warnings);
 
+/// Every option and argument given on the command line of `sub` has a value: an empty one
+/// (`--tip-force ''`, `--out ''`) is a UsageError naming it, never taken as "not given".
+void rejectEmptyValues(const CLI::App& sub);
+
 /// --robot FILE / --preset NAME on a subcommand.
 struct RobotOptions {
   std::string file;

@@ -36,6 +36,11 @@ std::string row(const Eigen::VectorXd& v) {
 
 int runEval(const EvalOptions& o) {
   const Robot robot = o.robot.load();
+  // The terms printed are the cc model's (one angle per module): a pcc robot must not be
+  // evaluated with them silently.
+  if (robot.model.type != ModelType::cc)
+    throw UsageError("model.type: cdcr eval prints the cc model's terms (one angle per module), got pcc "
+                     "(simulate, static, info and verify run every model)");
   const int n = robot.nq();
   const Eigen::VectorXd q = parseList("--q", o.q);
   if (q.size() != n) throw UsageError(fmt::format("--q: expected {} values (one per module), got {}", n, q.size()));

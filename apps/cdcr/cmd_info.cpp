@@ -77,8 +77,9 @@ Command addInfoCommand(CLI::App& app) {
   auto o = std::make_shared<InfoOptions>();
   CLI::App* sub = app.add_subcommand("info", "Show a robot's parameters and its natural frequencies at rest");
   o->robot.add(*sub);
-  sub->add_flag("--yaml", o->yaml, "Print the robot as a robot file instead");
-  sub->add_flag("--json", o->json, "Print the natural modes as JSON: {\"modes\": [{eigenvalue, frequency_hz, stable, ...}]}");
+  CLI::Option* yaml = sub->add_flag("--yaml", o->yaml, "Print the robot as a robot file instead");
+  sub->add_flag("--json", o->json, "Print the natural modes as JSON: {\"modes\": [{eigenvalue, frequency_hz, stable, ...}]}")
+      ->excludes(yaml);
   return {sub, [o] { return runInfo(*o); }};
 }
 

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   installStopHandlers();  // first: a SIGINT/SIGTERM in the first milliseconds is not lost
   CLI::App app{"cdcr: modelling, simulation and control of cable-driven continuum robots"};
   app.require_subcommand(1);
+  app.option_defaults()->disable_flag_override();  // a flag takes no value: --json=3 is an error
   const std::vector<Command> commands = {addEvalCommand(app), addInfoCommand(app), addSimulateCommand(app), addStaticCommand(app),
                                           addCalibrateCommand(app), addCompareCommand(app), addTuneCommand(app),
                                           addPlotCommand(app), addTrackCommand(app), addVerifyCommand(app), addViewCommand(app)};
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   try {
     for (const Command& c : commands)
       if (c.app->parsed()) {
+        rejectEmptyValues(*c.app);
         armStop(c.app->get_name());  // tune, compare, track stop cleanly; the others end at a signal
         return c.run();
       }

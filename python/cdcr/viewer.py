@@ -26,6 +26,8 @@ import html
 import json
 import math
 import os
+import re
+import stat
 import sys
 import tempfile
 import zlib
@@ -37,6 +39,14 @@ from . import _cdcr
 FORMAT = "cdcr-geometry"
 VERSION = 1
 DEFAULT_MAX_FRAMES = 12000
+# Bounds of what a page holds (docs/viewer.md): --max-frames, the nodes of one geometry.json,
+# frames x nodes of one run (each a position and a rotation in memory: 96 bytes), and the
+# size of one file read (1 GiB: a time series near cdcr's own limit of 5e7 values, ~1.2 GB
+# of text, is viewed from a coarser output.dt).
+MAX_FRAMES_LIMIT = 1_000_000
+MAX_NODES = 10_000
+MAX_NODE_FRAMES = 2_000_000
+MAX_FILE_BYTES = 1 << 30
 BUNDLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "viewer.js")
 
 
@@ -48,16 +58,45 @@ class ViewError(ValueError):
 # reading a run folder
 # --------------------------------------------------------------------------------------
 
+def _read_text(path):
+    """The text of a run file: a regular file (a FIFO or device is refused without opening
+    it), at most MAX_FILE_BYTES, UTF-8. Raises ViewError naming the file."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise ViewError(f"{path}: missing") from None
+    except OSError as e:
+        raise ViewError(f"{path}: cannot read ({e.strerror})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise ViewError(f"{path}: not a regular file")
+    if st.st_size > MAX_FILE_BYTES:
+        raise ViewError(f"{path}: {st.st_size} bytes, above the limit of {MAX_FILE_BYTES} bytes for one run file")
+    try:
+        with open(path, "rb") as f:
+            data = f.read(MAX_FILE_BYTES + 1)
+    except OSError as e:
+        raise ViewError(f"{path}: cannot read ({e.strerror})") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
+        raise ViewError(f"{path}:{line}: byte 0x{data[e.start]:02X} is not valid UTF-8 (run files are UTF-8 text)") from None
+
+
+def _lines(path):
+    """(line number, line) of a run file's non-empty lines that are not comments."""
+    return [(n, l.rstrip("\r")) for n, l in enumerate(_read_text(path).split("\n"), 1) if l.strip() and not l.startswith("#")]
+
+
 def _read_table(path, required=()):
     """A numeric CSV (header, then rows) as dict name -> float64 array; a text column
     (``status``) as an array of str. Raises ViewError naming the file and line."""
-    if not os.path.isfile(path):
-        raise ViewError(f"{path}: missing")
-    with open(path) as f:
-        lines = [(n, l.rstrip("\r\n")) for n, l in enumerate(f, 1) if l.strip() and not l.startswith("#")]
+    lines = _lines(path)
     if not lines:
         raise ViewError(f"{path}: empty file (no header)")
     header = [c.strip() for c in lines[0][1].split(",")]
+    if len(set(header)) != len(header):
+        raise ViewError(f"{path}:{lines[0][0]}: a column name appears twice in the header")
     if len(lines) < 2:
         raise ViewError(f"{path}: a header but no rows")
     cells = []
@@ -96,13 +135,17 @@ def _is_float(text):
 
 
 def _read_json(path):
-    if not os.path.isfile(path):
-        raise ViewError(f"{path}: missing")
+    text = _read_text(path)
     try:
-        with open(path) as f:
-            return json.load(f)
+        return json.loads(text, parse_constant=lambda c: _not_finite(path, c))
     except json.JSONDecodeError as e:
         raise ViewError(f"{path}:{e.lineno}: not valid JSON ({e.msg})") from None
+    except RecursionError:
+        raise ViewError(f"{path}: not valid JSON (nested too deeply)") from None
+
+
+def _not_finite(path, constant):
+    raise ViewError(f"{path}: {constant} is not a JSON number (run files hold finite numbers)")
 
 
 def _field(d, key, path, kind):
@@ -152,12 +195,16 @@ def read_geometry(path):
     nodes = _field(g, "nodes", path, "list")
     if not nodes:
         raise ViewError(f"{path}: nodes: empty")
+    if len(nodes) > MAX_NODES:
+        raise ViewError(f"{path}: nodes: {len(nodes)}, above the limit of {MAX_NODES}")
     for i, n in enumerate(nodes):
         k = _field(n, "module", f"{path}: nodes[{i}]", "number")
         s = _field(n, "s", f"{path}: nodes[{i}]", "number")
         if k != int(k) or not 1 <= k <= robot.nq or not 0 <= s <= robot.modules[int(k) - 1].length * (1 + 1e-12):
             raise ViewError(f"{path}: nodes[{i}]: module {k}, s {s} m is not on the robot")
     state = _field(g, "state", path, "list")
+    if not all(isinstance(c, str) for c in state):
+        raise ViewError(f"{path}: state: expected column names, got {json.dumps(state)[:60]}")
     if len(state) != robot.nq:
         raise ViewError(f"{path}: state: {len(state)} columns for a robot of {robot.nq} modules")
 
@@ -181,16 +228,16 @@ def detect(run_dir):
     "response". Raises ViewError when there is none."""
     if not os.path.isdir(run_dir):
         raise ViewError(f"{run_dir}: not a folder")
-    if os.path.isfile(os.path.join(run_dir, "comparison.csv")):
+    if os.path.exists(os.path.join(run_dir, "comparison.csv")):
         if not os.path.isdir(os.path.join(run_dir, "runs")):
             raise ViewError(f"{run_dir}: comparison.csv without its runs/ folder")
         return "compare"
-    if os.path.isfile(os.path.join(run_dir, "static.csv")):
+    if os.path.exists(os.path.join(run_dir, "static.csv")):
         return "static"
     ts = os.path.join(run_dir, "timeseries.csv")
-    if os.path.isfile(ts):
-        with open(ts) as f:
-            header = f.readline().strip().split(",")
+    if os.path.exists(ts):
+        lines = _lines(ts)
+        header = lines[0][1].strip().split(",") if lines else []
         return "tracking" if "tip_x_d" in header else "closed_loop" if "theta1_d" in header else "response"
     raise ViewError(f"{run_dir}: no run here (expected timeseries.csv, static.csv or comparison.csv)")
 
@@ -249,6 +296,11 @@ def encode_frames(P, R):
             "positions": _b64(ints.tobytes()), "quaternions": _b64(quats.tobytes())}
 
 
+def _frame_budget(geometry, max_frames):
+    """max_frames, lowered so that frames x nodes stays within MAX_NODE_FRAMES."""
+    return max(2, min(max_frames, MAX_NODE_FRAMES // len(geometry["nodes"])))
+
+
 def frame_samples(n, max_frames):
     """The sample indices that get a 3D frame: all when n <= max_frames, else every m-th
     (m the smallest stride that fits) and always the last."""
@@ -302,7 +354,7 @@ def _time_run(run_dir, label, group, max_frames):
     keep += [f"theta{k}_d" for k in range(1, nq + 1) if f"theta{k}_d" in cols]
     keep += [f"F{c}" for c in cables if f"F{c}" in cols]
     keep += [c for c in ("tip_x_d", "tip_y_d", "tip_z_d") if c in cols]
-    idx = frame_samples(len(t), max_frames)
+    idx = frame_samples(len(t), _frame_budget(geometry, max_frames))
     P, R = node_frames(robot, geometry, Q[idx])
     run = {"label": label, "group": group, "x": "t", "x_label": "t", "x_unit": "s",
            "columns": {c: encode_f64(cols[c]) for c in dict.fromkeys(keep)}, "samples": int(len(t)),
@@ -328,7 +380,7 @@ def _static_run(run_dir, max_frames):
     for c in geometry["cables"]:
         cols[f"F{c['name']}"] = F if c["name"] in swept else np.zeros_like(F)
     Q = np.column_stack([cols[c] for c in state])
-    idx = frame_samples(len(F), max_frames)
+    idx = frame_samples(len(F), _frame_budget(geometry, max_frames))
     P, R = node_frames(robot, geometry, Q[idx])
     cables = [c["name"] for c in geometry["cables"]]
     keep = ["tension", "tip_x", "tip_y", "tip_z", *state, *[f"F{c}" for c in cables]]
@@ -345,9 +397,7 @@ def _static_run(run_dir, max_frames):
 
 def _compare_runs(run_dir, max_frames):
     path = os.path.join(run_dir, "comparison.csv")
-    with open(path) as f:
-        lines = [(n, [c.strip() for c in l.rstrip("\r\n").split(",")])
-                 for n, l in enumerate(f, 1) if l.strip() and not l.startswith("#")]
+    lines = [(n, [c.strip() for c in l.split(",")]) for n, l in _lines(path)]
     if len(lines) < 2:
         raise ViewError(f"{path}: no rows")
     header = lines[0][1]
@@ -358,14 +408,14 @@ def _compare_runs(run_dir, max_frames):
     for n, row in lines[1:]:
         if len(row) != len(header):
             raise ViewError(f"{path}:{n}: expected {len(header)} values (as in the header), got {len(row)}")
+        for name in (row[ci], row[si]):  # folder names under runs/: never a way out of it
+            if name in ("", ".", "..") or "/" in name or "\\" in name or "\0" in name:
+                raise ViewError(f"{path}:{n}: '{name}' is not a run's folder name")
         pairs.append((row[ci], row[si]))
     counts = []
     for c, s in pairs:
         ts = os.path.join(run_dir, "runs", c, s, "timeseries.csv")
-        if not os.path.isfile(ts):
-            raise ViewError(f"{ts}: missing")
-        with open(ts) as f:
-            counts.append(sum(1 for l in f if l.strip() and not l.startswith("#")) - 1)
+        counts.append(len(_lines(ts)) - 1)
     # The frame budget is shared by all runs of the file, in proportion to their samples.
     total = sum(counts)
     budgets = [n if total <= max_frames else max(2, max_frames * n // total) for n in counts]
@@ -375,8 +425,8 @@ def _compare_runs(run_dir, max_frames):
 def page_data(run_dir, max_frames=DEFAULT_MAX_FRAMES):
     """Everything the page shows, as a JSON-able dict (runs with their layouts, encoded
     columns and frames)."""
-    if not isinstance(max_frames, int) or max_frames < 2:
-        raise ViewError(f"--max-frames: need an integer >= 2, got {max_frames}")
+    if not isinstance(max_frames, int) or isinstance(max_frames, bool) or not 2 <= max_frames <= MAX_FRAMES_LIMIT:
+        raise ViewError(f"--max-frames: need a whole number in 2..{MAX_FRAMES_LIMIT}, got {max_frames}")
     kind = detect(run_dir)
     if kind == "compare":
         runs = _compare_runs(run_dir, max_frames)
@@ -386,8 +436,11 @@ def page_data(run_dir, max_frames=DEFAULT_MAX_FRAMES):
         runs = [_time_run(run_dir, os.path.basename(os.path.normpath(run_dir)), "", max_frames)]
     summary = os.path.join(run_dir, "summary.json")
     status = None
-    if kind in ("response", "closed_loop", "tracking") and os.path.isfile(summary):
-        status = _read_json(summary).get("status")
+    if kind in ("response", "closed_loop", "tracking") and os.path.exists(summary):
+        s = _read_json(summary)
+        status = s.get("status") if isinstance(s, dict) else None
+        if not isinstance(status, (str, type(None))):
+            raise ViewError(f"{summary}: status: expected a text, got {json.dumps(status)[:60]}")
     # One copy of each distinct layout; runs refer to it by index.
     geometries = []
     for r in runs:
@@ -451,12 +504,37 @@ def _write_atomically(path, text):
         raise
 
 
+def check_out(out):
+    """The page's file name must be usable before any work: not empty, not a folder, a
+    device or another special file (only a regular file is replaced), in an existing folder
+    or one that can be made. Raises ViewError."""
+    if not out:
+        raise ViewError("--out: an empty file name")
+    if out.endswith(os.sep) or os.path.isdir(out):
+        raise ViewError(f"--out {out}: a folder, not a file name")
+    if os.path.lexists(out) and not stat.S_ISREG(os.lstat(out).st_mode):
+        raise ViewError(f"--out {out}: exists and is not a regular file (only a regular file is replaced)")
+    folder = os.path.dirname(os.path.abspath(out))
+    probe = folder
+    while not os.path.lexists(probe):  # the nearest existing ancestor must be a folder we can write in
+        probe = os.path.dirname(probe)
+    try:
+        if not os.path.isdir(probe):
+            raise NotADirectoryError(f"{probe} is not a folder")
+        os.rmdir(tempfile.mkdtemp(prefix=".cdcr-view-probe.", dir=probe))  # permissions, read-only or pseudo file systems
+    except OSError as e:
+        raise ViewError(f"--out {out}: cannot create a file in {folder} ({e.strerror or e})") from None
+
+
 def view(run_dir, out=None, max_frames=DEFAULT_MAX_FRAMES):
     """Writes the viewer of ``run_dir`` to ``out`` (default RUN_DIR/view.html) and returns
-    its path. Raises ViewError (a ValueError) for a missing or malformed run folder, before
-    anything is written."""
+    its path. Raises ViewError (a ValueError) for a missing or malformed run folder or an
+    unusable ``out``, before anything is written."""
     run_dir = os.fspath(run_dir)
+    if not run_dir:
+        raise ViewError("run_dir: an empty folder name")
     out = os.fspath(out) if out is not None else os.path.join(run_dir, "view.html")
+    check_out(out)
     page = render_html(page_data(run_dir, max_frames))
     _write_atomically(out, page)
     return out
@@ -470,10 +548,9 @@ def main(argv=None):
                    help=f"most 3D frames in the file (default {DEFAULT_MAX_FRAMES})")
     a = p.parse_args(argv)
     try:
-        try:
-            max_frames = int(a.max_frames)
-        except ValueError:
-            raise ViewError(f"--max-frames: need an integer >= 2, got '{a.max_frames}'") from None
+        if not re.fullmatch(r"[0-9]{1,12}", a.max_frames):
+            raise ViewError(f"--max-frames: need a whole number in 2..{MAX_FRAMES_LIMIT}, got '{a.max_frames}'")
+        max_frames = int(a.max_frames)
         path = view(a.run_dir, a.out, max_frames)
     except ViewError as e:
         print(f"cdcr: view: {e}", file=sys.stderr)

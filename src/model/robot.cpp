@@ -31,6 +31,7 @@ void Robot::validate() const {
   for (int c = 0; c < 3; ++c)
     if (!std::isfinite(gravity[c])) fail(fmt::format("gravity[{}]", c), gravity[c], "must be finite [m/s^2]");
 
+  double sheets = 0.0;  // of modules 0..k
   for (std::size_t k = 0; k < modules.size(); ++k) {
     const Module& m = modules[k];
     const std::string p = fmt::format("modules[{}].", k);
@@ -52,6 +53,9 @@ void Robot::validate() const {
     requirePositive(p + "cable_distance", m.cable_distance, "m");
     const SheetSpec& sh = m.sheets;
     if (sh.count < 0) fail(p + "sheets.count", sh.count, "must be an integer >= 0");
+    sheets += sh.count;
+    limits::require(p + "sheets.count", sheets, limits::kSheets,
+                    k == 0 ? std::string("the number of sheets") : fmt::format("the number of sheets of modules[0..{}]", k));
     if (sh.count > 0) {
       requirePositive(p + "sheets.mass", sh.mass, "kg");
       for (int a = 0; a < 3; ++a) requireNonNegative(p + "sheets." + axes[a], sh.inertia[a], "kg m^2");
@@ -78,6 +82,10 @@ void Robot::validate() const {
   }
   if (model.segments < 1) fail("model.segments", model.segments, "must be an integer >= 1");
   if (model.segments > 4096) fail("model.segments", model.segments, "must be <= 4096 (the largest supported resolution)");
+  if (model.type == ModelType::pcc)
+    limits::require("model.segments", static_cast<double>(model.segments) * static_cast<double>(modules.size()),
+                    limits::kCoordinates,
+                    fmt::format("{} segments x {} modules: the pcc model's coordinates", model.segments, modules.size()));
   if (model.mass_distribution == MassDistribution::sheets)
     for (std::size_t k = 0; k < modules.size(); ++k)
       if (modules[k].sheets.count == 0)

@@ -82,7 +82,7 @@ Equilibrium solveEquilibrium(Plant& plant, const Eigen::VectorXd& Q, const Eigen
     throw std::invalid_argument(fmt::format("solveEquilibrium: expected {} values for Q and the guess", n));
   double length = 0;
   for (const Module& m : plant.robot().modules) length += m.length;
-  const double tol = opt.tolerance * std::max({1.0, Q.cwiseAbs().maxCoeff(), tip_force.norm() * length});
+  const double tol = opt.tolerance * std::max({1.0, Q.cwiseAbs().maxCoeff(), tip_force.stableNorm() * length});
   return newtonEquilibrium(
       [&](const Eigen::VectorXd& q) -> Eigen::VectorXd { return plant.potentialForces(q, tip_force) - Q; },
       [&](const Eigen::VectorXd& q) -> Eigen::MatrixXd { return plant.stiffnessMatrix(q, tip_force); }, guess, tol, opt);

@@ -115,7 +115,7 @@ TEST(CliHardening, UnusableOutFoldersAreRefusedBeforeAnyWork) {
   fs::create_directories(dir);
   std::ofstream(dir + "/a_file") << "x";
   const std::pair<std::string, std::string> outs[] = {
-      {"''", "--out '': empty"}, {dir + "/a_file", "a file, not a folder"}, {"/dev/null", "a device"}, {"/proc/x", "cannot create"}};
+      {"''", "--out: an empty value"}, {dir + "/a_file", "a file, not a folder"}, {"/dev/null", "a device"}, {"/proc/x", "cannot create"}};
   const std::string cmds[] = {
       "simulate " + kPaper + "fig7a_step_cable11.yaml",
       "static --cables 1_1 --tension 0:1:1",
@@ -181,7 +181,7 @@ TEST(CliHardening, MessagesAreOneClearLine) {
   const std::string f = kPaper + "fig7a_step_cable11.yaml --out " + out;
   expectExit("tune " + kPaper + "tune_opid.yaml --out " + out + " --threads -1", 2, "--threads: must be >= 0, got -1");
   expectExit("tune " + kPaper + "tune_opid.yaml --out " + out + " --threads x", 2, "--threads: expected a whole number, got 'x'");
-  expectExit("simulate " + f + " --duration ''", 2, "--duration: expected a number, got nothing");
+  expectExit("simulate " + f + " --duration ''", 2, "--duration: an empty value");
   expectExit("simulate " + f + " --duration 1e999", 2, "--duration: expected a finite number, got 1e999");
   expectExit("simulate " + f + " --dt-out abc", 2, "--dt-out: expected a number, got 'abc'");
   expectExit("simulate " + f + " --set duration.=1", 2, "--set duration.: empty key in the path");

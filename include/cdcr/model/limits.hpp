@@ -11,6 +11,11 @@ namespace cdcr::limits {
 
 /// Modules of a robot: Data holds N dM/dq_k matrices of N x N, i.e. N^3 numbers (8 MB at 100).
 inline constexpr int kModules = 100;
+/// Coordinates of the pcc model (modules x model.segments): its workspace holds a few dense
+/// S x S matrices (M, dK/dq, the Cholesky factor; 0.4 GB at 4096) and every solve costs S^3/3.
+inline constexpr int kCoordinates = 4096;
+/// Sheets of a robot (the sum of every module's sheets.count): the pcc model's bodies.
+inline constexpr int kSheets = 100000;
 /// Values (samples x columns) of a run's time series, held in memory and written as CSV:
 /// 400 MB as doubles, about 1.2 GB as text (a 1000 s closed loop at 1 ms holds 2.8e7).
 inline constexpr double kOutputValues = 5e7;

@@ -1,0 +1,11 @@
+# 2 modules x 4096 segments: 8192 coordinates, beyond the pcc workspace's limit of 4096
+name: huge
+model: {type: pcc, segments: 4096}
+module_defaults:
+  length: 0.09
+  mass: 0.02621
+  inertia_x: 1.757e-7
+  inertia_y: 1.7313e-7
+  bending_stiffness: 0.163594
+  cable_distance: 0.046
+modules: [{plane_angle_deg: 0}, {plane_angle_deg: 90}]
