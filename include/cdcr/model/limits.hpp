@@ -12,7 +12,7 @@ namespace cdcr::limits {
 /// Modules of a robot: Data holds N dM/dq_k matrices of N x N, i.e. N^3 numbers (8 MB at 100).
 inline constexpr int kModules = 100;
 /// Coordinates of the pcc model (modules x model.segments): its workspace holds a few dense
-/// S x S matrices (M, dK/dq, the Cholesky factor; 0.4 GB at 4096) and every solve costs S^3/3.
+/// S x S matrices (M, dK/dq, the Cholesky factor; 0.7 GB measured at 4096) and every solve costs S^3/3.
 inline constexpr int kCoordinates = 4096;
 /// Sheets of a robot (the sum of every module's sheets.count): the pcc model's bodies.
 inline constexpr int kSheets = 100000;
