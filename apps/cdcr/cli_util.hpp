@@ -44,6 +44,9 @@ std::string warningCount(const std::vector<std::string>& warnings);
 /// build's package (bin/../python) first on PYTHONPATH; an installed cdcr, which has no such
 /// folder next to it, leaves the interpreter to find the installed package.
 void useBuildTreePythonPackage();
+/// Every option and argument given on the command line of `sub` has a value: an empty one
+/// (`--tip-force ''`, `--out ''`) is a UsageError naming it, never taken as "not given".
+void rejectEmptyValues(const CLI::App& sub);
 
 /// --robot FILE / --preset NAME on a subcommand.
 struct RobotOptions {

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   CLI::App app{"cdcr: modelling, simulation and control of cable-driven continuum robots"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("cdcr ") + cdcr::kVersion);
+  app.option_defaults()->disable_flag_override();  // a flag takes no value: --json=3 is an error
   const std::vector<Command> commands = {addEvalCommand(app), addInfoCommand(app), addSimulateCommand(app), addStaticCommand(app),
                                           addCalibrateCommand(app), addCompareCommand(app), addTuneCommand(app),
                                           addPlotCommand(app), addTrackCommand(app), addVerifyCommand(app), addViewCommand(app)};
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   try {
     for (const Command& c : commands)
       if (c.app->parsed()) {
+        rejectEmptyValues(*c.app);
         armStop(c.app->get_name());  // tune, compare, track stop cleanly; the others end at a signal
         return c.run();
       }
