@@ -22,10 +22,10 @@ build: deps
 	@cmake --build $(BUILD) -j$(JOBS)
 
 # All tests: the optimised build, then the same suite under AddressSanitizer + UBSan
-# (-g1: line tables, so every report names file and line, at less compile time than -g), then
-# a few seconds of every fuzz target (libFuzzer, clang). (`make format-check` and `make tidy`
-# are separate: see docs/testing.md, "Static checks".)
-test: test-release test-sanitize test-fuzz
+# (-g1: line tables, so every report names file and line, at less compile time than -g); both
+# replay every fuzz seed and stored finding. The libFuzzer runs (`make test-fuzz`, clang) and
+# `make format-check` / `make tidy` are separate: docs/cli.md, "Fuzzing"; docs/testing.md.
+test: test-release test-sanitize
 
 test-release: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)

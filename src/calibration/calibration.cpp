@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <limits>
+#include <memory>
 #include <cmath>
 #include <stdexcept>
 #include <unsupported/Eigen/NonLinearOptimization>
@@ -13,6 +14,7 @@
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
 #include "cdcr/kinematics/model_range.hpp"
+#include "cdcr/plant/plant.hpp"
 #include "cdcr/statics/equilibrium.hpp"
 
 namespace cdcr {
@@ -88,8 +90,52 @@ struct Problem {
     }
   }
 
+  // A resolved model (pcc): the residuals from the plant's statics, their Jacobian by central
+  // differences in the parameters (each a full re-solve of every measurement).
+  bool residualsOnPlant(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
+    Robot r;
+    Eigen::Vector3d offset;
+    apply(x, r, offset);
+    for (std::size_t i = 0; i < params.size(); ++i)
+      if (params[i].kind != Param::Kind::Offset && !(x[i] > 0)) return false;  // outside the physical domain
+    std::unique_ptr<Plant> plant;
+    try {
+      plant = makePlant(r);
+    } catch (const InvalidParameter&) {
+      return false;  // e.g. sheets heavier than a fitted mass
+    }
+    Eigen::VectorXd guess = Eigen::VectorXd::Zero(plant->nq()), theta(r.nq());
+    for (std::size_t m = 0; m < data.size(); ++m) {
+      const Equilibrium eq = solveEquilibrium(*plant, plant->inputMatrix() * data[m].tensions, Eigen::Vector3d::Zero(), guess);
+      if (!eq.converged) return false;
+      plant->moduleAngles(eq.q, theta);
+      if (!outsideModelRange(r, theta).empty()) return false;  // no equilibrium of the robot
+      f.segment<3>(3 * m) = plant->tipPosition(eq.q) + offset - data[m].tip;
+      if (!f.segment<3>(3 * m).allFinite()) return false;
+      guess = eq.q;
+    }
+    return true;
+  }
+  bool evaluateOnPlant(const Eigen::VectorXd& x, Eigen::VectorXd& f, Eigen::MatrixXd* J) const {
+    if (!residualsOnPlant(x, f)) return false;
+    if (!J) return true;
+    Eigen::VectorXd fp(f.size()), fm(f.size()), xp = x;
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      const double h = 1e-6 * std::max(std::abs(x[i]), params[static_cast<std::size_t>(i)].kind == Param::Kind::Offset ? 1e-3 : 1e-9);
+      xp[i] = x[i] + h;
+      const bool a = residualsOnPlant(xp, fp);
+      xp[i] = x[i] - h;
+      const bool b = residualsOnPlant(xp, fm);
+      xp[i] = x[i];
+      if (!a || !b) return false;
+      J->col(i) = (fp - fm) / (2 * h);
+    }
+    return J->allFinite();
+  }
+
   // Residuals (3 per measurement) and, if J != nullptr, their exact Jacobian.
   bool evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& f, Eigen::MatrixXd* J) const {
+    if (base.model.type != ModelType::cc) return evaluateOnPlant(x, f, J);
     Robot r;
     Eigen::Vector3d offset;
     apply(x, r, offset);
@@ -160,10 +206,10 @@ std::vector<std::string> calibrationParameterNames() {
 CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement>& data,
                             const std::vector<std::string>& names) {
   robot.validate();
-  // The fit's exact Jacobian is the cc model's (its parameters enter K in closed form); the cc
-  // and pcc statics agree to 0.06 mm on the paper's robot at 40 N (README).
-  if (robot.model.type != ModelType::cc)
-    throw InvalidParameter("model.type: calibration fits the cc model's parameters; got pcc (fit with model.type cc)");
+  // cc: the exact Jacobian of the closed forms; pcc: the plant's statics with central
+  // differences. The cosserat model has no plant in this version.
+  if (robot.model.type == ModelType::cosserat)
+    throw InvalidParameter("model.type", "calibration fits the cc or pcc model, got cosserat");
   const std::vector<Param> params = parseParams(robot, names);
   const int p = static_cast<int>(params.size()), m = 3 * static_cast<int>(data.size());
   if (m <= p) throw InvalidParameter("data", fmt::format("{} measurements give {} residuals, need more than {} parameters", data.size(), m, p));

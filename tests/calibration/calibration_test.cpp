@@ -9,6 +9,7 @@
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
 #include "cdcr/model/presets.hpp"
+#include "cdcr/plant/plant.hpp"
 #include "cdcr/statics/equilibrium.hpp"
 
 namespace cdcr {
@@ -113,6 +114,49 @@ TEST(Calibration, PerModuleStiffness) {
   ASSERT_TRUE(r.converged);
   EXPECT_NEAR(r.values[0], truth.modules[0].bending_stiffness, 1e-9);
   EXPECT_NEAR(r.values[1], truth.modules[1].bending_stiffness, 1e-9);
+}
+
+}  // namespace
+}  // namespace cdcr
+
+namespace cdcr {
+namespace {
+
+// The pcc model is fitted through the plant's statics (the Jacobian by central differences):
+// noise-free data of a known pcc robot give its parameters back.
+TEST(Calibration, RecoversKnownParametersOfThePccModel) {
+  Robot truth = presets::dcmCdcr();
+  truth.model.type = ModelType::pcc;
+  truth.model.segments = 4;
+  Robot nominal = truth;
+  for (Module& m : truth.modules) {
+    m.bending_stiffness *= 1.1;
+    m.mass *= 0.9;
+    m.sheets.mass *= 0.9;  // a fitted mass keeps the sheets' share of it
+  }
+  const Eigen::Vector3d offset(2e-3, -1e-3, 3e-3);
+  const auto plant = makePlant(truth);
+  std::vector<TipMeasurement> data;
+  for (int c : {0, 2})
+    for (double T = 5; T <= 30; T += 5) {
+      Eigen::VectorXd F = Eigen::VectorXd::Zero(4);
+      F[c] = T;
+      const Equilibrium eq = solveEquilibrium(*plant, plant->inputMatrix() * F, Eigen::Vector3d::Zero(), Eigen::VectorXd::Zero(plant->nq()));
+      ASSERT_TRUE(eq.converged);
+      data.push_back({F, plant->tipPosition(eq.q) + offset});
+    }
+  const CalibrationResult r = calibrate(nominal, data, {"bending_stiffness", "mass", "offset"});
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.values[0], truth.modules[0].bending_stiffness, 1e-7 * truth.modules[0].bending_stiffness);
+  EXPECT_NEAR(r.values[1], truth.modules[0].mass, 1e-6 * truth.modules[0].mass);
+  EXPECT_LT((r.offset - offset).norm(), 1e-9);
+  EXPECT_LT(r.rms, 1e-10);
+  EXPECT_EQ(r.robot.model.type, ModelType::pcc);
+  // The cc model fitted to the same data is off: the two models' statics differ under gravity.
+  Robot cc = nominal;
+  cc.model = ModelSpec{};
+  const CalibrationResult rc = calibrate(cc, data, {"bending_stiffness", "mass", "offset"});
+  EXPECT_GT(rc.rms, 10 * r.rms);
 }
 
 }  // namespace

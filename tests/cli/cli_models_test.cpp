@@ -150,14 +150,21 @@ TEST(CliModels, EvalGivesAnyModelsQuantitiesFromModuleAnglesOrCoordinates) {
   EXPECT_NE(d.err.find("6 coordinates"), std::string::npos) << d.err;
 }
 
-TEST(CliModels, CalibrationRefusesThePccModelNamingTheKey) {
+TEST(CliModels, CalibrationFitsThePccModelAndRefusesTheCosseratOne) {
+  const std::string bench = std::string(CDCR_SOURCE_DIR) + "/examples/calibration/bench_synthetic.csv";
   const std::string out = tempDir("calib_pcc");
-  const auto r = runCli("calibrate --data " + std::string(CDCR_SOURCE_DIR) + "/examples/calibration/bench_synthetic.csv " +
-                        "--robot " + writeFile("calib_pcc_robot", slurp(kRobot) + "model: {type: pcc, segments: 3}\n") +
-                        " --fit bending_stiffness --out " + out);
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("model.type"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out));
+  const auto r = runCli("calibrate --data " + bench + " --robot " +
+                        writeFile("calib_pcc_robot", slurp(kRobot) + "model: {type: pcc, segments: 3}\n") +
+                        " --fit bending_stiffness,offset --out " + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(out + "/robot.yaml").find("pcc"), std::string::npos);
+  const std::string out2 = tempDir("calib_cosserat");
+  const auto c = runCli("calibrate --data " + bench + " --robot " +
+                        writeFile("calib_cosserat_robot", slurp(kRobot) + "model: {type: cosserat}\n") +
+                        " --fit bending_stiffness --out " + out2);
+  EXPECT_EQ(c.code, 2) << c.err;
+  EXPECT_NE(c.err.find("model.type"), std::string::npos) << c.err;
+  EXPECT_FALSE(fs::exists(out2));
 }
 
 }  // namespace
