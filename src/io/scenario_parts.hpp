@@ -6,12 +6,17 @@
 
 #include "cdcr/control/controller.hpp"
 #include "cdcr/integration/integrator.hpp"
+#include "cdcr/model/robot.hpp"
 #include "yaml_util.hpp"
 
 namespace cdcr::io::detail {
 
 /// `parent[key]` as n numbers (one per module) at `path`.key, zeros if absent.
 Eigen::VectorXd vectorOr(const Ctx& ctx, const YAML::Node& parent, const char* key, const std::string& path, int n);
+
+/// The top-level `model:` of a scenario or tracking file, if present: the model `robot` runs
+/// (over its robot file's own choice), validated, errors located at the key.
+void applyModelKey(const Ctx& ctx, const YAML::Node& root, Robot& robot);
 
 /// The `integrator` block on top of `base`.
 IntegratorOptions parseIntegrator(const Ctx& ctx, const YAML::Node& ig, IntegratorOptions base);

@@ -149,6 +149,17 @@ IntegratorOptions parseIntegrator(const Ctx& ctx, const YAML::Node& ig, Integrat
   return out;
 }
 
+void applyModelKey(const Ctx& ctx, const YAML::Node& root, Robot& robot) {
+  const YAML::Node mdl = root["model"];
+  if (!mdl) return;
+  robot.model = modelFromYaml(mdl, ctx.source, "model", robot.model);
+  try {
+    robot.validate();
+  } catch (const InvalidParameter& e) {
+    ctx.fail(mdl, "model", e.what());
+  }
+}
+
 }  // namespace detail
 
 Robot robotFromScenarioNode(const YAML::Node& node, const std::string& source, const std::string& base_dir,
@@ -365,15 +376,7 @@ ScenarioFile parseScenarioFileYaml(const std::string& text_in, const std::string
   sc.name = root["name"] ? text(ctx, root["name"], "name") : fs::path(source).stem().string();
   if (!root["robot"]) ctx.fail(root, "robot", "missing (a preset name such as dcm-cdcr, {file: PATH} or a robot mapping)");
   sc.robot = robotFromScenarioNode(root["robot"], source, base_dir, "robot");
-  // `model:` in the scenario chooses the robot's model (over the robot file's own choice).
-  if (const YAML::Node mdl = root["model"]) {
-    sc.robot.model = modelFromYaml(mdl, source, "model", sc.robot.model);
-    try {
-      sc.robot.validate();
-    } catch (const InvalidParameter& e) {
-      ctx.fail(mdl, "model", e.what());
-    }
-  }
+  applyModelKey(ctx, root, sc.robot);
   const int n = sc.robot.nq();
 
   const YAML::Node init = root["initial"];

@@ -8,7 +8,6 @@
 
 #include "cdcr/control/sampled_controller.hpp"
 #include "cdcr/io/files.hpp"
-#include "cdcr/io/robot_yaml.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "cdcr/model/limits.hpp"
 #include "scenario_parts.hpp"
@@ -192,15 +191,7 @@ TrackFile parseTrackYaml(const std::string& text_in, const std::string& source, 
   sc.name = root["name"] ? text(ctx, root["name"], "name") : fs::path(source).stem().string();
   if (!root["robot"]) ctx.fail(root, "robot", "missing (a preset name such as dcm-cdcr, {file: PATH} or a robot mapping)");
   sc.robot = robotFromScenarioNode(root["robot"], source, base_dir, "robot");
-  // `model:` chooses the plant's model, as in a scenario file (the reference is planned on cc).
-  if (const YAML::Node mdl = root["model"]) {
-    sc.robot.model = modelFromYaml(mdl, source, "model", sc.robot.model);
-    try {
-      sc.robot.validate();
-    } catch (const InvalidParameter& e) {
-      ctx.fail(mdl, "model", e.what());
-    }
-  }
+  applyModelKey(ctx, root, sc.robot);  // the plant's model (the reference is planned on cc)
   const int n = sc.robot.nq();
   sc.inputs.ncables = sc.robot.ncables();
 
