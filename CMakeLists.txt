@@ -153,6 +153,7 @@ endif()
 # --- the command line (thin: parsing and printing only) --------------------------------
 add_executable(cdcr_cli
   apps/cdcr/main.cpp
+  apps/cdcr/app.cpp
   apps/cdcr/cli_util.cpp
   apps/cdcr/cmd_eval.cpp
   apps/cdcr/cmd_info.cpp
@@ -160,7 +161,7 @@ add_executable(cdcr_cli
   apps/cdcr/cmd_static.cpp
   apps/cdcr/cmd_calibrate.cpp
   apps/cdcr/cmd_compare.cpp
-  apps/cdcr/cmd_tune.cpp
+  apps/cdcr/cmd_tune_launch.cpp
   apps/cdcr/cmd_plot.cpp
   apps/cdcr/cmd_track.cpp
   apps/cdcr/cmd_verify.cpp
@@ -170,7 +171,13 @@ set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
 if(CDCR_UNITY_BUILD)
   set_target_properties(cdcr_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
 endif()
-target_link_libraries(cdcr_cli PRIVATE cdcr CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(cdcr_cli PRIVATE cdcr_core cdcr_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+# `cdcr tune` runs cdcr-tune next to it: only that executable loads pagmo2 and TBB (whose
+# start-up costs every other command tens of milliseconds and tens of MiB).
+add_executable(cdcr_tune_cli apps/cdcr/tune_main.cpp apps/cdcr/app.cpp apps/cdcr/cli_util.cpp apps/cdcr/cmd_tune.cpp)
+set_target_properties(cdcr_tune_cli PROPERTIES OUTPUT_NAME cdcr-tune)
+target_link_libraries(cdcr_tune_cli PRIVATE cdcr_tuning CLI11::CLI11)
+add_dependencies(cdcr_cli cdcr_tune_cli)
 
 if(CDCR_WITH_PYTHON)
   add_subdirectory(python)
@@ -213,5 +220,5 @@ configure_package_config_file(cmake/cdcrConfig.cmake.in ${CMAKE_CURRENT_BINARY_D
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cdcrConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cdcrConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cdcrConfigVersion.cmake
         DESTINATION ${CDCR_CMAKE_DIR})
-install(TARGETS cdcr_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS cdcr_cli cdcr_tune_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})

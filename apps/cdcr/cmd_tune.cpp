@@ -105,7 +105,7 @@ int runTune(const TuneOptions& o) {
 
 Command addTuneCommand(CLI::App& app) {
   auto o = std::make_shared<TuneOptions>();
-  CLI::App* sub = app.add_subcommand("tune", "Tune controller gains by PSO, CMA-ES, DE or NSGA-II (pagmo2) on closed-loop scenarios");
+  CLI::App* sub = app.add_subcommand("tune", kTuneDescription);
   sub->add_option("file", o->file, "Tuning file (YAML, see docs/tuning-file.md)")->required();
   sub->add_option("--out", o->out, "Output folder: best.json, run.json, history.csv, pareto.csv (NSGA-II), tuned/*.yaml, tuned_compare.yaml")
       ->required();

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <vector>
 
 namespace cdcr::cli {
 
@@ -19,10 +20,17 @@ Command addSimulateCommand(CLI::App& app);
 Command addStaticCommand(CLI::App& app);
 Command addCalibrateCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
-Command addTuneCommand(CLI::App& app);
+Command addTuneCommand(CLI::App& app);   // in cdcr-tune (tune_main.cpp)
+Command addTuneLauncher(CLI::App& app);  // in cdcr: `cdcr tune` runs cdcr-tune
+inline constexpr const char* kTuneDescription =
+    "Tune controller gains by PSO, CMA-ES, DE or NSGA-II (pagmo2) on closed-loop scenarios";
 Command addPlotCommand(CLI::App& app);
 Command addTrackCommand(CLI::App& app);
 Command addVerifyCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app);
+
+/// Parses the command line into one of `commands` and runs it: help, version, usage errors
+/// (exit 2), bad input (exit 2) and failures (exit 1) handled alike in every executable.
+int runApp(CLI::App& app, const std::vector<Command>& commands, int argc, char** argv);
 
 }  // namespace cdcr::cli

@@ -1,7 +1,7 @@
 // cdcr: the command line of the toolkit. Thin: it parses arguments, calls the library and
-// prints; no physics lives here. Exit codes: 0 ok, 1 run failed, 2 bad input.
+// prints; no physics lives here. Exit codes: 0 ok, 1 run failed, 2 bad input. `cdcr tune`
+// runs the executable cdcr-tune (tune_main.cpp), the one that loads pagmo2 and TBB.
 #include <CLI/CLI.hpp>
-#include <iostream>
 #include <vector>
 #include <string>
 
@@ -15,35 +15,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("cdcr ") + cdcr::kVersion);
   const std::vector<Command> commands = {addEvalCommand(app), addInfoCommand(app), addSimulateCommand(app), addStaticCommand(app),
-                                          addCalibrateCommand(app), addCompareCommand(app), addTuneCommand(app),
+                                          addCalibrateCommand(app), addCompareCommand(app), addTuneLauncher(app),
                                           addPlotCommand(app), addTrackCommand(app), addVerifyCommand(app), addViewCommand(app)};
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::string what = e.what();
-    if (const auto nl = what.find('\n'); nl != std::string::npos) what.resize(nl);
-    std::cerr << "cdcr: " << what << " (see cdcr --help)\n";
-    return kUsage;
-  }
-  try {
-    for (const Command& c : commands)
-      if (c.app->parsed()) return c.run();
-  } catch (const UsageError& e) {
-    std::cerr << "cdcr: " << e.what() << "\n";
-    return kUsage;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "cdcr: " << e.what() << "\n";
-    return kUsage;
-  } catch (const std::exception& e) {
-    std::cerr << "cdcr: error: " << e.what() << "\n";
-    return kFailure;
-  }
-  return kUsage;
+  return runApp(app, commands, argc, argv);
 }

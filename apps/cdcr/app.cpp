@@ -1,0 +1,42 @@
+// runApp: the parsing, dispatch and exit codes shared by the cdcr executables (cdcr, and
+// cdcr-tune behind `cdcr tune`).
+#include <iostream>
+#include <string>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+
+namespace cdcr::cli {
+
+int runApp(CLI::App& app, const std::vector<Command>& commands, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    if (const auto nl = what.find('\n'); nl != std::string::npos) what.resize(nl);
+    std::cerr << "cdcr: " << what << " (see cdcr --help)\n";
+    return kUsage;
+  }
+  try {
+    for (const Command& c : commands)
+      if (c.app->parsed()) return c.run();
+  } catch (const UsageError& e) {
+    std::cerr << "cdcr: " << e.what() << "\n";
+    return kUsage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "cdcr: " << e.what() << "\n";
+    return kUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "cdcr: error: " << e.what() << "\n";
+    return kFailure;
+  }
+  return kUsage;
+}
+
+}  // namespace cdcr::cli

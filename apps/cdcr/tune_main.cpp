@@ -1,0 +1,20 @@
+// cdcr-tune: the `cdcr tune` command (cmd_tune.cpp) as its own executable, the only one
+// linked with the tuning component (pagmo2, TBB), so that no other command pays for
+// loading them. `cdcr tune ARGS` runs `cdcr-tune tune ARGS` (cmd_tune_launch.cpp); it
+// parses, runs and exits exactly as the other commands do (runApp).
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "cdcr/version.hpp"
+#include "cli_util.hpp"
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace cdcr::cli;
+  CLI::App app{"cdcr: modelling, simulation and control of cable-driven continuum robots"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("cdcr ") + cdcr::kVersion);
+  const std::vector<Command> commands = {addTuneCommand(app)};
+  return runApp(app, commands, argc, argv);
+}
