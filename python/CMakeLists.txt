@@ -25,17 +25,24 @@ add_custom_command(
 
 pybind11_add_module(_cdcr
   src/module.cpp
+  src/helpers.cpp
   src/bind_model.cpp
   src/bind_kinematics.cpp
   src/bind_dynamics.cpp
   src/bind_simulation.cpp
   src/bind_control.cpp
   src/bind_statics.cpp
-  src/bind_tuning.cpp
   src/bind_trajectory.cpp
   ${doc_header})
 target_include_directories(_cdcr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(_cdcr PRIVATE cdcr)
+target_link_libraries(_cdcr PRIVATE cdcr_core cdcr_io)
+# cdcr._tuning: the tuning bindings on their own, so that `import cdcr` does not load pagmo2
+# and TBB (tens of milliseconds and MiB) until cdcr.tune or cdcr.evaluate_candidate runs.
+pybind11_add_module(_tuning src/tuning_module.cpp src/bind_tuning.cpp src/helpers.cpp)
+target_include_directories(_tuning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(_tuning PRIVATE cdcr_tuning)
+set_target_properties(_tuning PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
+add_dependencies(_tuning _cdcr)  # after _cdcr, which generates the docstrings header
 if(CDCR_UNITY_BUILD)
   set_target_properties(_cdcr PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
 endif()
@@ -54,7 +61,7 @@ endforeach()
 add_custom_target(cdcr_python_files ALL DEPENDS ${py_outputs})
 add_dependencies(_cdcr cdcr_python_files)
 # `python` builds everything the package needs.
-add_custom_target(python DEPENDS _cdcr cdcr_python_files)
+add_custom_target(python DEPENDS _cdcr _tuning cdcr_python_files)
 
 # `cmake --install`: the package (the extension, the Python files and the viewer's script) into the interpreter's
 # site directory under the installation prefix, found at install time so that
@@ -71,7 +78,7 @@ install(CODE "
     set(site \"\${CMAKE_INSTALL_PREFIX}/\${site}\")
   endif()
   file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE FILE FILES ${cdcr_py_sources})
-  file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE SHARED_LIBRARY FILES \"$<TARGET_FILE:_cdcr>\")
+  file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE SHARED_LIBRARY FILES \"$<TARGET_FILE:_cdcr>\" \"$<TARGET_FILE:_tuning>\")
   if(EXISTS \"${pkg_dir}/viewer.js\")   # the viewer's page script, when this build made it
     file(INSTALL DESTINATION \"\${site}/cdcr\" TYPE FILE FILES \"${pkg_dir}/viewer.js\")
   endif()

@@ -113,7 +113,8 @@ def tune(path, overrides=()):
     evaluations, best_cost, mean_cost, wall_time_s), ``pareto`` (pareto.csv likewise, NSGA-II;
     else empty) and ``wall_time`` [s]. ``overrides`` are ``key.path=value`` strings (as --set).
     Releases the GIL while the swarm runs."""
-    d = _cdcr._tune(_os.fspath(path), list(overrides))
+    from . import _tuning  # pagmo2 and TBB: loaded only when tuning
+    d = _tuning._tune(_os.fspath(path), list(overrides))
     return {"best": _json.loads(d["best_json"]), "history": _csv_columns(d["history_csv"]),
             "pareto": _csv_columns(d["pareto_csv"]), "wall_time": d["wall_time"]}
 
@@ -122,7 +123,8 @@ def evaluate_candidate(path, values, overrides=()):
     """The cost of one candidate of a tuning file: ``values`` in the order of its
     ``parameters``. Returns ``cost``, ``parameters`` and per-scenario ``scenarios`` (status,
     cost, ITAE, IAE, ISE, ITSE, control_effort, peak_tension). Releases the GIL."""
-    return _cdcr._evaluate_candidate(_os.fspath(path), [float(v) for v in values], list(overrides))
+    from . import _tuning
+    return _tuning._evaluate_candidate(_os.fspath(path), [float(v) for v in values], list(overrides))
 
 
 def track(path, overrides=()):

@@ -1,4 +1,6 @@
-// Entry point of the compiled extension cdcr._cdcr (see bindings.hpp).
+// Entry point of the compiled extension cdcr._cdcr (see bindings.hpp). The tuning
+// bindings are the separate extension cdcr._tuning (tuning_module.cpp), imported when first
+// used, so that `import cdcr` does not load pagmo2 and TBB.
 #include "bindings.hpp"
 #include "cdcr/version.hpp"
 
@@ -16,28 +18,5 @@ PYBIND11_MODULE(_cdcr, m) {
   cdcr::python::bindSimulation(m);
   cdcr::python::bindControl(m);
   cdcr::python::bindStatics(m);
-  cdcr::python::bindTuning(m);
   cdcr::python::bindTrajectory(m);
 }
-
-namespace cdcr::python {
-
-py::dict tableToDict(const Table& table) {
-  py::dict d;
-  const Eigen::Index n = table.values.rows();
-  for (std::size_t j = 0; j < table.names.size(); ++j) {
-    py::array_t<double> a(n);
-    auto w = a.mutable_unchecked<1>();
-    for (Eigen::Index i = 0; i < n; ++i) w(i) = table.values(i, static_cast<Eigen::Index>(j));
-    d[py::str(table.names[j])] = a;
-  }
-  return d;
-}
-
-void checkSize(const char* what, Eigen::Index size, Eigen::Index n) {
-  if (size != n)
-    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(n) + " values, got " +
-                                std::to_string(size));
-}
-
-}  // namespace cdcr::python

@@ -1,0 +1,24 @@
+// Conversions shared by the extensions _cdcr and _tuning (declared in bindings.hpp).
+#include "bindings.hpp"
+
+namespace cdcr::python {
+
+py::dict tableToDict(const Table& table) {
+  py::dict d;
+  const Eigen::Index n = table.values.rows();
+  for (std::size_t j = 0; j < table.names.size(); ++j) {
+    py::array_t<double> a(n);
+    auto w = a.mutable_unchecked<1>();
+    for (Eigen::Index i = 0; i < n; ++i) w(i) = table.values(i, static_cast<Eigen::Index>(j));
+    d[py::str(table.names[j])] = a;
+  }
+  return d;
+}
+
+void checkSize(const char* what, Eigen::Index size, Eigen::Index n) {
+  if (size != n)
+    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(n) + " values, got " +
+                                std::to_string(size));
+}
+
+}  // namespace cdcr::python
