@@ -1,0 +1,23 @@
+// cdcr-tune: the `cdcr tune` command (cmd_tune.cpp) as its own executable, the only one
+// linked with the tuning component (pagmo2, TBB), so that no other command pays for
+// loading them. `cdcr tune ARGS` runs `cdcr-tune tune ARGS` (cmd_tune_launch.cpp); it
+// parses, runs and exits exactly as the other commands do (runApp).
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "cdcr/version.hpp"
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "signals.hpp"
+
+int main(int argc, char** argv) {
+  using namespace cdcr::cli;
+  installStopHandlers();  // first: a SIGINT/SIGTERM in the first milliseconds is not lost
+  CLI::App app{"cdcr: modelling, simulation and control of cable-driven continuum robots"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("cdcr ") + cdcr::kVersion);
+  app.option_defaults()->disable_flag_override();  // a flag takes no value: --json=3 is an error
+  const std::vector<Command> commands = {addTuneCommand(app)};
+  return runApp(app, commands, argc, argv);
+}
