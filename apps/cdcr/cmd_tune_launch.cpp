@@ -11,6 +11,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "signals.hpp"
 
 namespace cdcr::cli {
 
@@ -30,7 +31,9 @@ Command addTuneLauncher(CLI::App& app) {
             for (std::string& a : args) argv.push_back(a.data());
             argv.push_back(nullptr);
             std::cout.flush();
+            holdStopSignalsForExec();  // a Ctrl-C from here on reaches cdcr-tune's handler
             if (!ec) ::execv(tuner.c_str(), argv.data());
+            releaseStopSignals();
             std::cerr << fmt::format("cdcr: tune: cannot run {} (it is installed next to cdcr)\n", tuner.string());
             return static_cast<int>(kFailure);
           }};

@@ -28,6 +28,29 @@ void installStopHandlers() {
   // Also when inherited as ignored: a shell starts background jobs with SIGINT ignored, yet
   // `kill -INT` to such a job must stop it cleanly.
   for (int sig : {SIGINT, SIGTERM}) sigaction(sig, &action, nullptr);
+  releaseStopSignals();
+}
+
+namespace {
+sigset_t stopSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
+}
+}  // namespace
+
+void holdStopSignalsForExec() {
+  const sigset_t set = stopSignals();
+  sigprocmask(SIG_BLOCK, &set, nullptr);
+  // Blocked, a raised signal stays pending, and pending signals survive execve.
+  if (const int sig = g_signal.load()) std::raise(sig);
+}
+
+void releaseStopSignals() {
+  const sigset_t set = stopSignals();
+  sigprocmask(SIG_UNBLOCK, &set, nullptr);
 }
 
 void armStop(const std::string& command) {

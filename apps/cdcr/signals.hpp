@@ -12,8 +12,15 @@
 
 namespace cdcr::cli {
 
-/// Installs the handlers (once, first thing in main).
+/// Installs the handlers (once, first thing in main), then unblocks both signals: one that
+/// came before the process replaced itself (holdStopSignalsForExec) is delivered now.
 void installStopHandlers();
+
+/// Just before an exec (cdcr tune runs cdcr-tune): blocks both signals, and re-raises one
+/// already caught, so that it stays pending across the exec and reaches the new program's
+/// handler instead of being lost. releaseStopSignals() undoes the block if the exec fails.
+void holdStopSignalsForExec();
+void releaseStopSignals();
 
 /// Called with the parsed command's name before it runs: tune, compare and track keep the
 /// clean stop; any other command ends now if a signal came, and at any later one.

@@ -270,9 +270,15 @@ TEST(CliHardening, SigtermStopsTrackCompareAndTuneCleanly) {
     std::string file;  // written on a clean stop
   };
   const std::string base = fresh("sig");
+  // A comparison of runs long enough (200 s each) that the signal always arrives mid-study,
+  // however fast the machine.
+  fs::create_directories(base);
+  std::ofstream(base + "/long.yaml") << "scenarios: [" << kPaper << "fig15a_module1.yaml, " << kPaper
+                                     << "fig15c_both.yaml]\ncontrollers:\n  - {label: PID, set: [controller.preset=PID, duration=200]}\n"
+                                     << "  - {label: OPID, set: [controller.preset=OPID, duration=200]}\n";
   const Case cases[] = {
       {{"track", kPaper + "track_p2p.yaml", "--set", "duration=500"}, "summary.json"},
-      {{"compare", kPaper + "fig15_compare.yaml"}, "comparison.csv"},
+      {{"compare", base + "/long.yaml"}, "comparison.csv"},
       {{"tune", kPaper + "tune_opid.yaml", "--threads", "1", "--set", "algorithm.population=4", "--set", "budget.generations=100000"},
        "best.json"}};
   for (const Case& c : cases) {
