@@ -153,6 +153,31 @@ for cable in ["1_1", "2_1", "1_1,2_1"]:
 report += [table(["cables at 40 N", "model", "θ1 [rad]", "θ2 [rad]", "tip x", "tip y", "tip z", "distance to ref",
                   "twist 1"], rows), ""]
 
+# --- cable friction: the hysteresis loop ------------------------------------------------------
+report += ["## Cable friction: module 1 pulled to 40 N and released (cosserat)", "",
+           "Cable 1_1 in steps of 2 N up and down, friction coefficient μ in every sheet's hole "
+           "(docs/models.md, \"Cable friction\"); θ1 [rad] on the way up and down, the loop's widest "
+           "gap and its area ∮ θ1 dT [rad N].", ""]
+rows = []
+with open(ROBOT) as f:
+    text = f.read()
+for mu in [0.0, 0.05, 0.1, 0.2]:
+    path = os.path.join(OUT, "robots", f"cosserat_mu{mu:g}.yaml")
+    with open(path, "w") as f:
+        f.write(text.replace("  torsional_stiffness:", f"  friction_coefficient: {mu:g}\n  torsional_stiffness:", 1).rstrip()
+                + "\nmodel: {type: cosserat, nodes: 60}\n")
+    out = os.path.join(OUT, "friction", f"mu{mu:g}")
+    cdcr(["static", "--robot", path, "--cables", "1_1", "--tension", "0:40:2,38:0:2", "--out", out])
+    s = read_csv(os.path.join(out, "static.csv"))
+    T, th = np.asarray(s["tension"]), np.abs(np.asarray(s["theta1"]))
+    half = len(T) // 2
+    up, down = th[:half + 1], th[half:][::-1]  # both from 0 to 40 N
+    gap = np.max(down - up)
+    area = np.trapz(down, T[:half + 1]) - np.trapz(up, T[:half + 1])
+    pick = [0, 5, 10, 15]  # 0, 10, 20, 30 N
+    rows.append([f"{mu:g}"] + [f"{up[i]:.4f} / {down[i]:.4f}" for i in pick] + [f"{up[-1]:.4f}", f"{gap:.2e}", f"{area:.3e}"])
+report += [table(["μ", "0 N up / down", "10 N", "20 N", "30 N", "40 N", "widest gap", "area"], rows), ""]
+
 # --- Fig. 15 controllers ---------------------------------------------------------------------
 controllers = [("PID", ["controller.preset=PID"]), ("OPID", ["controller.preset=OPID"]),
                ("FOPID", ["controller.preset=FOPID"]), ("PID+ff", ["controller.preset=PID", "controller.feedforward=true"]),

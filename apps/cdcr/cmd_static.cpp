@@ -22,23 +22,38 @@ struct StaticOptions {
   std::string cables, tension, out, tip_force;
 };
 
-// "a:b:h" (inclusive of b up to rounding) or a single value.
-std::vector<double> parseRange(const std::string& flag, const std::string& text) {
+// One piece: "a:b:h" from a towards b (up or down) in steps of h > 0, inclusive of b up to
+// rounding, or a single value.
+void appendRange(const std::string& flag, const std::string& text, std::vector<double>& v) {
   const auto c1 = text.find(':');
   if (c1 == std::string::npos) {
-    const Eigen::VectorXd v = parseList(flag, text);
-    return std::vector<double>(v.data(), v.data() + v.size());
+    const Eigen::VectorXd x = parseList(flag, text);
+    v.insert(v.end(), x.data(), x.data() + x.size());
+    return;
   }
   const auto c2 = text.find(':', c1 + 1);
   if (c2 == std::string::npos) throw UsageError(fmt::format("{}: expected start:stop:step, got '{}'", flag, text));
   const double a = parseList(flag, text.substr(0, c1))[0], b = parseList(flag, text.substr(c1 + 1, c2 - c1 - 1))[0],
                h = parseList(flag, text.substr(c2 + 1))[0];
-  if (!(h > 0) || b < a) throw UsageError(fmt::format("{}: need stop >= start and step > 0, got '{}'", flag, text));
-  const double count = std::floor((b - a) / h * (1 + 1e-12) + 1e-9) + 1;
-  if (!(count <= 1e6)) throw UsageError(fmt::format("{}: '{}' gives {:g} points (at most 1e6)", flag, text, count));
+  if (!(h > 0)) throw UsageError(fmt::format("{}: need step > 0 (the range runs from start to stop, up or down), got '{}'", flag, text));
+  const double count = std::floor(std::abs(b - a) / h * (1 + 1e-12) + 1e-9) + 1;
+  if (!(count + static_cast<double>(v.size()) <= 1e6))
+    throw UsageError(fmt::format("{}: '{}' gives {:g} points (at most 1e6 in all)", flag, text, count));
   const long n = static_cast<long>(count);
+  const double signed_h = b < a ? -h : h;
+  for (long i = 0; i < n; ++i) v.push_back(a + i * signed_h);
+}
+
+// A comma-separated list of pieces (appendRange): "0:40:0.5,39.5:0:0.5" pulls up, then releases.
+std::vector<double> parseRange(const std::string& flag, const std::string& text) {
   std::vector<double> v;
-  for (long i = 0; i < n; ++i) v.push_back(a + i * h);
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    appendRange(flag, text.substr(start, comma == std::string::npos ? std::string::npos : comma - start), v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
   return v;
 }
 
@@ -102,7 +117,7 @@ Command addStaticCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("static", "Equilibria under a sweep of cable tensions; write static.csv");
   o->robot.add(*sub);
   sub->add_option("--cables", o->cables, "Cables to pull, e.g. 1_1 or 1_1,2_1 (all get the same tension)");
-  sub->add_option("--tension", o->tension, "Tension [N]: start:stop:step, or a list a,b,c");
+  sub->add_option("--tension", o->tension, "Tension [N]: values and start:stop:step ranges (up or down), comma-separated, e.g. 0:40:0.5,39.5:0:0.5");
   sub->add_option("--out", o->out, "Output folder (created if missing)")->required();
   sub->add_option("--tip-force", o->tip_force, "A constant dead load FX,FY,FZ [N] in the base frame at the robot's tip");
   return {sub, [o] { return runStatic(*o); }};

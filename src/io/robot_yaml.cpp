@@ -29,7 +29,7 @@ const std::vector<std::string> kTopKeys = {"name", "gravity", "model", "module_d
 const std::vector<std::string> kModuleKeys = {
     "length",  "plane_angle",       "plane_angle_deg", "mass",          "inertia_x",   "inertia_y", "inertia_z",
     "damping", "bending_stiffness", "youngs_modulus",  "area_moment",   "cable_distance", "sheets",
-    "bending_stiffness_out", "torsional_stiffness"};
+    "bending_stiffness_out", "torsional_stiffness", "friction_coefficient"};
 const std::vector<std::string> kSheetKeys = {"count", "mass", "inertia_x", "inertia_y", "inertia_z", "positions"};
 
 // A module's keys: its own mapping first, then module_defaults.
@@ -99,6 +99,7 @@ Module parseModule(const ModuleView& view) {
   m.cable_distance = view.required("cable_distance", "m");
   m.bending_stiffness_out = view.optional("bending_stiffness_out").value_or(0.0);
   m.torsional_stiffness = view.optional("torsional_stiffness").value_or(0.0);
+  m.friction_coefficient = view.optional("friction_coefficient").value_or(0.0);
   if (const auto sh = view.find("sheets")) {
     const Ctx& ctx = view.ctx;
     rejectUnknownKeys(ctx, sh->node, sh->path, kSheetKeys);
@@ -225,6 +226,8 @@ std::string robotToYaml(const Robot& robot) {
     out += fmt::format("    cable_distance: {}      # m\n", m.cable_distance);
     if (m.bending_stiffness_out > 0) out += fmt::format("    bending_stiffness_out: {}   # E I out of the plane, N m^2\n", m.bending_stiffness_out);
     if (m.torsional_stiffness > 0) out += fmt::format("    torsional_stiffness: {}   # G J, N m^2\n", m.torsional_stiffness);
+    if (m.friction_coefficient > 0)
+      out += fmt::format("    friction_coefficient: {}   # cables in the sheets' holes (cosserat), -\n", m.friction_coefficient);
     if (m.sheets.count > 0) {
       out += fmt::format("    sheets: {{count: {}, mass: {}, inertia_x: {}, inertia_y: {}, inertia_z: {}", m.sheets.count,
                          m.sheets.mass, m.sheets.inertia.x(), m.sheets.inertia.y(), m.sheets.inertia.z());

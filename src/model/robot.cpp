@@ -80,6 +80,11 @@ void Robot::validate() const {
       throw InvalidParameter(p + "sheets.positions: given without sheets.count");
     }
   }
+  for (std::size_t k = 0; k < modules.size(); ++k) {
+    const double mu = modules[k].friction_coefficient;
+    if (!std::isfinite(mu) || mu < 0 || mu > 10)
+      fail(fmt::format("modules[{}].friction_coefficient", k), mu, "must be a number in [0, 10] [-]");
+  }
   if (model.type == ModelType::cosserat) {
     if (model.nodes < 1 || model.nodes > 100000) fail("model.nodes", model.nodes, "must be an integer in 1..100000");
     for (std::size_t k = 0; k < modules.size(); ++k) {

@@ -30,13 +30,18 @@ struct State {
   Matrix3d R = Matrix3d::Identity();
   Vector3d n = Vector3d::Zero(), m = Vector3d::Zero();
   double twist = 0.0;  // the integral of the torsional curvature u_3 over the current module
+  // With friction: every cable's friction exponent, the integral of mu |t'| from the base
+  // (the capstan: the tension changes by a factor exp(-+lambda)); empty without friction.
+  Eigen::VectorXd lambda;
   State& operator+=(const State& o) {
     p += o.p, R += o.R, n += o.n, m += o.m, twist += o.twist;
+    if (lambda.size()) lambda += o.lambda;
     return *this;
   }
   State scaled(double a) const {
     State s;
     s.p = a * p, s.R = a * R, s.n = a * n, s.m = a * m, s.twist = a * twist;
+    if (lambda.size()) s.lambda = a * lambda;
     return s;
   }
 };
@@ -74,6 +79,8 @@ CosseratRod::CosseratRod(const Robot& robot, std::vector<CosseratSection> sectio
     const Vector3d e = Rp.col(0);
     offsets_.push_back(0.5 * mk.cable_distance * e);   // cable (k, 1)
     offsets_.push_back(-0.5 * mk.cable_distance * e);  // cable (k, 2)
+    friction_.push_back(mk.friction_coefficient);
+    has_friction_ = has_friction_ || mk.friction_coefficient > 0;
     // The strip's mass spread along the module, the sheets at their arc positions.
     const SheetSpec& sh = mk.sheets;
     const double sheets_mass = sh.count * sh.mass;
@@ -92,22 +99,43 @@ CosseratRod::CosseratRod(const Robot& robot, std::vector<CosseratSection> sectio
       while (next < at.size() && at[next] <= end) ++next;
       const int steps = std::max(1, static_cast<int>(std::ceil(options_.steps_per_module * (end - s) / mk.length - 1e-9)));
       intervals_.push_back({k, total_length_ + s, total_length_ + end, steps, weight});
+      total_steps_ += steps;
       s = end;
     }
     total_length_ += mk.length;
   }
 }
 
-Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const Vector3d& n0, CosseratStatics* out) const {
+Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const Vector3d& n0, const Eigen::MatrixXd* previous,
+                            CosseratStatics* out) const {
   const Vector3d e3 = Vector3d::UnitZ();
   const Vector3d& g = robot_.gravity;
+  const int ncables = static_cast<int>(offsets_.size());
+  // The tension of cable c at grid point `row` (the half steps): without friction the pull F_c
+  // all along; with it, the previous tension where that lies within the capstan band
+  // [F e^-lambda, F e^lambda] (the cable sticks), else the band's nearer edge (it slips).
+  Eigen::VectorXd tau = F;
+  const auto tensions = [&](int k, const State& y, int row) {
+    for (int c = 0; c < ncables; ++c) {
+      if (c < 2 * k || F[c] == 0.0) {
+        tau[c] = c < 2 * k ? 0.0 : F[c];
+        continue;
+      }
+      if (!has_friction_) continue;
+      const double lo = F[c] * std::exp(-y.lambda[c]), hi = F[c] * std::exp(y.lambda[c]);
+      const double old = previous ? (*previous)(row, c) : 0.0;
+      tau[c] = std::clamp(old, lo, hi);
+    }
+    if (out) out->tension.row(row) = tau.transpose();
+  };
   // The rates at a state in module k: the curvature u from the constitutive law with the
   // tendons (Newton on K u + sum tau r x t(u) = R^T m), then the kinematics and equilibrium.
   // The iteration starts from the last point's curvature (the first: the tendons' moment on
   // the straight rod); the result does not depend on the start beyond the iteration's tolerance.
   Vector3d u_last = Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   int k_last = -1;
-  const auto rates = [&](int k, const State& y) {
+  const auto rates = [&](int k, const State& y, int row) {
+    tensions(k, y, row);
     const Vector3d b = y.R.transpose() * y.m;
     const Matrix3d& K = K_[static_cast<std::size_t>(k)];
     Vector3d u;
@@ -115,21 +143,21 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
       u = u_last;
     } else {
       u = b;
-      for (int c = 2 * k; c < static_cast<int>(offsets_.size()); ++c) u -= F[c] * offsets_[static_cast<std::size_t>(c)].cross(e3);
+      for (int c = 2 * k; c < ncables; ++c) u -= tau[c] * offsets_[static_cast<std::size_t>(c)].cross(e3);
       u = Kinv_[static_cast<std::size_t>(k)] * u;
     }
     for (int it = 0; it < 30; ++it) {
       Vector3d res = K * u - b;
       Matrix3d J = K;
-      for (int c = 2 * k; c < static_cast<int>(offsets_.size()); ++c) {
-        if (F[c] == 0.0) continue;
+      for (int c = 2 * k; c < ncables; ++c) {
+        if (tau[c] == 0.0) continue;
         const Vector3d& r = offsets_[static_cast<std::size_t>(c)];
         const Vector3d a = e3 + u.cross(r);
         const double na = a.norm();
         const Vector3d t = a / na;
-        res += F[c] * r.cross(t);
+        res += tau[c] * r.cross(t);
         // d t / d u = -(I - t t^T) [r]x / |a|
-        J -= F[c] * hat(r) * (Matrix3d::Identity() - t * t.transpose()) * hat(r) / na;
+        J -= tau[c] * hat(r) * (Matrix3d::Identity() - t * t.transpose()) * hat(r) / na;
       }
       const Vector3d du = J.inverse() * res;
       u -= du;
@@ -143,11 +171,27 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
     d.n = -mu_[static_cast<std::size_t>(k)] * g;
     d.m = -d.p.cross(y.n);
     d.twist = u.z();
+    if (has_friction_) {
+      // The cable's direction turns at |u x t| per unit length (body frame; exact in a plane,
+      // where t does not change relative to the frame), and the capstan grows the friction
+      // exponent by mu per radian of turning.
+      d.lambda = Eigen::VectorXd::Zero(ncables);
+      const double mu = friction_[static_cast<std::size_t>(k)];
+      if (mu > 0)
+        for (int c = 2 * k; c < ncables; ++c) {
+          if (F[c] == 0.0) continue;
+          const Vector3d a = e3 + u.cross(offsets_[static_cast<std::size_t>(c)]);
+          d.lambda[c] = mu * u.cross(a).norm() / a.norm();
+        }
+    }
     return d;
   };
   State y;
   y.n = n0;
   y.m = m0;
+  if (has_friction_) y.lambda = Eigen::VectorXd::Zero(ncables);
+  if (out) out->tension = Eigen::MatrixXd::Zero(tensionPoints(), ncables);
+  int row = 0;  // the grid point of the step's start
   if (out) {
     out->twist = Eigen::VectorXd::Zero(robot_.nq());
     out->s.assign(1, 0.0);
@@ -158,16 +202,17 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
   for (const Interval& iv : intervals_) {
     const double h = (iv.s1 - iv.s0) / iv.steps;
     for (int i = 0; i < iv.steps; ++i) {
-      const State k1 = rates(iv.module, y);
+      const State k1 = rates(iv.module, y, row);
       State y2 = y;
       y2 += k1.scaled(0.5 * h);
-      const State k2 = rates(iv.module, y2);
+      const State k2 = rates(iv.module, y2, row + 1);
       State y3 = y;
       y3 += k2.scaled(0.5 * h);
-      const State k3 = rates(iv.module, y3);
+      const State k3 = rates(iv.module, y3, row + 1);
       State y4 = y;
       y4 += k3.scaled(h);
-      const State k4 = rates(iv.module, y4);
+      const State k4 = rates(iv.module, y4, row + 2);
+      row += 2;
       State inc = k1;
       inc += k2.scaled(2.0);
       inc += k3.scaled(2.0);
@@ -188,12 +233,18 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
     const Eigen::JacobiSVD<Matrix3d> svd(y.R, Eigen::ComputeFullU | Eigen::ComputeFullV);
     y.R = svd.matrixU() * svd.matrixV().transpose();
   }
+  if (out && !intervals_.empty()) tensions(intervals_.back().module, y, row);  // the tip, from the accepted state
   return y.m;
 }
 
 CosseratStatics CosseratRod::solve(const Eigen::VectorXd& F, const Vector3d& tip_force, const Vector3d& tip_moment,
-                                   const Vector3d& guess) const {
-  CosseratStatics st = solveFrom(F, tip_force, tip_moment, guess);
+                                   const Vector3d& guess, const Eigen::MatrixXd* previous) const {
+  if (previous && (previous->rows() != tensionPoints() || previous->cols() != static_cast<Eigen::Index>(offsets_.size())))
+    throw InvalidParameter(fmt::format("previous tension profile: expected {} x {} (points x cables), got {} x {}", tensionPoints(),
+                                       offsets_.size(), previous->rows(), previous->cols()));
+  if (previous && !previous->allFinite()) throw InvalidParameter("previous tension profile: must be finite [N]");
+  if (!has_friction_) previous = nullptr;  // without friction the history does not matter
+  CosseratStatics st = solveFrom(F, tip_force, tip_moment, guess, previous);
   // Far from the guess Newton's method can fail: continue the loads from zero instead.
   for (int parts : {8, 64}) {
     if (st.converged) break;
@@ -201,7 +252,7 @@ CosseratStatics CosseratRod::solve(const Eigen::VectorXd& F, const Vector3d& tip
     int iterations = st.iterations;
     for (int i = 1; i <= parts; ++i) {
       const double a = static_cast<double>(i) / parts;
-      st = solveFrom(a * F, a * tip_force, a * tip_moment, m0);
+      st = solveFrom(a * F, a * tip_force, a * tip_moment, m0, previous);
       iterations += st.iterations;
       if (!st.converged) break;
       m0 = st.base_moment;
@@ -212,7 +263,7 @@ CosseratStatics CosseratRod::solve(const Eigen::VectorXd& F, const Vector3d& tip
 }
 
 CosseratStatics CosseratRod::solveFrom(const Eigen::VectorXd& F, const Vector3d& tip_force, const Vector3d& tip_moment,
-                                       const Vector3d& guess) const {
+                                       const Vector3d& guess, const Eigen::MatrixXd* previous) const {
   const int N = robot_.nq();
   if (F.size() != 2 * N) throw InvalidParameter(fmt::format("tensions: expected {} values (two per module), got {}", 2 * N, F.size()));
   for (Eigen::Index c = 0; c < F.size(); ++c)
@@ -228,7 +279,7 @@ CosseratStatics CosseratRod::solveFrom(const Eigen::VectorXd& F, const Vector3d&
 
   CosseratStatics st;
   Vector3d m0 = guess;
-  Vector3d r = shoot(m0, F, n0, nullptr) - tip_moment;
+  Vector3d r = shoot(m0, F, n0, previous, nullptr) - tip_moment;
   for (st.iterations = 0; st.iterations < options_.max_iterations; ++st.iterations) {
     st.residual = r.norm();
     if (!std::isfinite(st.residual) || st.residual <= tol) break;
@@ -238,7 +289,7 @@ CosseratStatics CosseratRod::solveFrom(const Eigen::VectorXd& F, const Vector3d&
       const double h = 1e-7 * std::max(scale, m0.norm());
       Vector3d mp = m0;
       mp[j] += h;
-      J.col(j) = (shoot(mp, F, n0, nullptr) - m_at) / h;
+      J.col(j) = (shoot(mp, F, n0, previous, nullptr) - m_at) / h;
     }
     const Vector3d step = -J.fullPivLu().solve(r);
     if (!step.allFinite()) break;
@@ -246,7 +297,7 @@ CosseratStatics CosseratRod::solveFrom(const Eigen::VectorXd& F, const Vector3d&
     Vector3d m_new, r_new;
     for (int ls = 0; ls < 30; ++ls, alpha *= 0.5) {  // backtracking on |r|
       m_new = m0 + alpha * step;
-      r_new = shoot(m_new, F, n0, nullptr) - tip_moment;
+      r_new = shoot(m_new, F, n0, previous, nullptr) - tip_moment;
       if (r_new.allFinite() && r_new.norm() < (1.0 - 1e-4 * alpha) * r.norm()) break;
     }
     if (!(r_new.allFinite() && r_new.norm() < r.norm())) break;  // stagnated
@@ -256,7 +307,7 @@ CosseratStatics CosseratRod::solveFrom(const Eigen::VectorXd& F, const Vector3d&
   st.residual = r.norm();
   st.converged = std::isfinite(st.residual) && st.residual <= tol;
   st.base_moment = m0;
-  shoot(m0, F, n0, &st);
+  shoot(m0, F, n0, previous, &st);
   st.tip = st.p.back();
   // theta_k from the frames at the module's two ends: the tangent's angle in the module's plane.
   // (The twist, the integral of the torsional curvature, comes from the integration.)

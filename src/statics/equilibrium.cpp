@@ -143,11 +143,15 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
     const CosseratRod rod(robot, sections, CosseratOptions{robot.model.nodes, 1e-11, 60});
     std::vector<SweepPoint> out;
     Eigen::Vector3d guess = Eigen::Vector3d::Zero();
+    // With cable friction the sweep is a loading history: each point starts from the cables'
+    // tension profile at the last one (the first from slack).
+    Eigen::MatrixXd history;
     for (double T : tensions) {
       if (!std::isfinite(T) || T < 0) throw InvalidParameter("tension", fmt::format("must be finite and >= 0 [N], got {}", T));
       Eigen::VectorXd F = Eigen::VectorXd::Zero(robot.ncables());
       for (int c : cables) F[c] = T;
-      const CosseratStatics st = rod.solve(F, tip_force, Eigen::Vector3d::Zero(), guess);
+      const CosseratStatics st = rod.solve(F, tip_force, Eigen::Vector3d::Zero(), guess, history.size() ? &history : nullptr);
+      if (st.converged && st.tension.allFinite()) history = st.tension;
       SweepPoint p;
       p.tension = T;
       p.equilibrium.converged = st.converged;

@@ -252,6 +252,22 @@ std::vector<Check> runAll(bool quick) {
     cosserat("elastica.alpha=10.tip_x", el.tip.x(), exact.x(), std::hypot(el.tip.x() - exact.x(), el.tip.z() - exact.y()) / l,
              el.converged ? 1e-6 : 0.0, "m");
     if (!el.converged) out.back().passed = false;
+
+    // Cable friction (mu = 0.2, the cable of offset r = d/2 pulled by 10 N): without gravity the
+    // rod carries no moment, E I u = tau r, and the capstan along the cable gives the tip angle
+    // ln(1 + mu T r l / E I) / mu pulled from slack, -ln(1 - mu T r l / E I) / mu released to
+    // 2 N (the cable slipping back all along).
+    Robot rf = r;
+    rf.modules[0].friction_coefficient = 0.2;
+    const CosseratRod rough(rf, sec, CosseratOptions{steps, 1e-12, 80});
+    const double mu = 0.2, a = mu * 0.5 * mod.cable_distance * l / EI;
+    const CosseratStatics up = rough.solve(Eigen::Vector2d(10, 0));
+    const double th_up = std::log1p(10 * a) / mu, th_down = -std::log1p(-2 * a) / mu;
+    cosserat("friction.loading.theta", std::abs(up.theta[0]), th_up, relativeError(std::abs(up.theta[0]), th_up), up.converged ? 1e-8 : 0.0,
+             "rad");
+    const CosseratStatics down = rough.solve(Eigen::Vector2d(2, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), up.base_moment, &up.tension);
+    cosserat("friction.unloading.theta", std::abs(down.theta[0]), th_down, relativeError(std::abs(down.theta[0]), th_down),
+             down.converged ? 1e-8 : 0.0, "rad");
   }
   return out;
 }

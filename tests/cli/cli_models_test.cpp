@@ -221,5 +221,55 @@ TEST(CliModels, TheCosseratModelNeedsItsStiffnessesAndHasNoDynamicsYet) {
   EXPECT_FALSE(fs::exists(out2));
 }
 
+
+TEST(CliModels, AStaticSweepUpAndDownWithCableFrictionTracesAHysteresisLoop) {
+  // The paper's robot with friction 0.1 in every hole, pulled to 10 N and released.
+  std::string text = slurp(kRobot);
+  for (std::size_t at = text.find("torsional_stiffness:"); at != std::string::npos; at = text.find("torsional_stiffness:", at + 1)) {
+    const std::size_t line = text.rfind('\n', at) + 1;
+    const std::string key = std::string(at - line, ' ') + "friction_coefficient: 0.1\n";
+    text.insert(line, key);
+    at = text.find('\n', at + key.size());
+  }
+  const std::string rod = writeFile("friction_robot", text + "model: {type: cosserat, nodes: 40}\n");
+  const std::string out = tempDir("friction_static");
+  const auto r = runCli("static --robot " + rod + " --cables 1_1 --tension 0:10:2,8:0:2 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto read = [](const std::string& file) {
+    std::vector<std::pair<double, double>> rows;  // tension, theta1
+    std::stringstream csv(slurp(file));
+    std::string line;
+    std::getline(csv, line);
+    while (std::getline(csv, line)) {
+      std::stringstream ss(line);
+      std::string t, th;
+      std::getline(ss, t, ',');
+      std::getline(ss, th, ',');
+      rows.emplace_back(std::stod(t), std::stod(th));
+    }
+    return rows;
+  };
+  const auto rows = read(out + "/static.csv");
+  ASSERT_EQ(rows.size(), 11u);
+  for (std::size_t i = 1; i < 5; ++i) {
+    ASSERT_EQ(rows[i].first, rows[10 - i].first);
+    EXPECT_GT(std::abs(rows[10 - i].second), std::abs(rows[i].second)) << rows[i].first << " N: down above up";
+  }
+  EXPECT_NEAR(rows.back().second, 0.0, 1e-10);  // released: straight again
+  // The same sweep without friction retraces itself.
+  const std::string smooth = writeFile("smooth_robot", slurp(kRobot) + "model: {type: cosserat, nodes: 40}\n");
+  const std::string out2 = tempDir("smooth_static");
+  ASSERT_EQ(runCli("static --robot " + smooth + " --cables 1_1 --tension 0:10:2,8:0:2 --out " + out2).code, 0);
+  const auto smooth_rows = read(out2 + "/static.csv");
+  ASSERT_EQ(smooth_rows.size(), 11u);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(smooth_rows[10 - i].second, smooth_rows[i].second, 1e-10) << smooth_rows[i].first;
+  // A range with a step of the wrong sign: exit 2, nothing written.
+  const std::string out3 = tempDir("friction_bad_range");
+  const auto bad = runCli("static --robot " + rod + " --cables 1_1 --tension 10:0:-2 --out " + out3);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("step > 0"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(out3));
+}
+
 }  // namespace
 }  // namespace cdcr

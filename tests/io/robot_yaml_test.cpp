@@ -102,7 +102,7 @@ TEST(RobotYaml, UnknownKeyIsAnErrorWithLineAndPath) {
   EXPECT_EQ(errorOf(yaml),
             "robot.yaml:10: modules[0].lenght: unknown key (expected one of: length, plane_angle, plane_angle_deg, mass, "
             "inertia_x, inertia_y, inertia_z, damping, bending_stiffness, youngs_modulus, area_moment, cable_distance, sheets, "
-            "bending_stiffness_out, torsional_stiffness)");
+            "bending_stiffness_out, torsional_stiffness, friction_coefficient)");
   EXPECT_EQ(errorOf(std::string(kMinimal) + "colour: red\n"),
             "robot.yaml:10: colour: unknown key (expected one of: name, gravity, model, module_defaults, modules)");
 }

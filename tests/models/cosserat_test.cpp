@@ -179,5 +179,117 @@ TEST(Cosserat, Module1sTwistWhenBothModulesBendVanishesWithItsTorsionalStiffness
   EXPECT_LT(std::abs(rigid.twist[0]), 1e-3 * std::abs(soft.twist[0]));
 }
 
+
+// --- Cable friction (capstan): exact cases, retracing without friction, the hysteresis loop ---
+
+// One module without gravity, cable (1, 1) pulled by T: the rod carries no moment, so
+// E I u = tau(s) r, the cable turns as the backbone (u per unit length) and the capstan gives
+// dtau = -+mu tau dphi. Loading from slack: phi(l) = ln(1 + mu T r l / E I) / mu; unloading
+// with the cable slipping all along: phi(l) = -ln(1 - mu T r l / E I) / mu.
+double capstanAngle(const Module& m, double mu, double T, bool loading) {
+  const double a = mu * T * 0.5 * m.cable_distance * m.length / m.bending_stiffness;
+  return loading ? std::log1p(a) / mu : -std::log1p(-a) / mu;
+}
+
+Robot frictionModule(double mu) {
+  Robot r = verification::uniformModule(ModelType::cosserat, 1);
+  r.modules[0].friction_coefficient = mu;
+  return r;
+}
+
+TEST(CosseratFriction, PulledFromSlackTheCableMeetsTheCapstanClosedFormToFourthOrder) {
+  for (double mu : {0.1, 0.4})
+    for (double T : {5.0, 20.0}) {
+      const Robot r = frictionModule(mu);
+      const double exact = capstanAngle(r.modules[0], mu, T, true);
+      const double frictionless = T * 0.5 * r.modules[0].cable_distance * r.modules[0].length / r.modules[0].bending_stiffness;
+      ASSERT_GT(frictionless - exact, 1e-3 * exact) << "friction must matter far beyond the tolerance below";
+      double previous = 0;
+      for (int steps : {30, 60}) {
+        const CosseratStatics st = CosseratRod(r, strips(r), CosseratOptions{steps, 1e-12, 60}).solve(Eigen::Vector2d(T, 0));
+        ASSERT_TRUE(st.converged) << mu << " " << T;
+        const double err = std::abs(std::abs(st.theta[0]) - exact);
+        EXPECT_LT(err, 1e-7 * exact) << mu << " " << T << " " << steps;
+        // The tension reaching the anchor: T exp(-mu phi(l)).
+        EXPECT_NEAR(st.tension(st.tension.rows() - 1, 0), T * std::exp(-mu * exact), 1e-6 * T);
+        EXPECT_NEAR(st.tension(0, 0), T, 1e-12 * T);
+        if (steps == 60 && previous > 1e-13) EXPECT_GT(previous / err, 12.0) << mu << " " << T;  // 16 for fourth order
+        previous = err;
+      }
+    }
+}
+
+TEST(CosseratFriction, ReleasedFarEnoughTheCableSlipsBackAndMeetsTheUnloadingClosedForm) {
+  const double mu = 0.3;
+  const Robot r = frictionModule(mu);
+  const CosseratRod rod(r, strips(r), CosseratOptions{60, 1e-12, 60});
+  const CosseratStatics up = rod.solve(Eigen::Vector2d(20, 0));
+  ASSERT_TRUE(up.converged);
+  for (double T : {1.0, 3.0}) {
+    const CosseratStatics down = rod.solve(Eigen::Vector2d(T, 0), Vector3d::Zero(), Vector3d::Zero(), up.base_moment, &up.tension);
+    ASSERT_TRUE(down.converged) << T;
+    EXPECT_NEAR(std::abs(down.theta[0]), capstanAngle(r.modules[0], mu, T, false), 1e-7) << T;
+    // On the way down the cable holds more tension distally than it is pulled with.
+    EXPECT_GT(down.tension(down.tension.rows() - 1, 0), T) << T;
+  }
+  // A profile of the wrong size is refused, naming what was expected.
+  const Eigen::MatrixXd wrong = Eigen::MatrixXd::Zero(3, 2);
+  EXPECT_THROW(rod.solve(Eigen::Vector2d(1, 0), Vector3d::Zero(), Vector3d::Zero(), Vector3d::Zero(), &wrong), InvalidParameter);
+}
+
+std::vector<double> upAndDown(double top, double step) {
+  std::vector<double> t;
+  for (double x = 0; x <= top + 1e-9; x += step) t.push_back(x);
+  for (double x = top - step; x >= -1e-9; x -= step) t.push_back(std::max(x, 0.0));
+  return t;
+}
+
+Robot papersRod(double mu) {
+  Robot r = presets::dcmCdcr();
+  r.model.type = ModelType::cosserat;
+  for (Module& m : r.modules) m.friction_coefficient = mu;
+  return r;
+}
+
+TEST(CosseratFriction, WithoutFrictionASweepUpAndDownRetracesItself) {
+  const std::vector<double> t = upAndDown(20, 2);
+  const std::vector<SweepPoint> sweep = staticSweep(papersRod(0.0), {0, 2}, t, {}, Vector3d::Zero());
+  const std::size_t n = t.size();
+  for (std::size_t i = 0; i < n / 2; ++i) {
+    const SweepPoint &a = sweep[i], &b = sweep[n - 1 - i];
+    ASSERT_EQ(a.status, SweepStatus::Ok);
+    ASSERT_EQ(b.status, SweepStatus::Ok);
+    ASSERT_EQ(a.tension, b.tension);
+    // Equal to the solver's tolerance: each point starts Newton's method from a different guess.
+    EXPECT_LT((a.theta - b.theta).cwiseAbs().maxCoeff(), 1e-10) << a.tension;
+    EXPECT_LT((a.tip - b.tip).norm(), 1e-11) << a.tension;
+  }
+}
+
+TEST(CosseratFriction, WithFrictionTheSweepIsAHysteresisLoopThatWidensWithTheCoefficient) {
+  const std::vector<double> t = upAndDown(20, 2);
+  const std::size_t n = t.size();
+  double width_before = 0;
+  for (double mu : {0.05, 0.1, 0.2}) {
+    const std::vector<SweepPoint> sweep = staticSweep(papersRod(mu), {0}, t, {}, Vector3d::Zero());
+    double width = 0;
+    for (std::size_t i = 1; i < n / 2; ++i) {
+      const SweepPoint &up = sweep[i], &down = sweep[n - 1 - i];
+      ASSERT_EQ(up.status, SweepStatus::Ok) << mu;
+      ASSERT_EQ(down.status, SweepStatus::Ok) << mu;
+      // Pulled to the same tension, the robot bends further on the way down: the cables hold
+      // the tension that friction keeps them from giving back. Slipping, the tension is at
+      // least T on the way down and at most T e^-lambda on the way up, lambda about mu theta,
+      // so the bending grows by a factor of at least about 1 + mu theta (here: half of that).
+      EXPECT_GT(std::abs(down.theta[0]), std::abs(up.theta[0]) * (1 + 0.5 * mu * std::abs(up.theta[0]))) << mu << " at " << up.tension << " N";
+      width = std::max(width, std::abs(down.theta[0]) - std::abs(up.theta[0]));
+    }
+    // The loop closes at slack: no tension, no bending (the robot hangs straight).
+    EXPECT_LT(std::abs(sweep.back().theta[0]), 1e-12) << mu;
+    EXPECT_GT(width, 1.5 * width_before) << mu;
+    width_before = width;
+  }
+}
+
 }  // namespace cosserat_test
 }  // namespace cdcr

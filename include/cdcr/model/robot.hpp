@@ -45,6 +45,7 @@ struct Module {
   SheetSpec sheets;                ///< the sheets on the backbone (pcc model, `sheets` distribution)
   double bending_stiffness_out = 0.0;  ///< cosserat: E I about the bending direction, out of the plane [N m^2]; 0: not given
   double torsional_stiffness = 0.0;    ///< cosserat: G J about the tangent [N m^2]; 0: not given
+  double friction_coefficient = 0.0;   ///< cosserat: Coulomb coefficient of every cable in the holes of this module's sheets (capstan friction) [-]; 0: none
 };
 
 /// Which model of the robot's mechanics the simulation, statics and controllers use.

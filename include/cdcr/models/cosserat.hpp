@@ -49,6 +49,10 @@ struct CosseratStatics {
   Eigen::VectorXd twist;                 ///< module twists: the integral of the torsional curvature u_3 over each module (N) [rad]
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();
   Eigen::Vector3d base_moment = Eigen::Vector3d::Zero();  ///< m(0), the shooting's unknown [N m]
+  /// The tension of every cable (columns, 2N) at every half step of the integration, base to
+  /// tip (rows: 2 x steps + 1; row 2j is the point s[j]); 0 beyond a cable's anchor. With
+  /// friction it falls (or rises) along the cable; the next point of a sweep starts from it [N].
+  Eigen::MatrixXd tension;
 };
 
 /// The rod of a robot: its modules' lengths, planes, masses (strip and sheets), in-plane E I and
@@ -61,9 +65,20 @@ class CosseratRod {
   /// [N, N m, base frame], from the base moment `guess` (e.g. the last point of a sweep); if
   /// Newton's method fails from there, by continuation of the loads from zero (8, then 64 parts).
   /// A solve that still fails says so (converged false) with the last iterate's shape.
+  ///
+  /// With friction (Module::friction_coefficient) the result depends on the history: `previous`
+  /// is the cables' tension profile of the last equilibrium (CosseratStatics::tension of the
+  /// sweep's last point); without it the cables are pulled from slack (the loading branch).
+  /// Where a cable can keep its previous tension within the friction band it sticks, elsewhere
+  /// it slips (docs/models.md, "Cable friction").
   CosseratStatics solve(const Eigen::VectorXd& F, const Eigen::Vector3d& tip_force = Eigen::Vector3d::Zero(),
                         const Eigen::Vector3d& tip_moment = Eigen::Vector3d::Zero(),
-                        const Eigen::Vector3d& guess = Eigen::Vector3d::Zero()) const;
+                        const Eigen::Vector3d& guess = Eigen::Vector3d::Zero(), const Eigen::MatrixXd* previous = nullptr) const;
+
+  /// Rows of CosseratStatics::tension (2 x steps + 1).
+  int tensionPoints() const { return 2 * total_steps_ + 1; }
+  /// Whether any module has friction: only then does a solve depend on `previous`.
+  bool hasFriction() const { return has_friction_; }
 
   const Robot& robot() const { return robot_; }
 
@@ -75,9 +90,9 @@ class CosseratRod {
     double weight_at_end;  // sheet mass at s1 [kg]
   };
   CosseratStatics solveFrom(const Eigen::VectorXd& F, const Eigen::Vector3d& tip_force, const Eigen::Vector3d& tip_moment,
-                            const Eigen::Vector3d& guess) const;
+                            const Eigen::Vector3d& guess, const Eigen::MatrixXd* previous) const;
   // Integrates from the base with m(0) = m0; fills `out` (if not null) and returns m(L).
-  Eigen::Vector3d shoot(const Eigen::Vector3d& m0, const Eigen::VectorXd& F, const Eigen::Vector3d& n0,
+  Eigen::Vector3d shoot(const Eigen::Vector3d& m0, const Eigen::VectorXd& F, const Eigen::Vector3d& n0, const Eigen::MatrixXd* previous,
                         CosseratStatics* out) const;
 
   Robot robot_;
@@ -89,6 +104,9 @@ class CosseratRod {
   std::vector<Interval> intervals_;
   double total_length_ = 0.0;
   double tip_sheet_mass_ = 0.0;             // a sheet at the tip itself [kg]
+  std::vector<double> friction_;            // friction coefficient of every module [-]
+  bool has_friction_ = false;
+  int total_steps_ = 0;
 };
 
 }  // namespace cdcr
