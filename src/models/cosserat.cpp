@@ -149,6 +149,7 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
     for (int it = 0; it < 30; ++it) {
       Vector3d res = K * u - b;
       Matrix3d J = K;
+      bool active = false;
       for (int c = 2 * k; c < ncables; ++c) {
         if (tau[c] == 0.0) continue;
         const Vector3d& r = offsets_[static_cast<std::size_t>(c)];
@@ -158,8 +159,9 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
         res += tau[c] * r.cross(t);
         // d t / d u = -(I - t t^T) [r]x / |a|
         J -= tau[c] * hat(r) * (Matrix3d::Identity() - t * t.transpose()) * hat(r) / na;
+        active = true;
       }
-      const Vector3d du = J.inverse() * res;
+      const Vector3d du = active ? Vector3d(J.inverse() * res) : Vector3d(Kinv_[static_cast<std::size_t>(k)] * res);
       u -= du;
       if (du.norm() <= 1e-14 * (1.0 + u.norm())) break;
     }
@@ -229,9 +231,16 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
     y.n -= iv.weight_at_end * g;
     if (out) out->twist[iv.module] += y.twist;
     y.twist = 0.0;
-    // Keep the frame orthonormal (RK4 drifts by O(h^5) per step).
-    const Eigen::JacobiSVD<Matrix3d> svd(y.R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    y.R = svd.matrixU() * svd.matrixV().transpose();
+    // Keep the frame orthonormal (RK4 drifts by O(h^5) per step): Gram-Schmidt from the
+    // tangent, which the drift moves by as little as the other axes.
+    {
+      Vector3d z = y.R.col(2).normalized();
+      Vector3d x = y.R.col(0) - z.dot(y.R.col(0)) * z;
+      x.normalize();
+      y.R.col(0) = x;
+      y.R.col(1) = z.cross(x);
+      y.R.col(2) = z;
+    }
   }
   if (out && !intervals_.empty()) tensions(intervals_.back().module, y, row);  // the tip, from the accepted state
   return y.m;
@@ -279,35 +288,64 @@ CosseratStatics CosseratRod::solveFrom(const Eigen::VectorXd& F, const Vector3d&
 
   CosseratStatics st;
   Vector3d m0 = guess;
-  Vector3d r = shoot(m0, F, n0, previous, nullptr) - tip_moment;
-  for (st.iterations = 0; st.iterations < options_.max_iterations; ++st.iterations) {
-    st.residual = r.norm();
-    if (!std::isfinite(st.residual) || st.residual <= tol) break;
-    Matrix3d J;
-    const Vector3d m_at = r + tip_moment;  // the shot at m0
-    for (int j = 0; j < 3; ++j) {  // forward differences of the shot
-      const double h = 1e-7 * std::max(scale, m0.norm());
-      Vector3d mp = m0;
-      mp[j] += h;
-      J.col(j) = (shoot(mp, F, n0, previous, nullptr) - m_at) / h;
+  // The shots at the iterates are recorded (the shape of the accepted one is the result).
+  CosseratStatics trial;
+  Vector3d r = shoot(m0, F, n0, previous, &st) - tip_moment;
+  // Newton's method on the tip condition with a forward-difference Jacobian (3 shots), kept and
+  // updated by Broyden's rank-one formula while full steps reduce the residual fast (1 shot an
+  // iteration); refreshed by differences when a step has to backtrack or stalls.
+  Matrix3d J;
+  bool fresh = false, have = false;
+  int iterations = 0;
+  for (; iterations < options_.max_iterations; ++iterations) {
+    const double residual = r.norm();
+    if (!std::isfinite(residual) || residual <= tol) break;
+    if (!have) {
+      const Vector3d m_at = r + tip_moment;  // the shot at m0
+      for (int j = 0; j < 3; ++j) {  // forward differences of the shot
+        const double h = 1e-7 * std::max(scale, m0.norm());
+        Vector3d mp = m0;
+        mp[j] += h;
+        J.col(j) = (shoot(mp, F, n0, previous, nullptr) - m_at) / h;
+      }
+      fresh = have = true;
     }
     const Vector3d step = -J.fullPivLu().solve(r);
-    if (!step.allFinite()) break;
+    if (!step.allFinite()) {
+      if (fresh) break;
+      have = false;
+      continue;
+    }
     double alpha = 1.0;
     Vector3d m_new, r_new;
-    for (int ls = 0; ls < 30; ++ls, alpha *= 0.5) {  // backtracking on |r|
+    const int tries = fresh ? 30 : 1;  // a Broyden step that does not pay is not searched along
+    for (int ls = 0; ls < tries; ++ls, alpha *= 0.5) {  // backtracking on |r|
       m_new = m0 + alpha * step;
-      r_new = shoot(m_new, F, n0, previous, nullptr) - tip_moment;
+      r_new = shoot(m_new, F, n0, previous, &trial) - tip_moment;
       if (r_new.allFinite() && r_new.norm() < (1.0 - 1e-4 * alpha) * r.norm()) break;
     }
-    if (!(r_new.allFinite() && r_new.norm() < r.norm())) break;  // stagnated
+    const bool decreased = r_new.allFinite() && r_new.norm() < r.norm();
+    if (!decreased) {
+      if (fresh) break;  // stagnated with a fresh Jacobian
+      have = false;      // retry from m0 with differences
+      continue;
+    }
+    const Vector3d dm = m_new - m0, dr = r_new - r;
+    const bool fast = alpha == 1.0 && r_new.norm() <= 0.5 * r.norm();
     m0 = m_new;
     r = r_new;
+    std::swap(st, trial);
+    if (fast) {
+      J += (dr - J * dm) * dm.transpose() / dm.squaredNorm();
+      fresh = false;
+    } else {
+      have = false;
+    }
   }
+  st.iterations = iterations;
   st.residual = r.norm();
   st.converged = std::isfinite(st.residual) && st.residual <= tol;
   st.base_moment = m0;
-  shoot(m0, F, n0, previous, &st);
   st.tip = st.p.back();
   // theta_k from the frames at the module's two ends: the tangent's angle in the module's plane.
   // (The twist, the integral of the torsional curvature, comes from the integration.)

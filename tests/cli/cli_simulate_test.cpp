@@ -95,7 +95,14 @@ TEST(CliStatic, SweepWritesEquilibria) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), 'k'), 5);  // five ",ok" rows
   EXPECT_EQ(runCli("static --cables 3_1 --tension 1 --out " + freshDir("s2")).code, 2);
-  EXPECT_EQ(runCli("static --cables 1_1 --tension 5:1:1 --out " + freshDir("s3")).code, 2);
+  // A range runs down as well as up (a release after a pull); its step must be positive.
+  const std::string down = freshDir("s3");
+  ASSERT_EQ(runCli("static --cables 1_1 --tension 5:1:1 --out " + down).code, 0);
+  const std::string dcsv = slurp(down + "/static.csv");
+  EXPECT_EQ(std::count(dcsv.begin(), dcsv.end(), '\n'), 6);  // 5, 4, 3, 2, 1 N
+  EXPECT_EQ(dcsv.substr(dcsv.find('\n') + 1, 2), "5,");
+  EXPECT_EQ(runCli("static --cables 1_1 --tension 5:1:-1 --out " + freshDir("s3b")).code, 2);
+  EXPECT_EQ(runCli("static --cables 1_1 --tension 5:1:0 --out " + freshDir("s3c")).code, 2);
   EXPECT_EQ(runCli("static --cables 1_1 --tension -1 --out " + freshDir("s4")).code, 2);
 }
 
