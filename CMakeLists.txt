@@ -99,6 +99,13 @@ add_library(cdcr_core
   src/kinematics/model_range.cpp
 )
 target_link_libraries(cdcr_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE Boost::headers)
+# Eigen's ABI for the installed package's consumers (include/cdcr/eigen_abi.hpp checks it):
+# 16-byte alignment and plain malloc, as the library and libpagmo are built, whatever the
+# consumer's -march; so Eigen's own SIMD is off in the consumer's files. A target compiled
+# with the library's flags may keep it: set_target_properties(app PROPERTIES CDCR_EIGEN_VECTORIZE ON).
+target_compile_definitions(cdcr_core INTERFACE $<INSTALL_INTERFACE:EIGEN_MAX_ALIGN_BYTES=16>
+                                               $<INSTALL_INTERFACE:EIGEN_MAX_STATIC_ALIGN_BYTES=16>
+                                               $<INSTALL_INTERFACE:$<$<NOT:$<BOOL:$<TARGET_PROPERTY:CDCR_EIGEN_VECTORIZE>>>:EIGEN_DONT_VECTORIZE>>)
 # Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not compile as C++20
 # (std::allocator::construct was removed); this one file is C++17, its interface is plain.
 set_source_files_properties(src/integration/integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17" SKIP_UNITY_BUILD_INCLUSION ON)

@@ -102,3 +102,17 @@ endif()
 if(NOT CDCR_SANITIZE)
   add_subdirectory(install)
 endif()
+
+# Eigen's configuration in files that include cdcr (include/cdcr/eigen_abi.hpp): compiled for
+# AVX2 without the package's definitions is a compile error naming the fix, with them it compiles.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  set(eigen_abi_compile ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -mavx2 -I${PROJECT_SOURCE_DIR}/include
+                        -I${PROJECT_BINARY_DIR}/include -I${eigen_include})
+  add_test(NAME eigen_abi.mismatch_is_a_compile_error COMMAND ${eigen_abi_compile} ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_abi_check.cpp)
+  set_tests_properties(eigen_abi.mismatch_is_a_compile_error PROPERTIES
+                       PASS_REGULAR_EXPRESSION "cdcr: this file's Eigen configuration differs from the library's")
+  add_test(NAME eigen_abi.package_definitions_compile
+           COMMAND ${eigen_abi_compile} -DEIGEN_DONT_VECTORIZE -DEIGEN_MAX_ALIGN_BYTES=16 -DEIGEN_MAX_STATIC_ALIGN_BYTES=16
+                   ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_abi_check.cpp)
+endif()

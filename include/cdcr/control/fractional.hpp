@@ -38,6 +38,7 @@
 //    (zero-order hold by default, see `discretize`).
 #pragma once
 
+#include "cdcr/eigen_abi.hpp"  // the Eigen configuration check (before any other Eigen header)
 #include <Eigen/Core>
 #include <complex>
 #include <unsupported/Eigen/FFT>

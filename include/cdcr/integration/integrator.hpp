@@ -20,6 +20,7 @@
 // ends the run with status Diverged and the time it happened; it never throws or writes NaN.
 #pragma once
 
+#include "cdcr/eigen_abi.hpp"  // the Eigen configuration check (before any other Eigen header)
 #include <Eigen/Core>
 #include <atomic>
 #include <functional>

@@ -10,6 +10,7 @@
 // which is the paper's Eq. (2) for phi = (0, 90 deg).
 #pragma once
 
+#include "cdcr/eigen_abi.hpp"  // the Eigen configuration check (before any other Eigen header)
 #include <Eigen/Core>
 #include <string>
 #include <vector>

@@ -1,6 +1,7 @@
 // Cable-tension inputs of an open-loop run: profiles of time, one cable each, summed per cable.
 #pragma once
 
+#include "cdcr/eigen_abi.hpp"  // the Eigen configuration check (before any other Eigen header)
 #include <Eigen/Core>
 #include <string>
 #include <vector>
