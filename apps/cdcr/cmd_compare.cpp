@@ -37,7 +37,7 @@ int runCompare(const CompareOptions& o) {
     const RunSummary s = summarize(r.setup, series);
     files.push_back({dir + "/timeseries.csv", io::formatCsv(series)});
     files.push_back({dir + "/geometry.json", io::geometryJson(r.setup.plant.robot)});
-    files.push_back({dir + "/summary.json", io::simulationSummaryJson(r.setup.plant, r.run.plant, s, &r.setup, r.run.saturated)});
+    files.push_back({dir + "/summary.json", io::simulationSummaryJson(r.setup, r.run, s)});
   }
   files.push_back({"comparison.csv", io::comparisonCsv(rows)});
   files.push_back({"comparison.md", io::comparisonMarkdown(study, rows)});

@@ -16,6 +16,21 @@
 namespace cdcr::cli {
 namespace {
 
+/// The printed line of summary.json's metrics (the same numbers, 4 significant digits).
+std::string resultLine(const ControlMetrics& m) {
+  return fmt::format("ITAE {:.4g} rad s^2, IAE {:.4g} rad s, overshoot {:.4g} %, rise {:.4g} s, settling {:.4g} s, "
+                     "steady-state error {:.4g} rad, peak tension {:.4g} N",
+                     m.itae, m.iae, m.overshoot, m.rise_time, m.settling_time, m.steady_state_error, m.peak_tension);
+}
+
+std::string resultLine(const RunSummary& s) {
+  std::string line;
+  for (std::size_t k = 0; k < s.peak_angle.size(); ++k)
+    line += fmt::format("{}module {}: peak |theta| {:.4g} rad at {:.4g} s, dominant frequency {:.4g} Hz", k ? "; " : "", k + 1,
+                        s.peak_angle[k], s.peak_time[k], s.dominant_frequency[k]);
+  return line;
+}
+
 struct SimulateOptions {
   std::string scenario, out, duration, dt_out;
   bool duration_given = false, dt_out_given = false;  // an empty value is an error, not "unset"
@@ -37,18 +52,20 @@ int runSimulate(const SimulateOptions& o) {
   Trajectory tr;
   Table series;
   RunSummary summary;
-  std::string json;
+  std::string json, metrics;
   if (file.closed_loop) {
     const ClosedLoopTrajectory cl = simulateClosedLoop(*file.closed_loop);
     tr = cl.plant;
     series = closedLoopSeries(*file.closed_loop, cl);
     summary = summarize(*file.closed_loop, series);
-    json = io::simulationSummaryJson(sc, tr, summary, &*file.closed_loop, cl.saturated);
+    json = io::simulationSummaryJson(*file.closed_loop, cl, summary);
+    metrics = resultLine(controlMetrics(*file.closed_loop, cl));
   } else {
     tr = simulate(sc);
     series = timeSeries(sc.robot, tr);
     summary = summarize(sc, series);
     json = io::simulationSummaryJson(sc, tr, summary);
+    metrics = resultLine(summary);
   }
   out.commit({{"timeseries.csv", io::formatCsv(series)}, {"geometry.json", io::geometryJson(sc.robot)}, {"summary.json", json}});
   const auto& st = tr.integration.stats;
@@ -59,9 +76,9 @@ int runSimulate(const SimulateOptions& o) {
     for (const std::string& w : warnings) std::cerr << fmt::format("cdcr: warning: {}\n", w);
     return kFailure;
   }
-  std::cout << fmt::format("{}: ok{}, {} samples over {} s, {} steps, {} evaluations, {:.3f} ms -> {}\n", sc.name,
+  std::cout << fmt::format("{}: ok{}, {} samples over {} s, {} steps, {} evaluations, {:.3f} ms -> {}\n  {}\n", sc.name,
                            warningCount(warnings), tr.t.size(), sc.duration, st.steps, st.rhs_evaluations,
-                           st.wall_time * 1e3, o.out);
+                           st.wall_time * 1e3, o.out, metrics);
   for (const std::string& w : warnings) std::cout << fmt::format("  warning: {}\n", w);
   return kOk;
 }

@@ -37,7 +37,7 @@ py::tuple runClosedLoop(const ClosedLoopScenario& sc) {
     const ClosedLoopTrajectory cl = simulateClosedLoop(sc);
     series = closedLoopSeries(sc, cl);
     const RunSummary summary = summarize(sc, series);
-    json = io::simulationSummaryJson(sc.plant, cl.plant, summary, &sc, cl.saturated);
+    json = io::simulationSummaryJson(sc, cl, summary);
   }
   return py::make_tuple(tableToDict(series), json);
 }
@@ -56,7 +56,7 @@ py::dict runComparisonFile(const std::string& path) {
     for (const ComparisonRow& r : rows) {
       series.push_back(closedLoopSeries(r.setup, r.run));
       const RunSummary s = summarize(r.setup, series.back());
-      summaries.push_back(io::simulationSummaryJson(r.setup.plant, r.run.plant, s, &r.setup, r.run.saturated));
+      summaries.push_back(io::simulationSummaryJson(r.setup, r.run, s));
     }
     csv = io::comparisonCsv(rows);
     md = io::comparisonMarkdown(study, rows);

@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <complex>
+#include <numbers>
 #include <stdexcept>
+#include <unsupported/Eigen/FFT>
+#include <vector>
 
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
@@ -180,6 +184,37 @@ Table timeSeries(const Robot& robot, const Trajectory& tr) {
   return table;
 }
 
+namespace {
+
+/// The dominant frequency of a uniformly sampled signal [Hz] (RunSummary::dominant_frequency).
+double dominantFrequency(const Eigen::VectorXd& x, double dt) {
+  const Eigen::Index n = x.size();
+  if (n < 4 || !(dt > 0)) return 0.0;
+  const Eigen::VectorXd d = x.array() - x.mean();
+  if (d.cwiseAbs().maxCoeff() < 1e-12) return 0.0;
+  Eigen::Index padded = 1;
+  while (padded < 8 * n) padded *= 2;
+  std::vector<double> w(static_cast<std::size_t>(padded), 0.0);
+  for (Eigen::Index i = 0; i < n; ++i)
+    w[static_cast<std::size_t>(i)] = d[i] * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * double(i) / double(n - 1)));
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  std::vector<std::complex<double>> spectrum;
+  fft.fwd(spectrum, w);
+  std::size_t best = 1;
+  for (std::size_t j = 1; j < spectrum.size(); ++j)
+    if (std::abs(spectrum[j]) > std::abs(spectrum[best])) best = j;
+  double shift = 0.0;
+  if (best + 1 < spectrum.size()) {
+    const double a = std::abs(spectrum[best - 1]), b = std::abs(spectrum[best]), c = std::abs(spectrum[best + 1]);
+    const double den = a - 2.0 * b + c;
+    if (den < 0) shift = 0.5 * (a - c) / den;
+  }
+  return (double(best) + shift) / (double(padded) * dt);
+}
+
+}  // namespace
+
 RunSummary summarize(const Scenario& sc, const Table& series) {
   const int n = sc.robot.nq();
   RunSummary r;
@@ -201,6 +236,17 @@ RunSummary summarize(const Scenario& sc, const Table& series) {
   bool damped = false;
   for (const Module& m : sc.robot.modules) damped = damped || m.damping > 0;
   r.conservative = sc.inputs.profiles.empty() && !damped;
+  const Eigen::Index ct = series.column("t");
+  for (int k = 1; k <= n; ++k) {
+    const Eigen::VectorXd theta = series.values.col(series.column(fmt::format("theta{}", k)));
+    double peak = 0.0, when = 0.0;
+    for (Eigen::Index i = 0; i < rows; ++i)
+      if (std::abs(theta[i]) > peak) peak = std::abs(theta[i]), when = series.values(i, ct);
+    r.peak_angle.push_back(peak);
+    r.peak_time.push_back(when);
+    const double dt = rows > 1 ? (series.values(rows - 1, ct) - series.values(0, ct)) / double(rows - 1) : 0.0;
+    r.dominant_frequency.push_back(dominantFrequency(theta, dt));
+  }
   return r;
 }
 

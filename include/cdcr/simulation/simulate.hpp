@@ -62,6 +62,12 @@ struct RunSummary {
   double energy_initial = 0, energy_final = 0;  ///< T + U [J]
   double energy_max_drift = 0;  ///< max_t |E(t) - E(0)| [J]; a conservation error when `conservative`
   bool conservative = false;    ///< no inputs and no damping: E must stay constant
+  std::vector<double> peak_angle;  ///< per module: max_t |theta_k(t)| [rad]
+  std::vector<double> peak_time;   ///< per module: the first sample time at which peak_angle is reached [s]
+  /// per module: the frequency of the largest spectral peak of theta_k(t) minus its mean (Hann
+  /// window, zero-padded FFT, parabolic interpolation between bins) [Hz]; 0 if theta_k is
+  /// constant (below 1e-12 rad) or the run has fewer than 4 samples
+  std::vector<double> dominant_frequency;
 };
 RunSummary summarize(const Scenario& scenario, const Table& series);
 
