@@ -11,8 +11,10 @@ this package re-exports it and adds result objects, figures (``cdcr.plot``), 3D 
     run = cdcr.simulate("examples/paper/fig7a_step_cable11.yaml")
     run["theta1"], run.summary["status"]
 
-Arrays of many states put one state per column: ``forward_dynamics_batch(robot, q, qd)``
-with q, qd of shape (N, S). Errors in a robot or scenario raise ``cdcr.InvalidParameter``
+Arrays of many states are batch-first, one state per row as in numpy, PyTorch and JAX:
+``forward_dynamics_batch(robot, q, qd)`` with q, qd of shape (S, N) returns qdd (S, N).
+Python counts modules and cables from 0 (``robot.modules[0]`` is module 1 of the files);
+``robot.module(1)`` and ``robot.cable_index("1_1")`` take the files' 1-based names. Errors in a robot or scenario raise ``cdcr.InvalidParameter``
 (a ``ValueError``) with the library's message, which names the field and the value.
 See docs/python.md.
 """

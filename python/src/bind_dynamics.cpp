@@ -1,4 +1,6 @@
 // Dynamics (include/cdcr/dynamics): M, c, K, forward dynamics, energies; one state or many.
+#include <fmt/format.h>
+
 #include "bindings.hpp"
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/dynamics/modes.hpp"
@@ -30,11 +32,36 @@ Eigen::VectorXd generalizedForces(const Robot& robot, const std::optional<Eigen:
   return Eigen::VectorXd::Zero(robot.nq());
 }
 
-void checkBatch(const char* what, const Eigen::MatrixXd& a, Eigen::Index rows, Eigen::Index cols) {
-  if (a.rows() != rows || a.cols() != cols)
-    throw std::invalid_argument(std::string(what) + ": expected shape (" + std::to_string(rows) + ", " +
-                                std::to_string(cols) + "), got (" + std::to_string(a.rows()) + ", " +
-                                std::to_string(a.cols()) + ")");
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using BatchArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+std::string shapeText(const py::array& a) {
+  std::string t = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) t += (d ? ", " : "") + std::to_string(a.shape(d));
+  return t + (a.ndim() == 1 ? ",)" : ")");
+}
+
+/// A batch argument: S states, one per row, of `width` values each, i.e. shape (S, width), the
+/// batch-first layout of numpy, PyTorch and JAX. `count` < 0: this argument sets S. The
+/// error names the argument, the expected and the given shape, and says when the given array
+/// looks like the transposed layout (one state per column): a wrong layout is never
+/// transposed silently.
+Eigen::Map<const RowMatrix> batchRows(const char* what, const BatchArray& a, Eigen::Index width, const char* width_text,
+                                      Eigen::Index count) {
+  const std::string expected = count < 0 ? fmt::format("(S, {}) (S states, one per row; {})", width, width_text)
+                                         : fmt::format("({}, {}) (S = {} states, one per row; {})", count, width, count, width_text);
+  if (a.ndim() != 2) throw std::invalid_argument(fmt::format("{}: expected a 2-D array of shape {}, got shape {}", what, expected, shapeText(a)));
+  const Eigen::Index rows = a.shape(0), cols = a.shape(1);
+  if (cols != width || (count >= 0 && rows != count)) {
+    const bool transposed = rows == width && (count < 0 || cols == count);
+    throw std::invalid_argument(fmt::format("{}: expected shape {}, got {}{}", what, expected, shapeText(a),
+                                            transposed ? fmt::format(": one state per column; pass {}.T", what) : ""));
+  }
+  return Eigen::Map<const RowMatrix>(a.data(), rows, cols);
+}
+
+py::array_t<double> newBatch(Eigen::Index count, Eigen::Index width) {
+  return py::array_t<double>({static_cast<py::ssize_t>(count), static_cast<py::ssize_t>(width)});
 }
 
 }  // namespace
@@ -90,58 +117,66 @@ void bindDynamics(py::module_& m) {
       "tensions)); neither: Q = 0. Returns qdd (N,) [rad/s^2].");
   m.def(
       "forward_dynamics_batch",
-      [](const Robot& robot, const Eigen::MatrixXd& q, const Eigen::MatrixXd& qd, std::optional<Eigen::MatrixXd> Q,
-         std::optional<Eigen::MatrixXd> tensions) {
-        const Eigen::Index n = robot.nq(), count = q.cols();
-        checkBatch("q", q, n, count);
-        checkBatch("qd", qd, n, count);
-        if (Q && tensions) throw std::invalid_argument("forward_dynamics_batch: give Q or tensions, not both");
-        if (Q) checkBatch("Q", *Q, n, count);
-        if (tensions) checkBatch("tensions", *tensions, 2 * n, count);
-        Eigen::MatrixXd qdd(n, count);
+      [](const Robot& robot, const BatchArray& q_in, const BatchArray& qd_in, std::optional<BatchArray> Q_in,
+         std::optional<BatchArray> tensions_in) {
+        robot.validate();
+        const Eigen::Index n = robot.nq();
+        if (Q_in && tensions_in) throw std::invalid_argument("forward_dynamics_batch: give Q or tensions, not both");
+        const auto q = batchRows("q", q_in, n, "N = nq angles [rad]", -1);
+        const Eigen::Index count = q.rows();
+        const auto qd = batchRows("qd", qd_in, n, "N = nq rates [rad/s]", count);
+        std::optional<Eigen::Map<const RowMatrix>> Q, tensions;
+        if (Q_in) Q.emplace(batchRows("Q", *Q_in, n, "N = nq generalized forces [N m]", count));
+        if (tensions_in) tensions.emplace(batchRows("tensions", *tensions_in, 2 * n, "2N = ncables tensions [N]", count));
+        py::array_t<double> out = newBatch(count, n);
+        Eigen::Map<RowMatrix> qdd(out.mutable_data(), count, n);
         {
           py::gil_scoped_release release;
           Data data(robot);
           Eigen::VectorXd gf = Eigen::VectorXd::Zero(n);
           for (Eigen::Index i = 0; i < count; ++i) {
             if (tensions)
-              gf = generalizedForce(robot, tensions->col(i));
+              gf = generalizedForce(robot, tensions->row(i).transpose());
             else if (Q)
-              gf = Q->col(i);
-            qdd.col(i) = forwardDynamics(robot, data, q.col(i), qd.col(i), gf);
+              gf = Q->row(i).transpose();
+            qdd.row(i) = forwardDynamics(robot, data, q.row(i).transpose(), qd.row(i).transpose(), gf).transpose();
           }
         }
-        return qdd;
+        return out;
       },
       py::arg("robot"), py::arg("q"), py::arg("qd"), py::arg("Q") = py::none(), py::arg("tensions") = py::none(),
       CDCR_DOC_forwardDynamics
-      "\n\nVectorised over S states, one per column: q, qd and Q of shape (N, S), or tensions (2N, S); returns qdd "
-      "(N, S) [rad/s^2]. One workspace for all states; releases the GIL.");
+      "\n\nVectorised over S states, batch-first (one state per row, as numpy, PyTorch and JAX): q, qd and Q of "
+      "shape (S, N), or tensions (S, 2N); returns qdd (S, N) [rad/s^2]. Another shape (the transposed layout "
+      "included) is a ValueError naming the expected one. One workspace for all states; releases the GIL.");
   m.def(
       "compute_all_batch",
-      [](const Robot& robot, const Eigen::MatrixXd& q, const Eigen::MatrixXd& qd) {
-        const Eigen::Index n = robot.nq(), count = q.cols();
-        checkBatch("q", q, n, count);
-        checkBatch("qd", qd, n, count);
+      [](const Robot& robot, const BatchArray& q_in, const BatchArray& qd_in) {
+        robot.validate();
+        const Eigen::Index n = robot.nq();
+        const auto q = batchRows("q", q_in, n, "N = nq angles [rad]", -1);
+        const Eigen::Index count = q.rows();
+        const auto qd = batchRows("qd", qd_in, n, "N = nq rates [rad/s]", count);
         py::array_t<double> M({static_cast<py::ssize_t>(count), static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(n)});
-        Eigen::MatrixXd c(n, count), K(n, count);
+        py::array_t<double> c = newBatch(count, n), K = newBatch(count, n);
         auto Mw = M.mutable_unchecked<3>();
+        Eigen::Map<RowMatrix> cw(c.mutable_data(), count, n), Kw(K.mutable_data(), count, n);
         {
           py::gil_scoped_release release;
           Data data(robot);
           for (Eigen::Index i = 0; i < count; ++i) {
-            computeAll(robot, data, q.col(i), qd.col(i));
+            computeAll(robot, data, q.row(i).transpose(), qd.row(i).transpose());
             for (Eigen::Index a = 0; a < n; ++a)
               for (Eigen::Index b = 0; b < n; ++b) Mw(i, a, b) = data.M(a, b);
-            c.col(i) = data.c;
-            K.col(i) = data.K;
+            cw.row(i) = data.c.transpose();
+            Kw.row(i) = data.K.transpose();
           }
         }
         return py::make_tuple(M, c, K);
       },
       py::arg("robot"), py::arg("q"), py::arg("qd"),
-      CDCR_DOC_computeAll "\n\nVectorised over S states (columns of q, qd: (N, S)); returns (M (S, N, N), c (N, S), "
-                          "K (N, S)). Releases the GIL.");
+      CDCR_DOC_computeAll "\n\nVectorised over S states, batch-first: q, qd of shape (S, N); returns (M (S, N, N), "
+                          "c (S, N), K (S, N)), state i in M[i], c[i], K[i]. Releases the GIL.");
   m.def(
       "kinetic_energy",
       [](const Robot& robot, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {

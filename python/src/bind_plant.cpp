@@ -25,7 +25,10 @@ void bindPlant(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("count", &SheetSpec::count, "number of sheets (0: none described) [-]")
       .def_readwrite("mass", &SheetSpec::mass, "mass of one sheet [kg]")
-      .def_readwrite("inertia", &SheetSpec::inertia, "principal inertia (I_x, I_y, I_z) of one sheet about its centre [kg m^2]")
+      .def_property(
+          "inertia", [](py::object self) { return memberView(self, self.cast<SheetSpec&>().inertia); },
+          [](SheetSpec& sh, const Eigen::Vector3d& v) { sh.inertia = v; },
+          "principal inertia (I_x, I_y, I_z) of one sheet about its centre [kg m^2] (a writable view)")
       .def_readwrite("positions", &SheetSpec::positions, "arc positions from the module's base [m]; empty: evenly spaced");
 
   py::class_<Plant>(m, "Plant",

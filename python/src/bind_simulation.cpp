@@ -1,6 +1,8 @@
 // Simulation (include/cdcr/simulation, io/scenario_yaml): scenarios, open- and closed-loop
 // runs. A run returns its time series as the columns of the CLI's timeseries.csv and its
 // summary as the text of summary.json (the same functions make both).
+#include <fmt/format.h>
+
 #include "bindings.hpp"
 #include "cdcr/integration/integrator.hpp"
 #include "cdcr/io/comparison.hpp"
@@ -176,7 +178,15 @@ void bindSimulation(py::module_& m) {
       .def_readonly("settling_time", &ControlMetrics::settling_time, CDCR_DOC_ControlMetrics_settling_time)
       .def_readonly("steady_state_error", &ControlMetrics::steady_state_error, CDCR_DOC_ControlMetrics_steady_state_error)
       .def_readonly("peak_tension", &ControlMetrics::peak_tension, CDCR_DOC_ControlMetrics_peak_tension)
-      .def_readonly("control_effort", &ControlMetrics::control_effort, CDCR_DOC_ControlMetrics_control_effort);
+      .def_readonly("itse", &ControlMetrics::itse, "ITSE = sum_k int t e_k^2 dt [rad^2 s^2]")
+      .def_readonly("control_effort", &ControlMetrics::control_effort, CDCR_DOC_ControlMetrics_control_effort)
+      .def("__repr__", [](const ControlMetrics& c) {
+        return fmt::format(
+            "ControlMetrics(itae={}, iae={}, ise={}, itse={}, overshoot={}, rise_time={}, settling_time={}, "
+            "steady_state_error={}, peak_tension={}, control_effort={})",
+            c.itae, c.iae, c.ise, c.itse, c.overshoot, c.rise_time, c.settling_time, c.steady_state_error, c.peak_tension,
+            c.control_effort);
+      });
 
   m.def("_compare", &runComparisonFile, py::arg("path"),
         CDCR_DOC_runComparison " From a comparison file (docs/scenario-file.md); returns a dict with name, rows "

@@ -1,5 +1,7 @@
 // Statics (include/cdcr/statics): equilibria and tension sweeps. static_sweep returns the
 // columns of the CLI's static.csv (cdcr static).
+#include <fmt/format.h>
+
 #include "bindings.hpp"
 #include "cdcr/io/status.hpp"
 #include "cdcr/statics/equilibrium.hpp"
@@ -17,7 +19,11 @@ void bindStatics(py::module_& m) {
       .def_readonly("residual", &Equilibrium::residual, CDCR_DOC_Equilibrium_residual)
       .def_readonly("iterations", &Equilibrium::iterations)
       .def_readonly("converged", &Equilibrium::converged)
-      .def_readonly("stable", &Equilibrium::stable, CDCR_DOC_Equilibrium_stable);
+      .def_readonly("stable", &Equilibrium::stable, CDCR_DOC_Equilibrium_stable)
+      .def("__repr__", [](const Equilibrium& e) {
+        return fmt::format("Equilibrium(q={}, residual={}, iterations={}, converged={}, stable={})", reprList(e.q), e.residual,
+                           e.iterations, e.converged ? "True" : "False", e.stable ? "True" : "False");
+      });
 
   m.def(
       "solve_equilibrium",

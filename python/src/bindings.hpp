@@ -48,4 +48,11 @@ void checkFinite(const char* what, const Eigen::Ref<const Eigen::MatrixXd>& v);
 /// Throws std::invalid_argument (Python: ValueError) naming `what` if v.size() != n.
 void checkSize(const char* what, Eigen::Index size, Eigen::Index n);
 
+/// A writable numpy view of a fixed-size vector member of `owner` (which it keeps alive):
+/// `module.inertia *= 1.1` and `module.inertia[2] = 1e-6` edit the member in place.
+py::array_t<double> memberView(py::handle owner, Eigen::Vector3d& member);
+
+/// "[a, b, ...]" with each number as Python's repr prints it (shortest round trip).
+std::string reprList(const Eigen::Ref<const Eigen::VectorXd>& v);
+
 }  // namespace cdcr::python

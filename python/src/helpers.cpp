@@ -1,6 +1,8 @@
 // Conversions shared by the extensions _cdcr and _tuning (declared in bindings.hpp).
 #include "bindings.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace cdcr::python {
@@ -29,6 +31,16 @@ void checkSize(const char* what, Eigen::Index size, Eigen::Index n) {
   if (size != n)
     throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(n) + " values, got " +
                                 std::to_string(size));
+}
+
+py::array_t<double> memberView(py::handle owner, Eigen::Vector3d& member) {
+  return py::array_t<double>({py::ssize_t{3}}, {static_cast<py::ssize_t>(sizeof(double))}, member.data(), owner);
+}
+
+std::string reprList(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += fmt::format("{}{}", i ? ", " : "", v[i]);
+  return s + "]";
 }
 
 }  // namespace cdcr::python

@@ -42,30 +42,34 @@ def test_dynamics_equal_cli_eval(cli, q, qd, F):
 
 
 def test_batch_equals_one_state_at_a_time(cli):
+    """Batch-first: S states, one per row, q and qd (S, N), tensions (S, 2N); qdd, c, K (S, N)
+    and M (S, N, N), row i equal to the single-state call on row i."""
     robot = cdcr.preset()
     rng = np.random.default_rng(7)
     S = 50
-    q = rng.uniform(-1.0, 1.0, (2, S))
-    q[:, 0] = 0.0
-    qd = rng.uniform(-5.0, 5.0, (2, S))
-    F = rng.uniform(0.0, 5.0, (4, S))
+    q = rng.uniform(-1.0, 1.0, (S, 2))
+    q[0, :] = 0.0
+    qd = rng.uniform(-5.0, 5.0, (S, 2))
+    F = rng.uniform(0.0, 5.0, (S, 4))
     qdd = cdcr.forward_dynamics_batch(robot, q, qd, tensions=F)
-    assert qdd.shape == (2, S)
+    assert qdd.shape == (S, 2)
     for i in range(S):
-        np.testing.assert_array_equal(qdd[:, i], cdcr.forward_dynamics(robot, q[:, i], qd[:, i], tensions=F[:, i]))
-    Q = np.stack([cdcr.generalized_force(robot, F[:, i]) for i in range(S)], axis=1)
+        np.testing.assert_array_equal(qdd[i], cdcr.forward_dynamics(robot, q[i], qd[i], tensions=F[i]))
+    Q = np.stack([cdcr.generalized_force(robot, F[i]) for i in range(S)])
     np.testing.assert_array_equal(cdcr.forward_dynamics_batch(robot, q, qd, Q=Q), qdd)
+    # a column-major (Fortran-ordered) array of the same shape means the same states
+    np.testing.assert_array_equal(cdcr.forward_dynamics_batch(robot, np.asfortranarray(q), qd, Q=Q), qdd)
     M, c, K = cdcr.compute_all_batch(robot, q, qd)
-    assert M.shape == (S, 2, 2) and c.shape == (2, S) and K.shape == (2, S)
+    assert M.shape == (S, 2, 2) and c.shape == (S, 2) and K.shape == (S, 2)
     for i in (0, 17, S - 1):
-        Mi, ci, Ki = cdcr.compute_all(robot, q[:, i], qd[:, i])
+        Mi, ci, Ki = cdcr.compute_all(robot, q[i], qd[i])
         np.testing.assert_array_equal(M[i], Mi)
-        np.testing.assert_array_equal(c[:, i], ci)
-        np.testing.assert_array_equal(K[:, i], Ki)
-    # one column against the CLI as well
-    ref = json.loads(run_cli(cli, "eval", "--q", fmt(q[:, 3]), "--qd", fmt(qd[:, 3]), "--tensions", fmt(F[:, 3]),
+        np.testing.assert_array_equal(c[i], ci)
+        np.testing.assert_array_equal(K[i], Ki)
+    # one state against the CLI as well
+    ref = json.loads(run_cli(cli, "eval", "--q", fmt(q[3]), "--qd", fmt(qd[3]), "--tensions", fmt(F[3]),
                              "--json").stdout)
-    np.testing.assert_array_equal(qdd[:, 3], ref["qdd"])
+    np.testing.assert_array_equal(qdd[3], ref["qdd"])
 
 
 def test_wrong_shapes_are_value_errors_naming_the_argument():
@@ -74,8 +78,31 @@ def test_wrong_shapes_are_value_errors_naming_the_argument():
         cdcr.mass_matrix(robot, [0.1, 0.2, 0.3])
     with pytest.raises(ValueError, match=r"tensions: expected 4 values, got 2"):
         cdcr.forward_dynamics(robot, [0, 0], [0, 0], tensions=[1, 2])
-    with pytest.raises(ValueError, match=r"qd: expected shape \(2, 5\), got \(2, 4\)"):
-        cdcr.forward_dynamics_batch(robot, np.zeros((2, 5)), np.zeros((2, 4)))
+    with pytest.raises(ValueError, match=r"qd: expected shape \(5, 2\) \(S = 5 states, one per row; .*\), got \(4, 2\)$"):
+        cdcr.forward_dynamics_batch(robot, np.zeros((5, 2)), np.zeros((4, 2)))
+
+
+def test_the_transposed_batch_layout_is_an_error_not_a_silent_transpose():
+    """One state per column, (N, S), is refused with the expected shape and the fix, for
+    every batch argument; so is a 1-D array."""
+    robot = cdcr.preset()
+    S = 5
+    with pytest.raises(ValueError, match=r"^q: expected shape \(S, 2\) \(S states, one per row; N = nq angles \[rad\]\), "
+                                         r"got \(2, 5\): one state per column; pass q.T$"):
+        cdcr.forward_dynamics_batch(robot, np.zeros((2, S)), np.zeros((2, S)))
+    with pytest.raises(ValueError, match=r"^qd: expected shape \(5, 2\) .*got \(2, 5\): one state per column; pass qd.T$"):
+        cdcr.compute_all_batch(robot, np.zeros((S, 2)), np.zeros((2, S)))
+    with pytest.raises(ValueError, match=r"^tensions: expected shape \(5, 4\) .*got \(4, 5\): one state per column; pass tensions.T$"):
+        cdcr.forward_dynamics_batch(robot, np.zeros((S, 2)), np.zeros((S, 2)), tensions=np.zeros((4, S)))
+    with pytest.raises(ValueError, match=r"^Q: expected shape \(5, 2\) .*got \(2, 5\): one state per column; pass Q.T$"):
+        cdcr.forward_dynamics_batch(robot, np.zeros((S, 2)), np.zeros((S, 2)), Q=np.zeros((2, S)))
+    with pytest.raises(ValueError, match=r"^q: expected a 2-D array of shape \(S, 2\) .*got shape \(2,\)$"):
+        cdcr.forward_dynamics_batch(robot, np.zeros(2), np.zeros(2))
+    # a 3-module robot: (3, 7) for (7, 3)
+    r3 = cdcr.uniform_robot(3, [0.0, 2.0, 4.0])
+    with pytest.raises(ValueError, match=r"got \(3, 7\): one state per column; pass q.T$"):
+        cdcr.forward_dynamics_batch(r3, np.zeros((3, 7)), np.zeros((3, 7)))
+    assert cdcr.forward_dynamics_batch(r3, np.zeros((7, 3)), np.zeros((7, 3))).shape == (7, 3)
 
 
 def test_backbone_points_equal_backbone_pose_and_end_at_the_tip():
@@ -118,8 +145,8 @@ def test_batch_call_releases_the_gil():
 
     robot = cdcr.preset()
     S = 300_000  # about 0.2 s
-    q = np.full((2, S), 0.3)
-    qd = np.zeros((2, S))
+    q = np.full((S, 2), 0.3)
+    qd = np.zeros((S, 2))
     done = {}
 
     def work():
