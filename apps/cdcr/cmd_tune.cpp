@@ -83,9 +83,16 @@ int runTune(const TuneOptions& o) {
   std::cout << fmt::format("{}: {} after {} generations, {} evaluations in {:.1f} s ({:.1f} evaluations/s)\n", spec.name,
                            result.run.stopped_by == tuning::StopReason::Generations ? "done" : "stopped by " + io::toString(result.run.stopped_by), result.run.generations,
                            result.run.evaluations, result.run.wall_time, result.run.evaluations / std::max(1e-9, result.run.wall_time));
-  for (std::size_t i = 0; i < result.parameter_names.size(); ++i)
-    std::cout << fmt::format("  {:<8} = {:.6g}\n", result.parameter_names[i], result.run.best_x[i]);
-  std::cout << fmt::format("  cost     = {:.6g}\n", result.best.cost);
+  const std::vector<tuning::BoundHit> hits = tuning::parametersNearBounds(spec.parameters, result.run.best_x);
+  for (std::size_t i = 0; i < result.parameter_names.size(); ++i) {
+    std::string note;
+    for (const tuning::BoundHit& h : hits)
+      if (h.index == i)
+        note = fmt::format("  (at or within 1 % of its {} bound {:.6g}: the bound may have chosen it)", h.upper ? "upper" : "lower",
+                           h.upper ? spec.parameters[i].upper : spec.parameters[i].lower);
+    std::cout << fmt::format("  {:<8} = {:.6g}{}\n", result.parameter_names[i], result.run.best_x[i], note);
+  }
+  std::cout << fmt::format("  cost     = {:.6g} (the files' gains: {:.6g})\n", result.best.cost, result.start.cost);
   for (const tuning::ScenarioOutcome& s : result.best.scenarios)
     std::cout << fmt::format("  {:<22} {:<8} cost {:.6g}\n", s.name, io::toString(s.status), s.cost);
   std::cout << fmt::format("-> {}\n", o.out);

@@ -169,6 +169,31 @@ ControllerSpec withParameters(const ControllerSpec& base, const std::vector<Free
   return c;
 }
 
+std::vector<double> parameterValues(const ControllerSpec& base, const std::vector<FreeParameter>& parameters) {
+  std::vector<double> values;
+  for (const FreeParameter& p : parameters) {
+    const auto [field, module] = splitName(p.name);
+    PidGains g = base.modules.at(static_cast<std::size_t>(module < 0 ? 0 : module));
+    values.push_back(gainField(g, field));
+  }
+  return values;
+}
+
+std::vector<BoundHit> parametersNearBounds(const std::vector<FreeParameter>& parameters, const std::vector<double>& values,
+                                           double fraction) {
+  std::vector<BoundHit> hits;
+  for (std::size_t i = 0; i < parameters.size() && i < values.size(); ++i) {
+    const FreeParameter& p = parameters[i];
+    auto scale = [&](double v) { return p.log_scale ? std::log10(v) : v; };
+    const double lo = scale(p.lower), hi = scale(p.upper), v = scale(values[i]), margin = fraction * (hi - lo);
+    if (v <= lo + margin)
+      hits.push_back({i, false});
+    else if (v >= hi - margin)
+      hits.push_back({i, true});
+  }
+  return hits;
+}
+
 CandidateOutcome evaluateCandidate(const TuningSpec& spec, const std::vector<double>& values, bool parallel) {
   CandidateOutcome out;
   const std::size_t n = spec.scenarios.size();
@@ -235,6 +260,8 @@ TuningResult tune(const TuningSpec& spec_in, const std::function<void(const Gene
   o.on_generation = on_generation;
   o.stop = stop;
   TuningResult r;
+  r.start_x = parameterValues(spec.scenarios.front().scenario.controller, spec.parameters);
+  r.start = evaluateCandidate(spec, r.start_x);
   r.run = optimize(obj, o);
   for (const FreeParameter& p : spec.parameters) r.parameter_names.push_back(p.name);
   if (r.run.best_x.empty()) return r;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -193,6 +194,52 @@ TEST(CliTune, WritesResultsThatSimulateReproduces) {
   const auto cmp = nlohmann::json::parse(slurp(out + "/cmp/comparison.json"));
   ASSERT_EQ(cmp["rows"].size(), 4u);
   EXPECT_EQ(cmp["rows"][3]["ITAE"].get<double>(), best["scenarios"][1]["metrics"]["ITAE"].get<double>());
+}
+
+TEST(Tuning, ParameterValuesInvertWithParameters) {
+  const io::TuningFile f = io::loadTuningFile(writeTuningFile("values", ""));
+  const ControllerSpec& base = f.spec.scenarios[0].scenario.controller;  // the PID preset (Table 2)
+  const std::vector<double> start = parameterValues(base, f.spec.parameters);
+  ASSERT_EQ(start.size(), 3u);
+  EXPECT_EQ(start[0], base.modules[0].kp);
+  EXPECT_EQ(start[1], base.modules[0].ki);
+  EXPECT_EQ(start[2], base.modules[0].kd);
+  const std::vector<double> x = {6.5, 21.0, 1.25};
+  EXPECT_EQ(parameterValues(withParameters(base, f.spec.parameters, x), f.spec.parameters), x);
+  std::vector<FreeParameter> per_module = {{"kd_2", 0, 10, false}};
+  EXPECT_EQ(parameterValues(base, per_module), std::vector<double>{base.modules[1].kd});
+}
+
+TEST(Tuning, ParametersNearBoundsAreFlaggedOnTheSearchScale) {
+  const std::vector<FreeParameter> p = {{"kp", 0, 60, false}, {"ki", 0, 120, false}, {"kd", 0.01, 100, true}};
+  // kp 0.5 % of its range above 0; ki in the middle; kd 10^(2 - 0.03) on the log scale (0.5 % of 4 decades)
+  const std::vector<BoundHit> hits = parametersNearBounds(p, {0.3, 60.0, std::pow(10.0, 1.98)});
+  ASSERT_EQ(hits.size(), 2u);
+  EXPECT_EQ(hits[0].index, 0u);
+  EXPECT_FALSE(hits[0].upper);
+  EXPECT_EQ(hits[1].index, 2u);
+  EXPECT_TRUE(hits[1].upper);
+  // 1.2 % from the bounds is not near at the default 1 %; on a linear scale kd = 98.8 would be
+  EXPECT_TRUE(parametersNearBounds(p, {0.72, 118.56, std::pow(10.0, 1.952)}).empty());
+  EXPECT_EQ(parametersNearBounds({{"kd", 0.01, 100, false}}, {99.5}).size(), 1u);
+}
+
+TEST(CliTune, PrintsTheStartingCostAndFlagsParametersAtABound) {
+  // kp may not exceed 0.5 N/rad (Table 2's OPID has 1.0964): the best ends at that bound.
+  const std::string file = writeTuningFile("clibound", "algorithm: {name: pso, population: 6}\nbudget: {generations: 5}\n");
+  std::string text = slurp(file);
+  text.replace(text.find("kp: [0, 60]"), 11, "kp: [0, 0.5]");
+  std::ofstream(file) << text;
+  const io::TuningFile f = io::loadTuningFile(file);
+  const double start = evaluateCandidate(f.spec, parameterValues(f.spec.scenarios[0].scenario.controller, f.spec.parameters)).cost;
+  const std::string out = fs::path(file).parent_path().string() + "/out";
+  const test::CliRun r = test::runCli("tune " + file + " --out " + out + " --seed 3 --threads 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(fmt::format("(the files' gains: {:.6g})", start)), std::string::npos) << r.out;
+  const double kp = nlohmann::json::parse(slurp(out + "/best.json"))["params"]["kp"].get<double>();
+  const bool near = kp >= 0.5 - 0.005;
+  EXPECT_EQ(r.out.find("(at or within 1 % of its upper bound 0.5: the bound may have chosen it)") != std::string::npos, near) << r.out;
+  EXPECT_TRUE(near) << "kp = " << kp;
 }
 
 TEST(CliTune, BadInputExitsTwoAndWritesNothing) {

@@ -81,6 +81,21 @@ struct CandidateOutcome {
 ControllerSpec withParameters(const ControllerSpec& base, const std::vector<FreeParameter>& parameters,
                               const std::vector<double>& values);
 
+/// The values of the named parameters in `base`, the inverse of withParameters (a name
+/// shared by every module reads module 1's gain).
+std::vector<double> parameterValues(const ControllerSpec& base, const std::vector<FreeParameter>& parameters);
+
+/// A parameter whose value ended at or near a bound: parameters[index], the `upper` or lower one.
+struct BoundHit {
+  std::size_t index = 0;
+  bool upper = false;
+};
+
+/// The parameters whose `values` lie within `fraction` of their range from a bound (on the
+/// log10 scale for a log_scale parameter): the bound, not the cost, may have chosen them.
+std::vector<BoundHit> parametersNearBounds(const std::vector<FreeParameter>& parameters, const std::vector<double>& values,
+                                           double fraction = 0.01);
+
 /// Simulates every scenario with the candidate's gains and scores them. Never throws for a
 /// bad candidate (instability, an invalid order): those are finite, very bad costs.
 /// `parallel`: run the scenarios concurrently (the sum is taken in scenario order either way).
@@ -90,6 +105,8 @@ struct TuningResult {
   OptimizeResult run;
   std::vector<std::string> parameter_names;
   CandidateOutcome best;  ///< the best candidate re-evaluated, with every scenario's metrics
+  std::vector<double> start_x;  ///< the parameters' values in the scenario files (parameterValues)
+  CandidateOutcome start;       ///< those values evaluated: the cost the tuning started from
   /// NSGA-II: every front member's outcome (same order as run.front_x).
   std::vector<CandidateOutcome> front;
 };
