@@ -1,5 +1,7 @@
 #include "cdcr/io/robot_yaml.hpp"
 
+#include "cdcr/model/limits.hpp"
+#include "cdcr/model/presets.hpp"
 #include "yaml_util.hpp"
 
 #include <fmt/format.h>
@@ -25,7 +27,7 @@ using detail::describe;
 using detail::number;
 using detail::rejectUnknownKeys;
 
-const std::vector<std::string> kTopKeys = {"name", "gravity", "model", "module_defaults", "modules"};
+const std::vector<std::string> kTopKeys = {"name", "gravity", "model", "module_defaults", "modules", "uniform"};
 const std::vector<std::string> kModuleKeys = {
     "length",  "plane_angle",       "plane_angle_deg", "mass",          "inertia_x",   "inertia_y", "inertia_z",
     "damping", "bending_stiffness", "youngs_modulus",  "area_moment",   "cable_distance", "sheets",
@@ -172,6 +174,34 @@ Robot robotFromYaml(const YAML::Node& node, const std::string& source, const std
     for (int i = 0; i < 3; ++i) robot.gravity[i] = number(ctx, g[i], fmt::format("{}gravity[{}]", prefix, i));
   }
   if (const YAML::Node mdl = node["model"]) robot.model = modelFromYaml(mdl, source, prefix + "model", robot.model);
+  if (const YAML::Node u = node["uniform"]) {
+    // n copies of the paper's module in the given bending planes (presets::uniform)
+    if (node["modules"] || node["module_defaults"])
+      ctx.fail(u, prefix + "uniform", "give uniform or modules (with module_defaults), not both");
+    const std::string up = prefix + "uniform";
+    rejectUnknownKeys(ctx, u, up, {"modules", "plane_angles", "plane_angles_deg"});
+    if (!u["modules"]) ctx.fail(u, up + ".modules", "missing (the number of modules)");
+    const long n = detail::integer(ctx, u["modules"], up + ".modules");
+    if (n < 1 || n > limits::kModules)
+      ctx.fail(u["modules"], up + ".modules", fmt::format("must be in 1..{}, got {}", limits::kModules, n));
+    const bool rad = static_cast<bool>(u["plane_angles"]), deg = static_cast<bool>(u["plane_angles_deg"]);
+    if (rad == deg) ctx.fail(u, up, "give plane_angles [rad] or plane_angles_deg [deg] (one per module)");
+    const std::string ap = up + (rad ? ".plane_angles" : ".plane_angles_deg");
+    std::vector<double> angles = detail::numbers(ctx, rad ? u["plane_angles"] : u["plane_angles_deg"], ap);
+    if (static_cast<long>(angles.size()) != n)
+      ctx.fail(rad ? u["plane_angles"] : u["plane_angles_deg"], ap, fmt::format("expected {} values (one per module), got {}", n, angles.size()));
+    if (deg)
+      for (double& a : angles) a *= std::numbers::pi / 180.0;
+    const Robot shape = presets::uniform(static_cast<int>(n), angles);
+    robot.modules = shape.modules;
+    if (!node["name"]) robot.name = shape.name;
+    try {
+      robot.validate();
+    } catch (const InvalidParameter& e) {
+      throw InvalidParameter(fmt::format("{}: {}{}", source, prefix, e.what()));
+    }
+    return robot;
+  }
   const YAML::Node defaults = node["module_defaults"];
   if (defaults) rejectUnknownKeys(ctx, defaults, prefix + "module_defaults", kModuleKeys);
   const YAML::Node mods = node["modules"];

@@ -115,3 +115,31 @@ def test_the_docs_recipe_runs(source_dir, monkeypatch):
     assert softer["peak_tension"] < nominal["peak_tension"] and softer["ITAE"] < nominal["ITAE"]
     assert lines[1] == (f"softer: ITAE {softer['ITAE']:.4g} rad s^2, steady-state error "
                         f"{softer['steady_state_error']:.3g} rad, peak tension {softer['peak_tension']:.3g} N")
+
+
+def test_uniform_robots_in_robot_and_scenario_files(tmp_path, source_dir):
+    """`uniform: {modules, plane_angles_deg}` in a robot file or a scenario's robot is
+    uniform_robot(n, plane_angles); its errors name the key."""
+    import math
+    robot = cdcr.parse_robot_yaml("uniform: {modules: 3, plane_angles_deg: [0, 120, 240]}\n")
+    ref = cdcr.uniform_robot(3, [0.0, 120 * math.pi / 180, 240 * math.pi / 180])
+    assert robot.to_yaml() == ref.to_yaml() and robot.name == "uniform-3"
+    named = cdcr.parse_robot_yaml("name: tri\ngravity: [0, 0, 0]\nuniform: {modules: 2, plane_angles: [0, 1.5]}\n")
+    assert named.name == "tri" and list(named.gravity) == [0, 0, 0]
+    assert named.to_yaml().count("length:") == 2
+    np.testing.assert_array_equal(cdcr.mass_matrix(named, [0.1, 0.2]),
+                                  cdcr.mass_matrix(cdcr.uniform_robot(2, [0.0, 1.5]), [0.1, 0.2]))
+    scen = tmp_path / "s.yaml"
+    scen.write_text("name: tri_step\nrobot: {uniform: {modules: 3, plane_angles_deg: [0, 120, 240]}}\n"
+                    "inputs: [{cable: 3_1, type: step, value: 1.0}]\nduration: 0.01\noutput: {dt: 1.0e-3}\n")
+    run = cdcr.simulate(str(scen))
+    assert run.status == "ok" and "theta3" in run and "F3_2" in run
+    assert cdcr.load_scenario(str(scen)).plant.robot.to_yaml() == ref.to_yaml()
+    with pytest.raises(ValueError, match=r"uniform.plane_angles_deg: expected 3 values \(one per module\), got 2"):
+        cdcr.parse_robot_yaml("uniform: {modules: 3, plane_angles_deg: [0, 120]}\n")
+    with pytest.raises(ValueError, match=r"uniform: give uniform or modules"):
+        cdcr.parse_robot_yaml("uniform: {modules: 1, plane_angles: [0]}\nmodules: [{length: 0.1}]\n")
+    with pytest.raises(ValueError, match=r"uniform.modules: must be in 1\.\.100, got 0"):
+        cdcr.parse_robot_yaml("uniform: {modules: 0, plane_angles: []}\n")
+    with pytest.raises(ValueError, match=r"uniform: give plane_angles \[rad\] or plane_angles_deg"):
+        cdcr.parse_robot_yaml("uniform: {modules: 1}\n")
