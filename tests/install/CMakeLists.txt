@@ -40,6 +40,18 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
                        PASS_REGULAR_EXPRESSION "consumer: cdcr ${PROJECT_VERSION}, .*: ok")
 endif()
 
+# examples/cpp, the README's C++ entry, built against the same prefix and run on Fig. 15a.
+set(example_build ${CMAKE_CURRENT_BINARY_DIR}/consumer/example_cpp)
+add_test(NAME install.example_cpp
+         COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${PROJECT_SOURCE_DIR}/examples/cpp ${example_build}
+                 --build-generator ${CMAKE_GENERATOR}
+                 --build-options -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                                 -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 --test-command ${example_build}/cdcr_example ${PROJECT_SOURCE_DIR}/examples/paper/fig15a_module1.yaml
+                                --set duration=0.5)
+set_tests_properties(install.example_cpp PROPERTIES FIXTURES_REQUIRED cdcr_installed TIMEOUT 600
+                     PASS_REGULAR_EXPRESSION "nominal: ITAE [0-9.e+-]+ rad s\\^2.*\nsofter: ITAE [0-9.e+-]+ rad s\\^2")
+
 if(CDCR_WITH_PYTHON)
   add_test(NAME install.python
            COMMAND ${CMAKE_COMMAND} -E env --unset=PYTHONPATH
