@@ -104,7 +104,7 @@ TEST(RobotYaml, UnknownKeyIsAnErrorWithLineAndPath) {
             "inertia_x, inertia_y, inertia_z, damping, bending_stiffness, youngs_modulus, area_moment, cable_distance, sheets, "
             "bending_stiffness_out, torsional_stiffness)");
   EXPECT_EQ(errorOf(std::string(kMinimal) + "colour: red\n"),
-            "robot.yaml:10: colour: unknown key (expected one of: name, gravity, model, module_defaults, modules)");
+            "robot.yaml:10: colour: unknown key (expected one of: name, gravity, model, module_defaults, modules, uniform)");
 }
 
 TEST(RobotYaml, BadValuesNameTheKeyPath) {
