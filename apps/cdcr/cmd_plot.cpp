@@ -18,7 +18,7 @@ namespace cdcr::cli {
 namespace {
 
 struct PlotOptions {
-  std::string run_dir, out, format, robot;
+  std::string run_dir, out, format, robot, window;
   bool index = false, out_given = false;
 };
 
@@ -31,6 +31,7 @@ int runPlot(const PlotOptions& o) {
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
   if (!o.format.empty()) args.insert(args.end(), {"--format", o.format});
   if (!o.robot.empty()) args.insert(args.end(), {"--robot", o.robot});
+  if (!o.window.empty()) args.insert(args.end(), {"--window", o.window});
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -54,6 +55,7 @@ Command addPlotCommand(CLI::App& app) {
   sub->add_option("--out", o->out, "Folder for the figures (default RUN_DIR/figures)")->each([o](const std::string&) { o->out_given = true; });
   sub->add_option("--format", o->format, "Comma-separated image formats (default png,pdf)");
   sub->add_option("--robot", o->robot, "Robot file for the 3D drawings (default: the preset the run names)");
+  sub->add_option("--window", o->window, "Comparison panels: the time shown [s] (default: 3 x the longest settling time)");
   sub->add_flag("--index", o->index, "RUN_DIR holds many runs (e.g. out/paper): all figures and an index.md");
   return {sub, [o] { return runPlot(*o); }};
 }

@@ -271,61 +271,140 @@ def _excited_modules(ts):
     return ks or list(range(1, n + 1))
 
 
-def fig_compare_task(runs, scenario, title=None):
+STYLES = ["-", "--", ":", "-."]  # one per controller in a panel; colours are the modules'
+MARKERS = [None, "o", "s", "^", "v", "D"]  # past four controllers, the styles again with markers
+
+
+def _controller_style(i):
+    """Line style and marker of the i-th controller of a panel (distinct for 24)."""
+    return STYLES[i % len(STYLES)], MARKERS[(i // len(STYLES)) % len(MARKERS)]
+
+
+def _uses_feedforward(label, summary):
+    """Whether a run's controller adds the static feedforward: its summary.json says so
+    (``controller.feedforward``); only a run without one falls back to the label's ``+ff``."""
+    if summary and isinstance(summary.get("controller"), dict) and "feedforward" in summary["controller"]:
+        return bool(summary["controller"]["feedforward"])
+    return label.endswith("+ff")
+
+
+def default_window(summaries, duration):
+    """The time shown by default [s]: three times the longest settling time of the runs
+    (at least 0.05 s), or the whole run when one never settles or none reports it."""
+    times = []
+    for sm in summaries:
+        st = (sm or {}).get("metrics", {}).get("settling_time", "missing")
+        if st is None or st == "missing":
+            return duration
+        times.append(float(st))
+    if not times:
+        return duration
+    return min(duration, max(0.05, 3.0 * max(times)))
+
+
+def fig_compare_task(runs, scenario, title=None, summaries=None, window=None):
     """One closed-loop task under several controllers: angles against the set-point (top)
-    and the tensions of the excited modules' cables (bottom); left without, right with
-    feedforward. ``runs``: dict controller label -> timeseries columns."""
-    groups = [("feedback", [c for c in runs if not c.endswith("+ff")]), ("with feedforward", [c for c in runs if c.endswith("+ff")])]
-    groups = [g for g in groups if g[1]]
-    fig, axes = _figure(2, len(groups), title=title or f"Controllers on {scenario}", sharex=True,
-                        size=(6.0 * len(groups), 6.4))
-    for g, (label, ctrls) in enumerate(groups):
+    and the tensions of the excited modules' cables (bottom), one panel column per
+    feedforward setting found in the runs' summaries (``summaries``: label -> summary.json
+    dict; without them the labels' ``+ff``), each with its own time window. One colour per
+    module (its cables share it: F<k>,1 thick, F<k>,2 thin), one line style (and past four a
+    marker) per controller; the legend lists controllers
+    and series separately. ``window``: the time shown [s] (default ``default_window``); the
+    figure says when it shows less than the run or leaves a series out (a cable at 0 N)."""
+    summaries = summaries or {}
+    groups = {}
+    for c in runs:
+        groups.setdefault(_uses_feedforward(c, summaries.get(c)), []).append(c)
+    order = [ff for ff in (False, True) if ff in groups]
+    names = {False: "feedback only", True: "feedback + static feedforward"}
+    fig, axes = _figure(2, len(order), title=title or f"Controllers on {scenario}", sharex="col",
+                        size=(6.0 * len(order), 6.8))
+    for g, ff in enumerate(order):
+        ctrls = groups[ff]
         ax_q, ax_f = axes[0, g], axes[1, g]
+        duration = max(float(runs[c]["t"][-1]) for c in ctrls)
+        shown = float(window) if window is not None else default_window([summaries.get(c) for c in ctrls], duration)
         first = runs[ctrls[0]]
         ks = _excited_modules(first)
         for k in ks:
-            ax_q.plot(first["t"], first[f"theta{k}_d"], "k--", linewidth=1, label=f"θ{k},d")
+            if f"theta{k}_d" in first:
+                ax_q.plot(first["t"], first[f"theta{k}_d"], color="0.45", linewidth=0.9, label=f"θ{k},d")
+        zero = []
         for i, c in enumerate(ctrls):
             ts = runs[c]
-            col = COLORS[i % len(COLORS)]
-            for j, k in enumerate(ks):
-                ax_q.plot(ts["t"], ts[f"theta{k}"], color=col, linestyle=["-", ":"][j % 2], label=f"{c} θ{k}")
-                for cable in (f"F{k}_1", f"F{k}_2"):
-                    if cable in ts and np.any(ts[cable] != 0):
-                        ax_f.plot(ts["t"], ts[cable], color=col, linestyle=["-", ":"][j % 2],
-                                  label=f"{c} F{cable[1:].replace('_', ',')}")
-        ax_q.set_title(label)
+            style, marker = _controller_style(i)
+            marks = dict(marker=marker, markevery=max(1, len(ts["t"]) // 12), markersize=3) if marker else {}
+            for k in ks:
+                col = COLORS[(k - 1) % len(COLORS)]
+                ax_q.plot(ts["t"], ts[f"theta{k}"], color=col, linestyle=style, label=f"{c} θ{k}", **marks)
+                for j, cable in enumerate((f"F{k}_1", f"F{k}_2")):
+                    if cable not in ts:
+                        continue
+                    if not np.any(ts[cable] != 0):
+                        zero.append(f"{c} F{cable[1:].replace('_', ',')}")
+                        continue
+                    ax_f.plot(ts["t"], ts[cable], color=col, linestyle=style, linewidth=1.6 if j == 0 else 0.9,
+                              label=f"{c} F{cable[1:].replace('_', ',')}", **marks)
+        ax_q.set_title(names[ff])
         ax_q.set_ylabel("bending angle [rad]")
         ax_f.set_ylabel("cable tension [N]")
         ax_f.set_xlabel("t [s]")
-    return _finish(fig)
+        ax_f.set_xlim(0.0, shown)
+        # the legend: controllers by line style, modules and cables by colour and width
+        from matplotlib.lines import Line2D
+        handles = [Line2D([], [], color="0.2", linestyle=_controller_style(i)[0], marker=_controller_style(i)[1], markersize=3,
+                          label=c) for i, c in enumerate(ctrls)]
+        handles += [Line2D([], [], color=COLORS[(k - 1) % len(COLORS)], label=f"module {k}: θ{k}, F{k},1 (thick), F{k},2 (thin)")
+                    for k in ks]
+        if any(f"theta{k}_d" in first for k in ks):
+            handles.append(Line2D([], [], color="0.45", linewidth=0.9, label="set-point θ_d"))
+        ax_q.legend(handles=handles, fontsize="x-small")
+        if zero:
+            ax_f.text(0.01, 0.98, "at 0 N throughout, not drawn: " + ", ".join(zero), transform=ax_f.transAxes,
+                      fontsize="x-small", va="top")
+        if shown < duration:
+            why = " (3 × the longest settling time)" if window is None else ""
+            ax_f.text(0.99, 0.02, f"t ≤ {shown:.3g} s shown of {duration:.3g} s{why}", transform=ax_f.transAxes,
+                      fontsize="x-small", ha="right", va="bottom")
+    for ax in fig.axes:
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return fig
 
 
 def fig_compare_metric(comparison, metric="ITAE", title=None):
-    """A bar per controller and task of one metric from comparison.csv (log scale);
-    diverged runs get no bar and an 'x' on the axis."""
+    """A bar per controller and task of one metric from comparison.csv, each labelled with
+    its value; a log scale only when the values span more than a factor 100 (the axis says
+    so); diverged runs get no bar and an 'x' on the axis."""
     ctrls = list(dict.fromkeys(comparison["controller"]))
     scen = list(dict.fromkeys(comparison["scenario"]))
     fig, ax = _figure(title=title or f"{metric} of every controller and task", size=(max(7.0, 0.6 * len(ctrls)), 5.2))
     ax = ax[0, 0]
     width = 0.8 / len(scen)
     x = np.arange(len(ctrls))
+    values = []
     for s, name in enumerate(scen):
         vals = np.full(len(ctrls), np.nan)
         for i, c in enumerate(ctrls):
             m = (comparison["controller"] == c) & (comparison["scenario"] == name)
             if np.any(m) and comparison["status"][m][0] == "ok":
                 vals[i] = comparison[metric][m][0]
-        ax.bar(x + (s - (len(scen) - 1) / 2) * width, vals, width, label=name)
+        values.append(vals)
+        bars = ax.bar(x + (s - (len(scen) - 1) / 2) * width, vals, width, label=name)
+        ax.bar_label(bars, labels=["" if np.isnan(v) else f"{v:.2g}" for v in vals], fontsize=6, rotation=90, padding=1)
         dv = np.isnan(vals)
         if np.any(dv):
             ax.plot(x[dv] + (s - (len(scen) - 1) / 2) * width, np.full(dv.sum(), 0.02), "rx",
                     transform=ax.get_xaxis_transform())
-    ax.set_yscale("log")
+    finite = np.concatenate(values)
+    finite = finite[np.isfinite(finite) & (finite > 0)]
+    log = finite.size > 0 and finite.max() > 100 * finite.min()
+    if log:
+        ax.set_yscale("log")
     ax.set_xticks(x)
     ax.set_xticklabels(ctrls, rotation=45, ha="right", fontsize="small")
     units = {"ITAE": "rad s²", "IAE": "rad s", "ISE": "rad² s"}
-    ax.set_ylabel(f"{metric} [{units.get(metric, '-')}]" + " (x: diverged)")
+    ax.set_ylabel(f"{metric} [{units.get(metric, '-')}]" + (", log scale" if log else "") + " (x: diverged)")
     return _finish(fig)
 
 
@@ -439,8 +518,9 @@ def _robot_for(run_dir, robot):
     return None
 
 
-def figures_for(run_dir, robot=None, draw_robot=True):
-    """All figures of a run folder: a list of (name, Figure, one-line caption)."""
+def figures_for(run_dir, robot=None, draw_robot=True, window=None):
+    """All figures of a run folder: a list of (name, Figure, one-line caption). ``window``:
+    the time the comparison panels show [s] (default: from the runs' settling times)."""
     name = os.path.basename(os.path.normpath(run_dir))
     out = []
     for kind in detect_kinds(run_dir):
@@ -480,16 +560,21 @@ def figures_for(run_dir, robot=None, draw_robot=True):
         elif kind == "compare":
             comp = read_csv(os.path.join(run_dir, "comparison.csv"))
             out.append(("compare_itae", fig_compare_metric(comp, "ITAE", f"{name}: ITAE"),
-                        "ITAE of every controller on every task (log scale; x: diverged)"))
+                        "ITAE of every controller on every task (each bar labelled; log scale when the values span 100x; x: diverged)"))
             runs_dir = os.path.join(run_dir, "runs")
             for scen in dict.fromkeys(comp["scenario"]):
                 runs = {}
+                summaries = {}
                 for c in dict.fromkeys(comp["controller"]):
                     p = os.path.join(runs_dir, c, scen, "timeseries.csv")
-                    if "@" not in c and os.path.isfile(p):
+                    sp = os.path.join(runs_dir, c, scen, "summary.json")
+                    summary = read_json(sp) if os.path.isfile(sp) else None
+                    sampled = summary["controller"].get("mode") == "sampled" if summary and "controller" in summary else "@" in c
+                    if not sampled and os.path.isfile(p):
                         runs[c] = read_csv(p)
+                        summaries[c] = summary
                 if runs:
-                    out.append((f"compare_{scen}", fig_compare_task(runs, scen),
+                    out.append((f"compare_{scen}", fig_compare_task(runs, scen, summaries=summaries, window=window),
                                 f"{scen}: responses and tensions of the continuous-mode controllers (Fig. 15)"))
         elif kind == "workspace":
             out.append(("workspace", fig_workspace(read_csv(os.path.join(run_dir, "workspace.csv")), f"{name}: workspace"),
@@ -524,13 +609,13 @@ def save(fig, path_stem, formats=("png", "pdf")):
     return paths
 
 
-def plot_run(run_dir, out=None, formats=("png", "pdf"), robot=None, draw_robot=True, close=False):
+def plot_run(run_dir, out=None, formats=("png", "pdf"), robot=None, draw_robot=True, close=False, window=None):
     """Writes every figure of a run folder to ``out`` (default RUN_DIR/figures) in each
     format. Returns a list of dicts {name, figure, caption, files}. Raises ValueError if
     the folder holds nothing plottable."""
     if not os.path.isdir(run_dir):
         raise ValueError(f"run_dir: not a folder: {run_dir}")
-    figs = figures_for(run_dir, robot=robot, draw_robot=draw_robot)
+    figs = figures_for(run_dir, robot=robot, draw_robot=draw_robot, window=window)
     if not figs:
         raise ValueError(f"run_dir: {run_dir} holds no timeseries.csv, static.csv, comparison.csv, workspace.csv, "
                          "history.csv, pareto.csv or residuals.csv")
@@ -558,9 +643,18 @@ def main(argv=None):
     p.add_argument("--out", help="folder for the figures (default RUN_DIR/figures)")
     p.add_argument("--format", default="png,pdf", help="comma-separated: png, pdf, svg (default png,pdf)")
     p.add_argument("--robot", help="robot file for the 3D drawings (default: the preset named in summary.json)")
+    p.add_argument("--window", help="comparison panels: the time shown [s] (default: 3 x the longest settling time)")
     a = p.parse_args(argv)
     try:
-        result = plot_run(a.run_dir, a.out, parse_formats(a.format), robot=a.robot, close=True)
+        window = None
+        if a.window is not None:
+            try:
+                window = float(a.window)
+            except ValueError:
+                window = math.nan
+            if not (window > 0 and math.isfinite(window)):
+                raise ValueError(f"--window: expected a time > 0 [s], got '{a.window}'")
+        result = plot_run(a.run_dir, a.out, parse_formats(a.format), robot=a.robot, close=True, window=window)
     except ValueError as e:
         print(f"cdcr: plot: {e}", file=sys.stderr)
         return 2

@@ -296,3 +296,88 @@ def test_pareto_objectives_from_best_json(tmp_path):
     x, y, _ = lines_of(res[0]["figure"].axes[0])[0]
     np.testing.assert_array_equal(x, pareto["cost"])
     np.testing.assert_array_equal(y, pareto["kd_effort"])
+
+
+def test_compare_figure_takes_titles_legend_and_window_from_the_runs(tmp_path):
+    """Panels by the feedforward the runs' summary.json report (not the labels), one colour
+    per module and one line style per controller, a legend of controllers + modules (not
+    their product), a note for a cable left out, and the time window from the settling
+    times (or the --window given), said in the figure."""
+    root = tmp_path / "cmp"
+    T2 = np.linspace(0.0, 2.0, 401)
+    rows = {k: [] for k in ("controller", "scenario", "status", "ITAE")}
+    settling = {"A": 0.1, "B": 0.05}
+    for i, c in enumerate(("A", "B")):
+        cols = {"t": T2, "theta1": (0.02 + 0.001 * i) * (1 - np.exp(-40 * T2)), "theta2": 0.01 * (1 - np.exp(-30 * T2)),
+                "theta1_d": 0.02 + 0 * T2, "theta2_d": 0.01 + 0 * T2, "F1_1": 1.0 + T2, "F1_2": 0.2 + 0 * T2,
+                "F2_1": 0.5 + T2, "F2_2": 0 * T2}
+        write_csv(str(root / "runs" / c / "task" / "timeseries.csv"), cols)
+        summary = {"status": "ok", "controller": {"name": "PID", "mode": "continuous", "feedforward": True},
+                   "metrics": {"ITAE": 0.01, "settling_time": settling[c]}}
+        (root / "runs" / c / "task" / "summary.json").write_text(json.dumps(summary))
+        rows["controller"].append(c)
+        rows["scenario"].append("task")
+        rows["status"].append("ok")
+        rows["ITAE"].append([1e-4, 0.5][i])
+    write_csv(str(root / "comparison.csv"), rows)
+    figs = {n: f for n, f, _ in plot.figures_for(str(root))}
+    fig = figs["compare_task"]
+    assert len(fig.axes) == 2  # both runs use feedforward: one column, named after it
+    ax_q, ax_f = fig.axes
+    assert ax_q.get_title() == "feedback + static feedforward"
+    q_lines = [l for l in ax_q.lines if l.get_label().startswith(("A ", "B "))]
+    colour = {l.get_label(): l.get_color() for l in q_lines}
+    style = {l.get_label(): l.get_linestyle() for l in q_lines}
+    assert colour["A θ1"] == colour["B θ1"] != colour["A θ2"] == colour["B θ2"]
+    assert style["A θ1"] == style["A θ2"] != style["B θ1"] == style["B θ2"]
+    legend = [t.get_text() for t in ax_q.get_legend().get_texts()]
+    assert legend[:2] == ["A", "B"] and len(legend) == 2 + 2 + 1 and "module 2: θ2, F2,1 (thick), F2,2 (thin)" in legend
+    texts = [t.get_text() for t in ax_f.texts]
+    assert texts == ["at 0 N throughout, not drawn: A F2,2, B F2,2", "t ≤ 0.3 s shown of 2 s (3 × the longest settling time)"]
+    assert [l.get_label() for l in ax_f.lines] == ["A F1,1", "A F1,2", "A F2,1", "B F1,1", "B F1,2", "B F2,1"]
+    assert ax_f.get_xlim() == pytest.approx((0.0, 0.3))  # 3 x the longest settling time, 0.1 s
+    assert fig._suptitle.get_text() == "Controllers on task"
+    notes = lambda f: [t.get_text() for t in f.axes[1].texts if t.get_text().startswith("t ≤")]  # noqa: E731
+    # a run that never settles: the whole run; an explicit window wins
+    summary = json.loads((root / "runs" / "B" / "task" / "summary.json").read_text())
+    summary["metrics"]["settling_time"] = None
+    (root / "runs" / "B" / "task" / "summary.json").write_text(json.dumps(summary))
+    fig = {n: f for n, f, _ in plot.figures_for(str(root))}["compare_task"]
+    assert fig.axes[1].get_xlim() == pytest.approx((0.0, 2.0)) and notes(fig) == []
+    fig = {n: f for n, f, _ in plot.figures_for(str(root), window=0.5)}["compare_task"]
+    assert fig.axes[1].get_xlim() == pytest.approx((0.0, 0.5))
+    assert notes(fig) == ["t ≤ 0.5 s shown of 2 s"]
+    # the bars: a log scale because the values span 5000x, said on the axis; every bar labelled
+    ax = figs["compare_itae"].axes[0]
+    assert ax.get_yscale() == "log" and "log scale" in ax.get_ylabel()
+    assert [t.get_text() for t in ax.texts] == ["0.0001", "0.5"]
+
+
+def test_compare_bars_are_linear_when_the_values_are_close(tmp_path):
+    rows = {"controller": ["A", "B"], "scenario": ["s", "s"], "status": ["ok", "ok"], "ITAE": [0.01, 0.03]}
+    write_csv(str(tmp_path / "comparison.csv"), rows)
+    fig = plot.fig_compare_metric(plot.read_csv(str(tmp_path / "comparison.csv")))
+    ax = fig.axes[0]
+    assert ax.get_yscale() == "linear" and "log" not in ax.get_ylabel()
+    assert [t.get_text() for t in ax.texts] == ["0.01", "0.03"]
+
+
+def test_cli_plot_window_option(cli, tmp_path):
+    """`cdcr plot --window` reaches the comparison panels; a bad value is exit 2 naming it."""
+    rows = {"controller": ["A"], "scenario": ["s"], "status": ["ok"], "ITAE": [0.01]}
+    root = tmp_path / "cmp"
+    write_csv(str(root / "comparison.csv"), rows)
+    cols = response_columns(closed_loop=True)
+    write_csv(str(root / "runs" / "A" / "s" / "timeseries.csv"), cols)
+    p = run_cli(cli, "plot", str(root), "--out", str(tmp_path / "f"), "--format", "png", "--window", "0.05")
+    assert "compare_s: " in p.stdout
+    bad = run_cli(cli, "plot", str(root), "--window", "-1", check=False)
+    assert bad.returncode == 2 and "--window: expected a time > 0 [s], got '-1'" in bad.stderr
+
+
+def test_compare_figure_tells_many_controllers_apart():
+    """Six controllers in one panel: six distinct (line style, marker) pairs."""
+    runs = {f"C{i}": response_columns(closed_loop=True) for i in range(6)}
+    fig = plot.fig_compare_task(runs, "s")
+    pairs = {(l.get_linestyle(), l.get_marker()) for l in fig.axes[0].lines if l.get_label().endswith(" θ1")}
+    assert len(pairs) == 6
