@@ -45,8 +45,8 @@ void BM_FopidGlRun(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(acc);
   }
-  state.counters["ns_per_step"] = benchmark::Counter(1e-9 * static_cast<double>(steps),
-                                                     benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_step"] =
+      benchmark::Counter(1e-9 * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_FopidGlRun)->Arg(10000)->Arg(100001)->Unit(benchmark::kMillisecond);
 

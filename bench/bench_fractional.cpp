@@ -24,8 +24,8 @@ using cdcr::test_support::allocationsOf;
 
 /// Reports the wall time per step of a benchmark whose iteration runs `steps` steps [ns].
 void perStep(benchmark::State& state, long steps) {
-  state.counters["ns_per_step"] = benchmark::Counter(1e-9 * static_cast<double>(steps),
-                                                     benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_step"] =
+      benchmark::Counter(1e-9 * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_GrunwaldLetnikovStep(benchmark::State& state) {

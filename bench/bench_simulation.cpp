@@ -34,8 +34,7 @@ BENCHMARK(BM_Fig7c_Dopri5_rtol1e8_coarse_output)->Unit(benchmark::kMillisecond);
 
 // A 2 s closed-loop run of the Fig. 15a task (module 1 to its 2 N equilibrium).
 void closedLoop(benchmark::State& state, const std::vector<std::string>& overrides) {
-  const cdcr::io::ScenarioFile f =
-      cdcr::io::loadScenario(std::string(CDCR_SOURCE_DIR) + "/examples/paper/fig15a_module1.yaml", overrides);
+  const cdcr::io::ScenarioFile f = cdcr::io::loadScenario(std::string(CDCR_SOURCE_DIR) + "/examples/paper/fig15a_module1.yaml", overrides);
   long evals = 0;
   for (auto _ : state) {
     const cdcr::ClosedLoopTrajectory tr = cdcr::simulateClosedLoop(*f.closed_loop);

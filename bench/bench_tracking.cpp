@@ -81,9 +81,7 @@ void tracking(benchmark::State& state, const std::vector<std::string>& overrides
   }
   state.counters["rhs_evals"] = static_cast<double>(evals);
 }
-void BM_Track10s_PID_Feedforward(benchmark::State& s) {
-  tracking(s, {"trajectory.turns=2", "trajectory.duration=9", "duration=10"});
-}
+void BM_Track10s_PID_Feedforward(benchmark::State& s) { tracking(s, {"trajectory.turns=2", "trajectory.duration=9", "duration=10"}); }
 void BM_Track10s_FeedforwardOnly(benchmark::State& s) {
   tracking(s, {"trajectory.turns=2", "trajectory.duration=9", "duration=10", "mode=feedforward"});
 }

@@ -25,8 +25,8 @@ void rejectEmptyValues(const CLI::App& sub) {
     if (opt->get_type_size() == 0) continue;  // a flag (--json): no value
     for (const std::string& r : opt->results())
       if (r.empty())
-        throw UsageError(fmt::format("{}: an empty value; give one (cdcr {} --help) or leave the option out",
-                                     opt->get_name(), sub.get_name()));
+        throw UsageError(
+            fmt::format("{}: an empty value; give one (cdcr {} --help) or leave the option out", opt->get_name(), sub.get_name()));
   }
 }
 
@@ -79,8 +79,7 @@ std::vector<int> parseCables(const std::string& flag, const std::string& text, i
     int index = -1;
     for (int c = 0; c < ncables; ++c)
       if (item == cableName(c)) index = c;
-    if (index < 0)
-      throw UsageError(fmt::format("{}: '{}' is not a cable of this robot (1_1 .. {}_2)", flag, item, ncables / 2));
+    if (index < 0) throw UsageError(fmt::format("{}: '{}' is not a cable of this robot (1_1 .. {}_2)", flag, item, ncables / 2));
     out.push_back(index);
     if (comma == std::string::npos) break;
     start = comma + 1;

@@ -37,8 +37,7 @@ std::vector<TipMeasurement> readBench(const std::string& path, const Robot& robo
       if (h == fmt::format("tip_{}", "xyz"[a])) tip_col[a] = static_cast<int>(j), known = true;
     for (int c = 0; c < nc; ++c)
       if (h == fmt::format("F{}", cableName(c))) cable_col[c] = static_cast<int>(j), known = true;
-    if (!known)
-      throw UsageError(fmt::format("{}: column '{}' is neither a tension F1_1..F{}_2 nor tip_x/tip_y/tip_z", path, h, nc / 2));
+    if (!known) throw UsageError(fmt::format("{}: column '{}' is neither a tension F1_1..F{}_2 nor tip_x/tip_y/tip_z", path, h, nc / 2));
   }
   for (int a = 0; a < 3; ++a)
     if (tip_col[a] < 0) throw UsageError(fmt::format("{}: missing column tip_{} (measured tip [m])", path, "xyz"[a]));

@@ -48,8 +48,8 @@ int runCompare(const CompareOptions& o) {
   if (stopRequested()) {
     std::size_t done = 0;
     for (const ComparisonRow& r : rows) done += r.status != RunStatus::Interrupted;
-    std::cerr << fmt::format("cdcr: compare: stopped by {} after {} of {} runs (those done are in {})\n", stopSignalName(), done,
-                             planned, o.out);
+    std::cerr << fmt::format("cdcr: compare: stopped by {} after {} of {} runs (those done are in {})\n", stopSignalName(), done, planned,
+                             o.out);
     return kFailure;
   }
   int diverged = 0;

@@ -55,7 +55,8 @@ int runEval(const EvalOptions& o) {
   if (F.size() != 2 * N)
     throw UsageError(fmt::format("--tensions: expected {} values (F1_1,F1_2,...: two per module), got {}", 2 * N, F.size()));
   for (Eigen::Index i = 0; i < F.size(); ++i)
-    if (F[i] < 0.0) throw UsageError(fmt::format("--tensions: cable {} has {} N, but cables can only pull (>= 0)", cableName(static_cast<int>(i)), F[i]));
+    if (F[i] < 0.0)
+      throw UsageError(fmt::format("--tensions: cable {} has {} N, but cables can only pull (>= 0)", cableName(static_cast<int>(i)), F[i]));
 
   const Eigen::VectorXd Q = plant->inputMatrix() * F;
   const Eigen::VectorXd qdd = plant->forwardDynamics(q, qd, Q);
@@ -121,8 +122,10 @@ Command addEvalCommand(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* sub = app.add_subcommand("eval", "Evaluate M, c, K, Q, qdd, energies, tip and cable lengths at one state");
   o->robot.add(*sub);
-  sub->add_option("--q", o->q, "The model's coordinates [rad], comma-separated (cc: theta_1..theta_N; pcc: the N n segment "
-                               "angles, or N module angles for uniform arcs)")->required();
+  sub->add_option("--q", o->q,
+                  "The model's coordinates [rad], comma-separated (cc: theta_1..theta_N; pcc: the N n segment "
+                  "angles, or N module angles for uniform arcs)")
+      ->required();
   sub->add_option("--qd", o->qd, "Their rates [rad/s], comma-separated (default 0)");
   sub->add_option("--tensions", o->tensions, "Cable tensions F1_1,F1_2,F2_1,... [N] (default 0)");
   sub->add_flag("--json", o->json, "Print one JSON object instead of a table");

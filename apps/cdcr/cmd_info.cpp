@@ -44,19 +44,17 @@ int runInfo(const InfoOptions& o) {
     return kOk;
   }
   const int n = robot.nq();
-  std::cout << fmt::format("robot {}: {} modules, gravity ({}, {}, {}) m/s^2\n", robot.name, n, robot.gravity.x(),
-                           robot.gravity.y(), robot.gravity.z());
-  std::cout << fmt::format("{:>3} {:>9} {:>9} {:>10} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9}\n", "k", "l [m]",
-                           "phi [deg]", "m [kg]", "Ix [kg m2]", "Iy [kg m2]", "Iz [kg m2]", "EI [N m2]", "c [Nms]",
-                           "d [m]");
+  std::cout << fmt::format("robot {}: {} modules, gravity ({}, {}, {}) m/s^2\n", robot.name, n, robot.gravity.x(), robot.gravity.y(),
+                           robot.gravity.z());
+  std::cout << fmt::format("{:>3} {:>9} {:>9} {:>10} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9}\n", "k", "l [m]", "phi [deg]", "m [kg]",
+                           "Ix [kg m2]", "Iy [kg m2]", "Iz [kg m2]", "EI [N m2]", "c [Nms]", "d [m]");
   for (int k = 0; k < n; ++k) {
     const Module& m = robot.modules[k];
-    std::cout << fmt::format("{:>3} {:>9.5g} {:>9.4g} {:>10.5g} {:>11.5g} {:>11.5g} {:>11.5g} {:>10.5g} {:>9.3g} {:>9.4g}\n",
-                             k + 1, m.length, m.plane_angle * 180.0 / std::numbers::pi, m.mass, m.inertia.x(),
-                             m.inertia.y(), m.inertia.z(), m.bending_stiffness, m.damping, m.cable_distance);
+    std::cout << fmt::format("{:>3} {:>9.5g} {:>9.4g} {:>10.5g} {:>11.5g} {:>11.5g} {:>11.5g} {:>10.5g} {:>9.3g} {:>9.4g}\n", k + 1,
+                             m.length, m.plane_angle * 180.0 / std::numbers::pi, m.mass, m.inertia.x(), m.inertia.y(), m.inertia.z(),
+                             m.bending_stiffness, m.damping, m.cable_distance);
   }
-  if (robot.model.type == ModelType::pcc)
-    std::cout << fmt::format("\nmodel pcc: {} segments per module\n", robot.model.segments);
+  if (robot.model.type == ModelType::pcc) std::cout << fmt::format("\nmodel pcc: {} segments per module\n", robot.model.segments);
   std::cout << "\nlinearisation about the upright pose q = 0:\n";
   const std::vector<NaturalMode> modes = naturalModes(robot);
   for (std::size_t i = 0; i < modes.size(); ++i) {
@@ -65,8 +63,7 @@ int runInfo(const InfoOptions& o) {
       std::cout << fmt::format("  mode {}: {:10.4f} Hz ({:10.3f} rad/s), mostly module {}\n", i + 1, m.frequency, m.omega,
                                m.dominant_module + 1);
     else
-      std::cout << fmt::format("  mode {}: unstable (w^2 = {:.4g} rad^2/s^2): gravity exceeds the stiffness\n", i + 1,
-                               m.omega_squared);
+      std::cout << fmt::format("  mode {}: unstable (w^2 = {:.4g} rad^2/s^2): gravity exceeds the stiffness\n", i + 1, m.omega_squared);
   }
   return kOk;
 }

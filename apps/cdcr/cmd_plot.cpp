@@ -52,7 +52,9 @@ Command addPlotCommand(CLI::App& app) {
   auto o = std::make_shared<PlotOptions>();
   CLI::App* sub = app.add_subcommand("plot", "Figures of a run folder (matplotlib, via python3 -m cdcr.plot)");
   sub->add_option("run_dir", o->run_dir, "A folder written by simulate, static, compare, track, tune, ...")->required();
-  sub->add_option("--out", o->out, "Folder for the figures (default RUN_DIR/figures)")->each([o](const std::string&) { o->out_given = true; });
+  sub->add_option("--out", o->out, "Folder for the figures (default RUN_DIR/figures)")->each([o](const std::string&) {
+    o->out_given = true;
+  });
   sub->add_option("--format", o->format, "Comma-separated image formats (default png,pdf)");
   sub->add_option("--robot", o->robot, "Robot file for the 3D drawings (default: the preset the run names)");
   sub->add_option("--window", o->window, "Comparison panels: the time shown [s] (default: 3 x the longest settling time)");

@@ -18,9 +18,10 @@ namespace {
 
 /// The printed line of summary.json's metrics (the same numbers, 4 significant digits).
 std::string resultLine(const ControlMetrics& m) {
-  return fmt::format("ITAE {:.4g} rad s^2, IAE {:.4g} rad s, overshoot {:.4g} %, rise {:.4g} s, settling {:.4g} s, "
-                     "steady-state error {:.4g} rad, peak tension {:.4g} N",
-                     m.itae, m.iae, m.overshoot, m.rise_time, m.settling_time, m.steady_state_error, m.peak_tension);
+  return fmt::format(
+      "ITAE {:.4g} rad s^2, IAE {:.4g} rad s, overshoot {:.4g} %, rise {:.4g} s, settling {:.4g} s, "
+      "steady-state error {:.4g} rad, peak tension {:.4g} N",
+      m.itae, m.iae, m.overshoot, m.rise_time, m.settling_time, m.steady_state_error, m.peak_tension);
 }
 
 std::string resultLine(const RunSummary& s) {
@@ -69,16 +70,16 @@ int runSimulate(const SimulateOptions& o) {
   }
   out.commit({{"timeseries.csv", io::formatCsv(series)}, {"geometry.json", io::geometryJson(sc.robot)}, {"summary.json", json}});
   const auto& st = tr.integration.stats;
-  const std::vector<std::string> warnings = file.closed_loop ? memoryWarnings(file.closed_loop->controller, sc.duration)
-                                                             : std::vector<std::string>{};
+  const std::vector<std::string> warnings =
+      file.closed_loop ? memoryWarnings(file.closed_loop->controller, sc.duration) : std::vector<std::string>{};
   if (tr.integration.status != IntegrationStatus::Ok) {
     std::cerr << fmt::format("cdcr: {}: diverged: {} (results up to then in {})\n", sc.name, tr.integration.message, o.out);
     for (const std::string& w : warnings) std::cerr << fmt::format("cdcr: warning: {}\n", w);
     return kFailure;
   }
   std::cout << fmt::format("{}: ok{}, {} samples over {} s, {} steps, {} evaluations, {:.3f} ms -> {}\n  {}\n", sc.name,
-                           warningCount(warnings), tr.t.size(), sc.duration, st.steps, st.rhs_evaluations,
-                           st.wall_time * 1e3, o.out, metrics);
+                           warningCount(warnings), tr.t.size(), sc.duration, st.steps, st.rhs_evaluations, st.wall_time * 1e3, o.out,
+                           metrics);
   for (const std::string& w : warnings) std::cout << fmt::format("  warning: {}\n", w);
   return kOk;
 }

@@ -61,8 +61,7 @@ int runStatic(const StaticOptions& o) {
   const Robot robot = o.robot.load();
   if (o.cables.empty() != o.tension.empty())
     throw UsageError("--cables and --tension: give both (the cables to pull and their tensions), or neither");
-  if (o.cables.empty() && o.tip_force.empty())
-    throw UsageError("give --cables with --tension, or --tip-force, or both");
+  if (o.cables.empty() && o.tip_force.empty()) throw UsageError("give --cables with --tension, or --tip-force, or both");
   const std::vector<int> cables = o.cables.empty() ? std::vector<int>{} : parseCables("--cables", o.cables, robot.ncables());
   const std::vector<double> tensions = o.tension.empty() ? std::vector<double>{0.0} : parseRange("--tension", o.tension);
   for (double t : tensions)
@@ -117,7 +116,8 @@ Command addStaticCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("static", "Equilibria under a sweep of cable tensions; write static.csv");
   o->robot.add(*sub);
   sub->add_option("--cables", o->cables, "Cables to pull, e.g. 1_1 or 1_1,2_1 (all get the same tension)");
-  sub->add_option("--tension", o->tension, "Tension [N]: values and start:stop:step ranges (up or down), comma-separated, e.g. 0:40:0.5,39.5:0:0.5");
+  sub->add_option("--tension", o->tension,
+                  "Tension [N]: values and start:stop:step ranges (up or down), comma-separated, e.g. 0:40:0.5,39.5:0:0.5");
   sub->add_option("--out", o->out, "Output folder (created if missing)")->required();
   sub->add_option("--tip-force", o->tip_force, "A constant dead load FX,FY,FZ [N] in the base frame at the robot's tip");
   return {sub, [o] { return runStatic(*o); }};

@@ -30,7 +30,7 @@ int runTrack(const TrackOptions& o) {
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
-  io::OutputDir out("--out", o.out);  // checked and prepared before the run
+  io::OutputDir out("--out", o.out);                    // checked and prepared before the run
   f.scenario.plant.integrator.stop = &stopRequested();  // SIGINT/SIGTERM: stop and write what is done
   const TrackingScenario& ts = f.scenario;
   const TrackingRun run = simulateTracking(ts);
@@ -47,21 +47,22 @@ int runTrack(const TrackOptions& o) {
   out.commit(files);
   const IntegrationResult& ig = run.run.plant.integration;
   if (ig.status == IntegrationStatus::Interrupted) {
-    std::cerr << fmt::format("cdcr: {}: stopped by {}: {} (results up to then in {})\n", ts.plant.name, stopSignalName(), ig.message, o.out);
+    std::cerr << fmt::format("cdcr: {}: stopped by {}: {} (results up to then in {})\n", ts.plant.name, stopSignalName(), ig.message,
+                             o.out);
     return kFailure;
   }
-  const std::vector<std::string> warnings = ts.mode == TrackingMode::Feedforward ? std::vector<std::string>{}
-                                                                                 : memoryWarnings(ts.controller, ts.plant.duration);
+  const std::vector<std::string> warnings =
+      ts.mode == TrackingMode::Feedforward ? std::vector<std::string>{} : memoryWarnings(ts.controller, ts.plant.duration);
   if (ig.status != IntegrationStatus::Ok) {
     std::cerr << fmt::format("cdcr: {}: diverged: {} (results up to then in {})\n", ts.plant.name, ig.message, o.out);
     for (const std::string& w : warnings) std::cerr << fmt::format("cdcr: warning: {}\n", w);
     return kFailure;
   }
-  std::cout << fmt::format("{}: ok{}, {} ({} knots, IK max distance {:.3g} m), mode {}, {} samples over {} s, {:.3f} ms; "
-                           "tip error rms {:.4g} m, max {:.4g} m -> {}\n",
-                           ts.plant.name, warningCount(warnings), f.trajectory, ts.reference.times().size(), f.ik_report.max_distance, toString(ts.mode),
-                           run.run.plant.t.size(), ts.plant.duration, ig.stats.wall_time * 1e3, summary.tip_rms_error,
-                           summary.tip_max_error, o.out);
+  std::cout << fmt::format(
+      "{}: ok{}, {} ({} knots, IK max distance {:.3g} m), mode {}, {} samples over {} s, {:.3f} ms; "
+      "tip error rms {:.4g} m, max {:.4g} m -> {}\n",
+      ts.plant.name, warningCount(warnings), f.trajectory, ts.reference.times().size(), f.ik_report.max_distance, toString(ts.mode),
+      run.run.plant.t.size(), ts.plant.duration, ig.stats.wall_time * 1e3, summary.tip_rms_error, summary.tip_max_error, o.out);
   for (const std::string& w : warnings) std::cout << fmt::format("  warning: {}\n", w);
   return kOk;
 }

@@ -80,9 +80,10 @@ int runTune(const TuneOptions& o) {
     std::cerr << fmt::format("cdcr tune: stopped by {} after {} generations; the best so far is in {}\n",
                              stopSignalName().empty() ? "a signal" : stopSignalName(), result.run.generations, o.out);
 
-  std::cout << fmt::format("{}: {} after {} generations, {} evaluations in {:.1f} s ({:.1f} evaluations/s)\n", spec.name,
-                           result.run.stopped_by == tuning::StopReason::Generations ? "done" : "stopped by " + io::toString(result.run.stopped_by), result.run.generations,
-                           result.run.evaluations, result.run.wall_time, result.run.evaluations / std::max(1e-9, result.run.wall_time));
+  std::cout << fmt::format(
+      "{}: {} after {} generations, {} evaluations in {:.1f} s ({:.1f} evaluations/s)\n", spec.name,
+      result.run.stopped_by == tuning::StopReason::Generations ? "done" : "stopped by " + io::toString(result.run.stopped_by),
+      result.run.generations, result.run.evaluations, result.run.wall_time, result.run.evaluations / std::max(1e-9, result.run.wall_time));
   const std::vector<tuning::BoundHit> hits = tuning::parametersNearBounds(spec.parameters, result.run.best_x);
   for (std::size_t i = 0; i < result.parameter_names.size(); ++i) {
     std::string note;
@@ -105,7 +106,8 @@ Command addTuneCommand(CLI::App& app) {
   auto o = std::make_shared<TuneOptions>();
   CLI::App* sub = app.add_subcommand("tune", kTuneDescription);
   sub->add_option("file", o->file, "Tuning file (YAML, see docs/tuning-file.md)")->required();
-  sub->add_option("--out", o->out, "Output folder: best.json, run.json, history.csv, pareto.csv (NSGA-II), tuned/*.yaml, tuned_compare.yaml")
+  sub->add_option("--out", o->out,
+                  "Output folder: best.json, run.json, history.csv, pareto.csv (NSGA-II), tuned/*.yaml, tuned_compare.yaml")
       ->required();
   sub->add_option("--seed", o->seed, "Seed (overrides the file's `seed`)")->check(CLI::Range(0L, 4294967295L));
   sub->add_option("--threads", o->threads, "Threads (overrides the file's `threads`; 0: every core)")->check(wholeNumberAtLeast(0));

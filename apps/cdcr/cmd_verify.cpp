@@ -25,18 +25,23 @@ int runVerify(const VerifyOptions& o) {
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
     for (const auto& c : checks)
-      j.push_back({{"check", c.name}, {"model", c.model}, {"segments", c.segments}, {"computed", c.computed},
-                   {"reference", c.reference}, {"error", c.error}, {"tolerance", c.tolerance}, {"unit", c.unit},
+      j.push_back({{"check", c.name},
+                   {"model", c.model},
+                   {"segments", c.segments},
+                   {"computed", c.computed},
+                   {"reference", c.reference},
+                   {"error", c.error},
+                   {"tolerance", c.tolerance},
+                   {"unit", c.unit},
                    {"passed", c.passed}});
     std::cout << nlohmann::json{{"checks", j}, {"passed", all}}.dump(2) << "\n";
     return all ? kOk : kFailure;
   }
-  std::cout << fmt::format("{:<26} {:>5} {:>5} {:>15} {:>15} {:>10} {:>9}  {}\n", "check", "model", "n", "computed",
-                           "continuum", "error", "tolerance", "");
+  std::cout << fmt::format("{:<26} {:>5} {:>5} {:>15} {:>15} {:>10} {:>9}  {}\n", "check", "model", "n", "computed", "continuum", "error",
+                           "tolerance", "");
   for (const auto& c : checks)
-    std::cout << fmt::format("{:<26} {:>5} {:>5} {:>15.9g} {:>15.9g} {:>10.2e} {:>9}  {}{}\n", c.name, c.model,
-                             c.segments, c.computed, c.reference, c.error,
-                             c.tolerance > 0 ? fmt::format("{:.0e}", c.tolerance) : "-",
+    std::cout << fmt::format("{:<26} {:>5} {:>5} {:>15.9g} {:>15.9g} {:>10.2e} {:>9}  {}{}\n", c.name, c.model, c.segments, c.computed,
+                             c.reference, c.error, c.tolerance > 0 ? fmt::format("{:.0e}", c.tolerance) : "-",
                              c.tolerance > 0 ? (c.passed ? "pass" : "FAIL") : "", c.unit == "-" ? "" : " [" + c.unit + "]");
   std::cout << (all ? "all checks passed\n" : "some checks FAILED\n");
   return all ? kOk : kFailure;

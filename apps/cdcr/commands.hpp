@@ -22,8 +22,7 @@ Command addCalibrateCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addTuneCommand(CLI::App& app);   // in cdcr-tune (tune_main.cpp)
 Command addTuneLauncher(CLI::App& app);  // in cdcr: `cdcr tune` runs cdcr-tune
-inline constexpr const char* kTuneDescription =
-    "Tune controller gains by PSO, CMA-ES, DE or NSGA-II (pagmo2) on closed-loop scenarios";
+inline constexpr const char* kTuneDescription = "Tune controller gains by PSO, CMA-ES, DE or NSGA-II (pagmo2) on closed-loop scenarios";
 Command addPlotCommand(CLI::App& app);
 Command addTrackCommand(CLI::App& app);
 Command addVerifyCommand(CLI::App& app);

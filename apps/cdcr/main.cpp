@@ -19,9 +19,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("cdcr ") + cdcr::kVersion);
   app.option_defaults()->disable_flag_override();  // a flag takes no value: --json=3 is an error
-  const std::vector<Command> commands = {addEvalCommand(app), addInfoCommand(app), addSimulateCommand(app), addStaticCommand(app),
-                                          addCalibrateCommand(app), addCompareCommand(app), addTuneLauncher(app),
-                                          addPlotCommand(app), addTrackCommand(app), addVerifyCommand(app), addViewCommand(app)};
+  const std::vector<Command> commands = {addEvalCommand(app),      addInfoCommand(app),    addSimulateCommand(app), addStaticCommand(app),
+                                         addCalibrateCommand(app), addCompareCommand(app), addTuneLauncher(app),    addPlotCommand(app),
+                                         addTrackCommand(app),     addVerifyCommand(app),  addViewCommand(app)};
 
   return runApp(app, commands, argc, argv);
 }

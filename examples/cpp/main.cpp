@@ -42,8 +42,8 @@ int main(int argc, char** argv) {
       continue;
     }
     const cdcr::ControlMetrics m = cdcr::controlMetrics(*scenario, run);
-    std::printf("%s: ITAE %.6g rad s^2, overshoot %.3g %%, steady-state error %.3g rad, peak tension %.3g N\n", name, m.itae,
-                m.overshoot, m.steady_state_error, m.peak_tension);
+    std::printf("%s: ITAE %.6g rad s^2, overshoot %.3g %%, steady-state error %.3g rad, peak tension %.3g N\n", name, m.itae, m.overshoot,
+                m.steady_state_error, m.peak_tension);
   }
   return status;
 }

@@ -10,7 +10,9 @@ namespace cdcr::python {
 void bindControl(py::module_& m) {
   py::class_<PidGains>(m, "PidGains", CDCR_DOC_PidGains)
       .def(py::init<>())
-      .def(py::init([](double kp, double ki, double kd, double lambda, double mu) { return PidGains{kp, ki, kd, lambda, mu}; }),
+      .def(py::init([](double kp, double ki, double kd, double lambda, double mu) {
+             return PidGains{kp, ki, kd, lambda, mu};
+           }),
            py::arg("kp") = 0.0, py::arg("ki") = 0.0, py::arg("kd") = 0.0, py::arg("lambda_") = 1.0, py::arg("mu") = 1.0)
       .def_readwrite("kp", &PidGains::kp, CDCR_DOC_PidGains_kp)
       .def_readwrite("ki", &PidGains::ki, CDCR_DOC_PidGains_ki)

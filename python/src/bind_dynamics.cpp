@@ -50,7 +50,8 @@ Eigen::Map<const RowMatrix> batchRows(const char* what, const BatchArray& a, Eig
                                       Eigen::Index count) {
   const std::string expected = count < 0 ? fmt::format("(S, {}) (S states, one per row; {})", width, width_text)
                                          : fmt::format("({}, {}) (S = {} states, one per row; {})", count, width, count, width_text);
-  if (a.ndim() != 2) throw std::invalid_argument(fmt::format("{}: expected a 2-D array of shape {}, got shape {}", what, expected, shapeText(a)));
+  if (a.ndim() != 2)
+    throw std::invalid_argument(fmt::format("{}: expected a 2-D array of shape {}, got shape {}", what, expected, shapeText(a)));
   const Eigen::Index rows = a.shape(0), cols = a.shape(1);
   if (cols != width || (count >= 0 && rows != count)) {
     const bool transposed = rows == width && (count < 0 || cols == count);
@@ -175,8 +176,9 @@ void bindDynamics(py::module_& m) {
         return py::make_tuple(M, c, K);
       },
       py::arg("robot"), py::arg("q"), py::arg("qd"),
-      CDCR_DOC_computeAll "\n\nVectorised over S states, batch-first: q, qd of shape (S, N); returns (M (S, N, N), "
-                          "c (S, N), K (S, N)), state i in M[i], c[i], K[i]. Releases the GIL.");
+      CDCR_DOC_computeAll
+      "\n\nVectorised over S states, batch-first: q, qd of shape (S, N); returns (M (S, N, N), "
+      "c (S, N), K (S, N)), state i in M[i], c[i], K[i]. Releases the GIL.");
   m.def(
       "kinetic_energy",
       [](const Robot& robot, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
@@ -234,8 +236,7 @@ void bindDynamics(py::module_& m) {
       .def_readonly("shape", &NaturalMode::shape, CDCR_DOC_NaturalMode_shape)
       .def_readonly("dominant_module", &NaturalMode::dominant_module, CDCR_DOC_NaturalMode_dominant_module)
       .def("__repr__", [](const NaturalMode& mode) {
-        return "NaturalMode(frequency=" + std::to_string(mode.frequency) + " Hz, module " +
-               std::to_string(mode.dominant_module + 1) + ")";
+        return "NaturalMode(frequency=" + std::to_string(mode.frequency) + " Hz, module " + std::to_string(mode.dominant_module + 1) + ")";
       });
   m.def(
       "natural_modes",

@@ -56,8 +56,9 @@ void bindKinematics(py::module_& m) {
         return py::make_tuple(pos, rot);
       },
       py::arg("robot"), py::arg("q"), py::arg("k"), py::arg("s"),
-      CDCR_DOC_backbonePose "\n\nVectorised over the arc lengths s (M values) [m]: returns (positions (M, 3) [m], "
-                            "rotations (M, 3, 3)).");
+      CDCR_DOC_backbonePose
+      "\n\nVectorised over the arc lengths s (M values) [m]: returns (positions (M, 3) [m], "
+      "rotations (M, 3, 3)).");
   m.def(
       "backbone_jacobian",
       [](const Robot& robot, const Eigen::VectorXd& q, int k, double s) {

@@ -13,9 +13,8 @@ namespace cdcr::python {
 namespace {
 
 std::string moduleRepr(const Module& mo) {
-  return fmt::format(
-      "Module(length={}, plane_angle={}, mass={}, inertia={}, bending_stiffness={}, damping={}, cable_distance={})", mo.length,
-      mo.plane_angle, mo.mass, reprList(mo.inertia), mo.bending_stiffness, mo.damping, mo.cable_distance);
+  return fmt::format("Module(length={}, plane_angle={}, mass={}, inertia={}, bending_stiffness={}, damping={}, cable_distance={})",
+                     mo.length, mo.plane_angle, mo.mass, reprList(mo.inertia), mo.bending_stiffness, mo.damping, mo.cable_distance);
 }
 
 }  // namespace
@@ -61,9 +60,10 @@ void bindModel(py::module_& m) {
           [](Robot& r, int k) -> Module& {
             const int n = static_cast<int>(r.modules.size());
             if (k < 1 || k > n)
-              throw py::index_error(fmt::format("module: k = {} outside 1..{} (counted from 1 as in the files and the "
-                                                "names theta<k>, F<k>_<j>; robot.modules[k - 1] is the same module)",
-                                                k, n));
+              throw py::index_error(
+                  fmt::format("module: k = {} outside 1..{} (counted from 1 as in the files and the "
+                              "names theta<k>, F<k>_<j>; robot.modules[k - 1] is the same module)",
+                              k, n));
             return r.modules[static_cast<std::size_t>(k - 1)];
           },
           py::return_value_policy::reference_internal, py::arg("k"),
@@ -74,24 +74,24 @@ void bindModel(py::module_& m) {
           [](const Robot& r, const std::string& name) {
             for (int i = 0; i < r.ncables(); ++i)
               if (cableName(i) == name) return i;
-            throw py::value_error(fmt::format("cable_index: no cable named '{}' on this robot (names {} .. {})", name,
-                                              cableName(0), cableName(r.ncables() - 1)));
+            throw py::value_error(fmt::format("cable_index: no cable named '{}' on this robot (names {} .. {})", name, cableName(0),
+                                              cableName(r.ncables() - 1)));
           },
           py::arg("name"),
           "The 0-based index (into tensions arrays, static_sweep's cables) of the cable named as in the files: "
           "'<module>_<j>', e.g. '1_1'; the inverse of cable_name.")
-      .def("validate", &Robot::validate,
-           CDCR_DOC_Robot_validate " In Python: cdcr.InvalidParameter, a ValueError with the same message.")
+      .def("validate", &Robot::validate, CDCR_DOC_Robot_validate " In Python: cdcr.InvalidParameter, a ValueError with the same message.")
       .def("to_yaml", &io::robotToYaml, CDCR_DOC_robotToYaml)
-      .def("copy", [](const Robot& r) { return Robot(r); }, "An independent copy.")
+      .def(
+          "copy", [](const Robot& r) { return Robot(r); }, "An independent copy.")
       .def("__repr__", [](const Robot& r) {
         std::string angles, lengths;
         for (std::size_t k = 0; k < r.modules.size(); ++k) {
           angles += fmt::format("{}{:g}", k ? ", " : "", r.modules[k].plane_angle * 180.0 / std::numbers::pi);
           lengths += fmt::format("{}{}", k ? ", " : "", r.modules[k].length);
         }
-        return fmt::format("Robot('{}', {} modules (1..{}), lengths [{}] m, plane angles [{}] deg, model {})", r.name,
-                           r.modules.size(), r.modules.size(), lengths, angles, r.model.type == ModelType::pcc ? "pcc" : "cc");
+        return fmt::format("Robot('{}', {} modules (1..{}), lengths [{}] m, plane angles [{}] deg, model {})", r.name, r.modules.size(),
+                           r.modules.size(), lengths, angles, r.model.type == ModelType::pcc ? "pcc" : "cc");
       });
 
   m.def("cable_name", &cableName, py::arg("index"), CDCR_DOC_cableName);

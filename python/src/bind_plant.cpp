@@ -83,7 +83,8 @@ void bindPlant(py::module_& m) {
           "The backbone frames at arc lengths s (M values) [m] of module k (0-based): (positions (M, 3) [m], "
           "rotations (M, 3, 3)).")
       .def(
-          "forward_dynamics", [](Plant& p, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& Q) {
+          "forward_dynamics",
+          [](Plant& p, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& Q) {
             return Eigen::VectorXd(p.forwardDynamics(q, qd, Q));
           },
           py::arg("q"), py::arg("qd"), py::arg("Q"), "qdd = M^-1 (Q - c - K - D qd) [rad/s^2]")

@@ -166,8 +166,7 @@ void bindSimulation(py::module_& m) {
       .def_readwrite("closed_loop", &io::ScenarioFile::closed_loop)
       .def_property_readonly("is_closed_loop", [](const io::ScenarioFile& f) { return f.closed_loop.has_value(); });
 
-  m.def("load_scenario", &io::loadScenario, py::arg("path"), py::arg("overrides") = std::vector<std::string>{},
-        CDCR_DOC_loadScenario);
+  m.def("load_scenario", &io::loadScenario, py::arg("path"), py::arg("overrides") = std::vector<std::string>{}, CDCR_DOC_loadScenario);
 
   py::class_<ControlMetrics>(m, "ControlMetrics", "Metrics of a closed-loop set-point run (sums over modules).")
       .def_readonly("iae", &ControlMetrics::iae, "IAE = sum_k int |e_k| dt [rad s]")
@@ -189,12 +188,12 @@ void bindSimulation(py::module_& m) {
       });
 
   m.def("_compare", &runComparisonFile, py::arg("path"),
-        CDCR_DOC_runComparison " From a comparison file (docs/scenario-file.md); returns a dict with name, rows "
-                               "(controller, scenario, status, metrics, wall_time, columns, summary_json), csv and "
-                               "markdown (the texts of comparison.csv and comparison.md).");
+        CDCR_DOC_runComparison
+        " From a comparison file (docs/scenario-file.md); returns a dict with name, rows "
+        "(controller, scenario, status, metrics, wall_time, columns, summary_json), csv and "
+        "markdown (the texts of comparison.csv and comparison.md).");
 
-  m.def("_simulate", &runOpenLoop, py::arg("scenario"),
-        CDCR_DOC_simulate " Returns (columns: dict name -> array, summary.json text).");
+  m.def("_simulate", &runOpenLoop, py::arg("scenario"), CDCR_DOC_simulate " Returns (columns: dict name -> array, summary.json text).");
   m.def("_simulate_closed_loop", &runClosedLoop, py::arg("scenario"),
         CDCR_DOC_simulateClosedLoop " Returns (columns: dict name -> array, summary.json text).");
 }

@@ -27,8 +27,7 @@ void bindStatics(py::module_& m) {
 
   m.def(
       "solve_equilibrium",
-      [](const Robot& robot, const Eigen::VectorXd& Q, std::optional<Eigen::VectorXd> guess,
-         const EquilibriumOptions& options) {
+      [](const Robot& robot, const Eigen::VectorXd& Q, std::optional<Eigen::VectorXd> guess, const EquilibriumOptions& options) {
         checkSize("Q", Q.size(), robot.nq());
         const Eigen::VectorXd g = guess ? *guess : Eigen::VectorXd::Zero(robot.nq());
         checkSize("guess", g.size(), robot.nq());
@@ -41,12 +40,10 @@ void bindStatics(py::module_& m) {
 
   m.def(
       "static_sweep",
-      [](const Robot& robot, const std::vector<int>& cables, const std::vector<double>& tensions,
-         const EquilibriumOptions& options) {
+      [](const Robot& robot, const std::vector<int>& cables, const std::vector<double>& tensions, const EquilibriumOptions& options) {
         for (int c : cables)
           if (c < 0 || c >= robot.ncables())
-            throw std::invalid_argument("cables: index " + std::to_string(c) + " outside 0.." +
-                                        std::to_string(robot.ncables() - 1));
+            throw std::invalid_argument("cables: index " + std::to_string(c) + " outside 0.." + std::to_string(robot.ncables() - 1));
         std::vector<SweepPoint> sweep;
         {
           py::gil_scoped_release release;
@@ -62,8 +59,7 @@ void bindStatics(py::module_& m) {
           d[py::str(name)] = a;
         };
         column("tension", [](const SweepPoint& p) { return p.tension; });
-        for (int k = 0; k < nq; ++k)
-          column("theta" + std::to_string(k + 1), [k](const SweepPoint& p) { return p.equilibrium.q[k]; });
+        for (int k = 0; k < nq; ++k) column("theta" + std::to_string(k + 1), [k](const SweepPoint& p) { return p.equilibrium.q[k]; });
         column("tip_x", [](const SweepPoint& p) { return p.tip.x(); });
         column("tip_y", [](const SweepPoint& p) { return p.tip.y(); });
         column("tip_z", [](const SweepPoint& p) { return p.tip.z(); });

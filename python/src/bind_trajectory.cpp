@@ -25,7 +25,8 @@ void bindTrajectory(py::module_& m) {
       .def_readonly("distance", &IkResult::distance, CDCR_DOC_IkResult_distance)
       .def_readonly("iterations", &IkResult::iterations, CDCR_DOC_IkResult_iterations)
       .def_readonly("starts", &IkResult::starts, CDCR_DOC_IkResult_starts)
-      .def_property_readonly("status", [](const IkResult& r) { return toString(r.status); }, "\"converged\", \"nearest_point\" or \"not_converged\"");
+      .def_property_readonly(
+          "status", [](const IkResult& r) { return toString(r.status); }, "\"converged\", \"nearest_point\" or \"not_converged\"");
 
   m.def(
       "solve_ik",

@@ -61,8 +61,7 @@ void bindTuning(py::module_& m) {
         out["parameters"] = names;
         return out;
       },
-      py::arg("path"), py::arg("values"), py::arg("overrides") = std::vector<std::string>{},
-      CDCR_DOC_evaluateCandidate);
+      py::arg("path"), py::arg("values"), py::arg("overrides") = std::vector<std::string>{}, CDCR_DOC_evaluateCandidate);
 }
 
 }  // namespace cdcr::python

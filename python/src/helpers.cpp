@@ -29,8 +29,7 @@ void checkFinite(const char* what, const Eigen::Ref<const Eigen::MatrixXd>& v) {
 
 void checkSize(const char* what, Eigen::Index size, Eigen::Index n) {
   if (size != n)
-    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(n) + " values, got " +
-                                std::to_string(size));
+    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(n) + " values, got " + std::to_string(size));
 }
 
 py::array_t<double> memberView(py::handle owner, Eigen::Vector3d& member) {

@@ -44,8 +44,10 @@ std::vector<Param> parseParams(const Robot& robot, const std::vector<std::string
     for (const Param& p : out)
       if (p.name == s || (s == "offset" && p.kind == Param::Kind::Offset))
         throw InvalidParameter("fit", fmt::format("'{}' given twice", s));
-    if (s == "bending_stiffness") out.push_back({Param::Kind::Stiffness, all, 0, s});
-    else if (s == "mass") out.push_back({Param::Kind::Mass, all, 0, s});
+    if (s == "bending_stiffness")
+      out.push_back({Param::Kind::Stiffness, all, 0, s});
+    else if (s == "mass")
+      out.push_back({Param::Kind::Mass, all, 0, s});
     else if (s == "offset")
       for (int a = 0; a < 3; ++a) out.push_back({Param::Kind::Offset, {}, a, std::string("offset_") + "xyz"[a]});
     else if (s.rfind("bending_stiffness", 0) == 0 && moduleOf(s, "bending_stiffness") >= 0)
@@ -53,7 +55,8 @@ std::vector<Param> parseParams(const Robot& robot, const std::vector<std::string
     else if (s.rfind("mass", 0) == 0 && moduleOf(s, "mass") >= 0)
       out.push_back({Param::Kind::Mass, {moduleOf(s, "mass")}, 0, s});
     else
-      throw InvalidParameter("fit", fmt::format("unknown parameter '{}' (expected bending_stiffness, bending_stiffness<k>, mass, mass<k> or offset)", s));
+      throw InvalidParameter(
+          "fit", fmt::format("unknown parameter '{}' (expected bending_stiffness, bending_stiffness<k>, mass, mass<k> or offset)", s));
   }
   // A shared and a per-module parameter on the same quantity would be redundant.
   for (std::size_t i = 0; i < out.size(); ++i)
@@ -150,7 +153,7 @@ struct Problem {
       if (!eq.converged || !outsideModelRange(r, eq.q).empty()) return false;  // no equilibrium of the robot
       f.segment<3>(3 * m) = tipPose(r, eq.q).position + offset - data[m].tip;
       if (!f.segment<3>(3 * m).allFinite()) return false;  // extreme data (a tip at 1e308 m): no usable residual
-      guess = eq.q;  // warm start the next row the same way with and without the Jacobian
+      guess = eq.q;                                        // warm start the next row the same way with and without the Jacobian
       if (!J) continue;
       const Eigen::Matrix<double, 6, Eigen::Dynamic> Jt = backboneJacobian(r, eq.q, n - 1, r.modules.back().length);
       // dK/dtheta for every parameter at fixed q.
@@ -199,26 +202,25 @@ struct Functor {
 
 }  // namespace
 
-std::vector<std::string> calibrationParameterNames() {
-  return {"bending_stiffness", "bending_stiffness<k>", "mass", "mass<k>", "offset"};
-}
+std::vector<std::string> calibrationParameterNames() { return {"bending_stiffness", "bending_stiffness<k>", "mass", "mass<k>", "offset"}; }
 
-CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement>& data,
-                            const std::vector<std::string>& names) {
+CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement>& data, const std::vector<std::string>& names) {
   robot.validate();
   // cc: the exact Jacobian of the closed forms; pcc: the plant's statics with central
   // differences. The cosserat model has no plant in this version.
-  if (robot.model.type == ModelType::cosserat)
-    throw InvalidParameter("model.type", "calibration fits the cc or pcc model, got cosserat");
+  if (robot.model.type == ModelType::cosserat) throw InvalidParameter("model.type", "calibration fits the cc or pcc model, got cosserat");
   const std::vector<Param> params = parseParams(robot, names);
   const int p = static_cast<int>(params.size()), m = 3 * static_cast<int>(data.size());
-  if (m <= p) throw InvalidParameter("data", fmt::format("{} measurements give {} residuals, need more than {} parameters", data.size(), m, p));
+  if (m <= p)
+    throw InvalidParameter("data", fmt::format("{} measurements give {} residuals, need more than {} parameters", data.size(), m, p));
   for (std::size_t i = 0; i < data.size(); ++i) {
     if (data[i].tensions.size() != robot.ncables())
-      throw InvalidParameter(fmt::format("data row {}", i + 1), fmt::format("expected {} tensions, got {}", robot.ncables(), data[i].tensions.size()));
+      throw InvalidParameter(fmt::format("data row {}", i + 1),
+                             fmt::format("expected {} tensions, got {}", robot.ncables(), data[i].tensions.size()));
     for (Eigen::Index c = 0; c < data[i].tensions.size(); ++c)
       if (!std::isfinite(data[i].tensions[c]) || data[i].tensions[c] < 0)
-        throw InvalidParameter(fmt::format("data row {}", i + 1), fmt::format("tension F{} = {} must be finite and >= 0", cableName(static_cast<int>(c)), data[i].tensions[c]));
+        throw InvalidParameter(fmt::format("data row {}", i + 1), fmt::format("tension F{} = {} must be finite and >= 0",
+                                                                              cableName(static_cast<int>(c)), data[i].tensions[c]));
     if (!data[i].tip.allFinite()) throw InvalidParameter(fmt::format("data row {}", i + 1), "tip position is not finite");
   }
 
@@ -244,10 +246,8 @@ CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement
   res.converged = status == Eigen::LevenbergMarquardtSpace::RelativeReductionTooSmall ||
                   status == Eigen::LevenbergMarquardtSpace::RelativeErrorTooSmall ||
                   status == Eigen::LevenbergMarquardtSpace::RelativeErrorAndReductionTooSmall ||
-                  status == Eigen::LevenbergMarquardtSpace::CosinusTooSmall ||
-                  status == Eigen::LevenbergMarquardtSpace::FtolTooSmall ||
-                  status == Eigen::LevenbergMarquardtSpace::XtolTooSmall ||
-                  status == Eigen::LevenbergMarquardtSpace::GtolTooSmall;
+                  status == Eigen::LevenbergMarquardtSpace::CosinusTooSmall || status == Eigen::LevenbergMarquardtSpace::FtolTooSmall ||
+                  status == Eigen::LevenbergMarquardtSpace::XtolTooSmall || status == Eigen::LevenbergMarquardtSpace::GtolTooSmall;
   res.message = fmt::format("Levenberg-Marquardt status {}", static_cast<int>(status));
 
   Eigen::VectorXd f(m);
@@ -261,9 +261,10 @@ CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement
       Eigen::VectorXd f1(3);
       if (!Problem{robot, one, params}.evaluate(x.allFinite() ? x : res.initial, f1, nullptr) || !std::isfinite(f1.squaredNorm())) break;
     }
-    res.message += bad < data.size() ? fmt::format("; data row {}: the model has no equilibrium within its range (|theta| < 2 l/d) for "
-                                                   "these tensions, or no finite residual to this tip",
-                                                   bad + 1)
+    res.message += bad < data.size() ? fmt::format(
+                                           "; data row {}: the model has no equilibrium within its range (|theta| < 2 l/d) for "
+                                           "these tensions, or no finite residual to this tip",
+                                           bad + 1)
                                      : "; the model has no equilibrium (or no finite residual) at the final parameters";
     res.std_errors = Eigen::VectorXd::Constant(p, std::numeric_limits<double>::infinity());
     res.covariance = Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::infinity());

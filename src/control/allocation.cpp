@@ -22,8 +22,8 @@ int nonNegativeLeastSquares(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, 
   const Eigen::Index m = A.rows(), n = A.cols();
   x = Eigen::VectorXd::Zero(n);
   std::vector<bool> passive(n, false);
-  const double tol = 10 * std::numeric_limits<double>::epsilon() * A.cwiseAbs().maxCoeff() * std::max(m, n) *
-                     std::max(1.0, b.cwiseAbs().maxCoeff());
+  const double tol =
+      10 * std::numeric_limits<double>::epsilon() * A.cwiseAbs().maxCoeff() * std::max(m, n) * std::max(1.0, b.cwiseAbs().maxCoeff());
   Eigen::VectorXd w = A.transpose() * (b - A * x);
   int iterations = 0;
   auto solvePassive = [&](Eigen::VectorXd& z) {

@@ -26,7 +26,10 @@ std::vector<ModuleLaw> buildLaws(const ControllerSpec& c) {
 int controllerStates(const std::vector<ModuleLaw>& laws) { return laws.empty() ? 0 : laws.back().offset + laws.back().states(); }
 
 LawOutput::LawOutput(int modules, int states)
-    : u(modules), integral(modules), cdot(Eigen::VectorXd::Zero(states)), clipped(static_cast<std::size_t>(modules)),
+    : u(modules),
+      integral(modules),
+      cdot(Eigen::VectorXd::Zero(states)),
+      clipped(static_cast<std::size_t>(modules)),
       held(static_cast<std::size_t>(modules)) {}
 
 void law(const ControllerSpec& c, const std::vector<ModuleLaw>& laws, const Eigen::VectorXd& e, const Eigen::VectorXd& edot,
@@ -83,8 +86,7 @@ void law(const ControllerSpec& c, const std::vector<ModuleLaw>& laws, const Eige
   }
 }
 
-void lawJacobian(const std::vector<ModuleLaw>& laws, const LawOutput& lo, Eigen::Ref<Eigen::MatrixXd> du,
-                 Eigen::Ref<Eigen::MatrixXd> dc) {
+void lawJacobian(const std::vector<ModuleLaw>& laws, const LawOutput& lo, Eigen::Ref<Eigen::MatrixXd> du, Eigen::Ref<Eigen::MatrixXd> dc) {
   const int n = static_cast<int>(laws.size());
   du.setZero();
   dc.setZero();

@@ -14,7 +14,8 @@ void ControllerSpec::validate(int nq) const {
     const PidGains& g = modules[k];
     auto check = [&](const char* field, double v, bool nonneg) {
       if (!std::isfinite(v) || (nonneg && v < 0))
-        throw InvalidParameter(fmt::format("controller.gains[{}].{}", k, field), fmt::format("must be a finite number{}, got {}", nonneg ? " >= 0" : "", v));
+        throw InvalidParameter(fmt::format("controller.gains[{}].{}", k, field),
+                               fmt::format("must be a finite number{}, got {}", nonneg ? " >= 0" : "", v));
     };
     check("kp", g.kp, true);
     check("ki", g.ki, true);
@@ -39,10 +40,14 @@ void ControllerSpec::validate(int nq) const {
 
 ControllerSpec paperController(const std::string& name, int nq) {
   PidGains g;
-  if (name == "PID") g = {6.186, 3.725, 1.175, 1.0, 1.0};  // Table 2 (K_P, K_I, K_D)
-  else if (name == "OPID") g = {1.0964, 0.7885, 5.7056, 1.0, 1.0};
-  else if (name == "FOPID") g = {2.1635, 11.2252, 5.2320, 0.778, 0.712};
-  else throw InvalidParameter("controller", fmt::format("unknown paper controller '{}' (PID, OPID or FOPID)", name));
+  if (name == "PID")
+    g = {6.186, 3.725, 1.175, 1.0, 1.0};  // Table 2 (K_P, K_I, K_D)
+  else if (name == "OPID")
+    g = {1.0964, 0.7885, 5.7056, 1.0, 1.0};
+  else if (name == "FOPID")
+    g = {2.1635, 11.2252, 5.2320, 0.778, 0.712};
+  else
+    throw InvalidParameter("controller", fmt::format("unknown paper controller '{}' (PID, OPID or FOPID)", name));
   ControllerSpec s;
   s.name = name;
   s.modules.assign(nq, g);

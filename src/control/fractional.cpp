@@ -35,8 +35,7 @@ void requirePositive(const char* field, double v, const char* unit) {
 GrunwaldLetnikov::GrunwaldLetnikov(double alpha, double h, int memory) : alpha_(alpha), h_(h), scale_(0.0), memory_(memory) {
   requireOrder(alpha);
   requirePositive("h", h, "s");
-  if (memory < 1 || memory > kMaxMemory)
-    fail("memory", memory, fmt::format("must be an integer in [1, {}] [samples]", kMaxMemory));
+  if (memory < 1 || memory > kMaxMemory) fail("memory", memory, fmt::format("must be an integer in [1, {}] [samples]", kMaxMemory));
   // h^-alpha; the integer orders exactly (pow need not be correctly rounded).
   scale_ = alpha == 1.0 ? 1.0 / h : alpha == -1.0 ? h : std::pow(h, -alpha);
   // w_j = (-1)^j binom(alpha, j) by the recurrence of Podlubny (1999), Ch. 7:
@@ -115,8 +114,8 @@ void addBand(GrunwaldLetnikovState& st, int k, long a, const std::vector<std::co
 
 double step(const GrunwaldLetnikov& op, GrunwaldLetnikovState& state, double x) {
   if (state.memory != op.memory())
-    throw std::invalid_argument(fmt::format("state: built for a memory of {} samples, used with an operator of {}",
-                                            state.memory, op.memory()));
+    throw std::invalid_argument(
+        fmt::format("state: built for a memory of {} samples, used with an operator of {}", state.memory, op.memory()));
   const long n = state.steps;
   double far = 0.0;
   if (op.bands() > 0) {
@@ -237,9 +236,7 @@ Oustaloup::Oustaloup(double alpha, const OustaloupOptions& options) : alpha_(alp
     gain_ *= refinedFactors(g + 1.0, o, true, factors_);  // s^g = s^-1 s^(g+1)
 }
 
-std::complex<double> idealFractionalResponse(double alpha, double omega) {
-  return std::polar(std::pow(omega, alpha), alpha * M_PI / 2.0);
-}
+std::complex<double> idealFractionalResponse(double alpha, double omega) { return std::polar(std::pow(omega, alpha), alpha * M_PI / 2.0); }
 
 std::complex<double> frequencyResponse(const Oustaloup& filter, double omega) {
   const std::complex<double> s(0.0, omega);
@@ -312,7 +309,8 @@ std::complex<double> frequencyResponse(const StateSpace& system, double omega) {
   M.diagonal().array() += Cd(0.0, omega);
   const Eigen::VectorXcd b = system.B.cast<Cd>();
   const bool lower = system.A.isLowerTriangular(0.0);
-  const Eigen::VectorXcd v = lower ? Eigen::VectorXcd(M.triangularView<Eigen::Lower>().solve(b)) : Eigen::VectorXcd(M.partialPivLu().solve(b));
+  const Eigen::VectorXcd v =
+      lower ? Eigen::VectorXcd(M.triangularView<Eigen::Lower>().solve(b)) : Eigen::VectorXcd(M.partialPivLu().solve(b));
   return (system.C.cast<Cd>() * v)(0) + system.D;
 }
 

@@ -10,8 +10,8 @@
 
 namespace cdcr {
 
-SampledLaw::SampledLaw(const PidGains& gains, double Ts, int gl_memory, double derivative_filter,
-                       SampledFractionalMethod method, const OustaloupOptions& fractional)
+SampledLaw::SampledLaw(const PidGains& gains, double Ts, int gl_memory, double derivative_filter, SampledFractionalMethod method,
+                       const OustaloupOptions& fractional)
     : g_(gains), ts_(Ts) {
   if (derivative_filter > 0) a_ = std::exp(-Ts / derivative_filter);
   const bool gl = method == SampledFractionalMethod::GrunwaldLetnikov;
@@ -21,12 +21,16 @@ SampledLaw::SampledLaw(const PidGains& gains, double Ts, int gl_memory, double d
   OustaloupOptions band = fractional;
   band.omega_h = std::min(band.omega_h, 1.0 / Ts);
   if (g_.lambda != 1.0) {
-    if (gl) gl_i_.emplace(-g_.lambda, Ts, gl_memory);
-    else ou_i_ = discretize(realize(Oustaloup(-g_.lambda, band)), Ts);
+    if (gl)
+      gl_i_.emplace(-g_.lambda, Ts, gl_memory);
+    else
+      ou_i_ = discretize(realize(Oustaloup(-g_.lambda, band)), Ts);
   }
   if (g_.mu != 1.0) {
-    if (gl) gl_d_.emplace(g_.mu, Ts, gl_memory);
-    else ou_d_ = discretize(realize(Oustaloup(g_.mu, band)), Ts);
+    if (gl)
+      gl_d_.emplace(g_.mu, Ts, gl_memory);
+    else
+      ou_d_ = discretize(realize(Oustaloup(g_.mu, band)), Ts);
   }
 }
 
@@ -94,10 +98,11 @@ std::vector<std::string> memoryWarnings(const ControllerSpec& c, double duration
                            100.0 * truncatedIntegralWeight(g.lambda, L, run));
   }
   if (modules.empty()) return {};
-  return {fmt::format("controller.gl_memory = {} samples ({:.6g} s) is shorter than the run ({} samples, {:.6g} s): "
-                      "the sampled fractional integral forgets its older past; share of its weight left out by the "
-                      "end of the run: {} (set gl_memory: 0, the default, to keep the whole run)",
-                      L, L * c.sample_time, run, run * c.sample_time, modules)};
+  return {
+      fmt::format("controller.gl_memory = {} samples ({:.6g} s) is shorter than the run ({} samples, {:.6g} s): "
+                  "the sampled fractional integral forgets its older past; share of its weight left out by the "
+                  "end of the run: {} (set gl_memory: 0, the default, to keep the whole run)",
+                  L, L * c.sample_time, run, run * c.sample_time, modules)};
 }
 
 void validateGlMemory(const ControllerSpec& c, double duration) {

@@ -162,8 +162,7 @@ double potentialEnergy(const Robot& robot, Data& data, Eigen::Ref<const Eigen::V
 Eigen::VectorXd generalizedForce(const Robot& robot, Eigen::Ref<const Eigen::VectorXd> F) {
   robot.validate();
   if (F.size() != robot.ncables())
-    throw std::invalid_argument(
-        fmt::format("tensions: expected {} values (two per module), got {}", robot.ncables(), F.size()));
+    throw std::invalid_argument(fmt::format("tensions: expected {} values (two per module), got {}", robot.ncables(), F.size()));
   for (Eigen::Index i = 0; i < F.size(); ++i)  // the check of cdcr eval --tensions, for every caller
     if (!(F[i] >= 0.0) || !std::isfinite(F[i]))
       throw InvalidParameter(fmt::format("tensions: cable {} has {} N, but cables can only pull (a finite tension >= 0)",
@@ -199,8 +198,8 @@ void computeMassMatrixDerivatives(const Robot& robot, Data& d, Eigen::Ref<const 
       for (int a = 0; a <= k; ++a) {
         const Eigen::Vector3d dWJa = Om.cross(WJ.col(a)) - W * Om.cross(Jw.col(a));
         for (int b = 0; b <= a; ++b)
-          D(a, b) += m * (H.col(a).dot(JG.col(b)) + JG.col(a).dot(H.col(b))) + A.col(a).dot(WJ.col(b)) +
-                     WJ.col(a).dot(A.col(b)) + Jw.col(b).dot(dWJa);
+          D(a, b) += m * (H.col(a).dot(JG.col(b)) + JG.col(a).dot(H.col(b))) + A.col(a).dot(WJ.col(b)) + WJ.col(a).dot(A.col(b)) +
+                     Jw.col(b).dot(dWJa);
       }
     }
   }

@@ -15,9 +15,7 @@
 
 namespace cdcr {
 
-std::vector<NaturalMode> naturalModes(const Robot& robot) {
-  return naturalModes(robot, Eigen::VectorXd::Zero(makePlant(robot)->nq()));
-}
+std::vector<NaturalMode> naturalModes(const Robot& robot) { return naturalModes(robot, Eigen::VectorXd::Zero(makePlant(robot)->nq())); }
 
 std::vector<NaturalMode> naturalModes(const Robot& robot, const Eigen::VectorXd& q) {
   const std::unique_ptr<Plant> plant = makePlant(robot);

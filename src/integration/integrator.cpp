@@ -41,8 +41,8 @@ IntegrationMethod parseIntegrationMethod(const std::string& name) {
   if (name == "rosenbrock4") return IntegrationMethod::Rosenbrock4;
   if (name == "bulirsch_stoer") return IntegrationMethod::BulirschStoer;
   if (name == "generalized_alpha") return IntegrationMethod::GeneralizedAlpha;
-  throw InvalidParameter(fmt::format(
-      "unknown integration method '{}' (expected dopri5, rk4, bulirsch_stoer, rosenbrock4 or generalized_alpha)", name));
+  throw InvalidParameter(
+      fmt::format("unknown integration method '{}' (expected dopri5, rk4, bulirsch_stoer, rosenbrock4 or generalized_alpha)", name));
 }
 
 void IntegratorOptions::validate() const {
@@ -86,8 +86,8 @@ struct Counter {
 };
 
 // df/dx of the system at (t, x): analytic when it has one, else central differences.
-void systemJacobian(const OdeSystem& sys, IntegrationStats& stats, double t, Eigen::VectorXd& x, Eigen::VectorXd& fp,
-                    Eigen::VectorXd& fm, Eigen::MatrixXd& J) {
+void systemJacobian(const OdeSystem& sys, IntegrationStats& stats, double t, Eigen::VectorXd& x, Eigen::VectorXd& fp, Eigen::VectorXd& fm,
+                    Eigen::MatrixXd& J) {
   ++stats.jacobian_evaluations;
   if (sys.jacobian) {
     sys.jacobian(t, x, J);
@@ -240,8 +240,8 @@ constexpr double kShortest = 1e-14;
 // Runs a dense-output stepper over [ta, tb], delivering grid points as it passes them.
 // Returns false (with `why`) if the state became non-finite or a limit was hit.
 template <class Dense, class Sys, class State>
-bool runDense(Dense& stepper, Sys sys, State& x, double ta, double tb, const IntegratorOptions& opt,
-              IntegrationStats& stats, Grid& grid, double& t_fail, std::string& why) {
+bool runDense(Dense& stepper, Sys sys, State& x, double ta, double tb, const IntegratorOptions& opt, IntegrationStats& stats, Grid& grid,
+              double& t_fail, std::string& why) {
   if (tb - ta < kShortest * std::max(1.0, std::abs(tb))) return runShort(sys, x, ta, tb, stats, grid, t_fail, why);
   stepper.initialize(x, ta, std::min(opt.step, tb - ta));
   State xo = x;
@@ -359,8 +359,8 @@ struct GeneralizedAlpha {
   Eigen::VectorXd x, v, a, xn, xaf, fv, r, da, fp, fm;
   Eigen::MatrixXd J, W;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  double h_lu = -1;           // the step the factorization is for (< 0: none)
-  bool fresh = false;         // J was evaluated at the current step's start
+  double h_lu = -1;    // the step the factorization is for (< 0: none)
+  bool fresh = false;  // J was evaluated at the current step's start
   void resize(int n) {
     for (Eigen::VectorXd* w : {&x, &v, &a, &xn, &xaf, &fv, &r, &da, &fp, &fm}) w->resize(n);
     if (J.rows() != n) {
@@ -371,9 +371,8 @@ struct GeneralizedAlpha {
   }
 };
 
-bool runGeneralizedAlpha(GeneralizedAlpha& ga, const OdeSystem& sys, const Counter& counter, std::vector<double>& xs,
-                         double ta, double tb, const IntegratorOptions& opt, IntegrationStats& stats, Grid& grid,
-                         double& t_fail, std::string& why) {
+bool runGeneralizedAlpha(GeneralizedAlpha& ga, const OdeSystem& sys, const Counter& counter, std::vector<double>& xs, double ta, double tb,
+                         const IntegratorOptions& opt, IntegrationStats& stats, Grid& grid, double& t_fail, std::string& why) {
   const int n = sys.dim;
   const double rho = opt.rho_inf;
   const double am = 0.5 * (3 - rho) / (1 + rho), af = 1 / (1 + rho), gm = 0.5 + am - af;
@@ -536,8 +535,7 @@ IntegrationResult Integrator::run(const Eigen::VectorXd& x0, const std::vector<d
   const OdeSystem& system = system_;
   const IntegratorOptions& options = options_;
   Steppers& st = *steppers_;
-  if (x0.size() != system.dim)
-    throw std::invalid_argument(fmt::format("x0: expected {} values, got {}", system.dim, x0.size()));
+  if (x0.size() != system.dim) throw std::invalid_argument(fmt::format("x0: expected {} values, got {}", system.dim, x0.size()));
   if (times.empty()) throw std::invalid_argument("times: the output grid is empty");
   for (std::size_t i = 1; i < times.size(); ++i)
     if (!(times[i] > times[i - 1])) throw std::invalid_argument("times: the output grid must increase strictly");
@@ -577,19 +575,16 @@ IntegrationResult Integrator::run(const Eigen::VectorXd& x0, const std::vector<d
         break;
       case IntegrationMethod::Rosenbrock4:
         st.rosenbrock_controller.reset();
-        ok = runDense(*st.rosenbrock, std::make_pair(counter, JacobianOf{system, result.stats, ta, tb}), xu, ta, tb, options,
-                      result.stats, grid, t_fail, result.message);
+        ok = runDense(*st.rosenbrock, std::make_pair(counter, JacobianOf{system, result.stats, ta, tb}), xu, ta, tb, options, result.stats,
+                      grid, t_fail, result.message);
         break;
       case IntegrationMethod::BulirschStoer:
         st.bulirsch_stoer.emplace(options.atol, options.rtol);
         ok = runDense(*st.bulirsch_stoer, counter, xs, ta, tb, options, result.stats, grid, t_fail, result.message);
         break;
-      case IntegrationMethod::Rk4:
-        ok = runRk4(st.rk4, counter, xs, ta, tb, options, result.stats, grid, t_fail, result.message);
-        break;
+      case IntegrationMethod::Rk4: ok = runRk4(st.rk4, counter, xs, ta, tb, options, result.stats, grid, t_fail, result.message); break;
       case IntegrationMethod::GeneralizedAlpha:
-        ok = runGeneralizedAlpha(st.generalized_alpha, system, counter, xs, ta, tb, options, result.stats, grid, t_fail,
-                                 result.message);
+        ok = runGeneralizedAlpha(st.generalized_alpha, system, counter, xs, ta, tb, options, result.stats, grid, t_fail, result.message);
         break;
     }
     ta = tb;

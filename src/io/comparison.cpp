@@ -116,23 +116,25 @@ std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
       "control_effort,wall_time\n";
   for (const ComparisonRow& r : rows) {
     const ControlMetrics& m = r.metrics;
-    out += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.6g}\n", csvField(r.controller), csvField(r.scenario),
-                       toString(r.status), m.iae, m.ise, m.itae, m.overshoot, std::isnan(m.rise_time) ? "nan" : fmt::format("{:.17g}", m.rise_time),
-                       std::isnan(m.settling_time) ? "nan" : fmt::format("{:.17g}", m.settling_time), m.steady_state_error,
-                       m.peak_tension, m.control_effort, r.wall_time);
+    out += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.6g}\n", csvField(r.controller),
+                       csvField(r.scenario), toString(r.status), m.iae, m.ise, m.itae, m.overshoot,
+                       std::isnan(m.rise_time) ? "nan" : fmt::format("{:.17g}", m.rise_time),
+                       std::isnan(m.settling_time) ? "nan" : fmt::format("{:.17g}", m.settling_time), m.steady_state_error, m.peak_tension,
+                       m.control_effort, r.wall_time);
   }
   return out;
 }
 
 std::string comparisonMarkdown(const ComparisonStudy& study, const std::vector<ComparisonRow>& rows) {
   std::string out = fmt::format("# {}\n\n", study.name);
-  out += "| controller | scenario | status | IAE [rad s] | ISE [rad² s] | ITAE [rad s²] | overshoot [%] | rise [s] | "
-         "settling 2 % [s] | steady-state error [rad] | peak tension [N] | effort [N² s] |\n";
+  out +=
+      "| controller | scenario | status | IAE [rad s] | ISE [rad² s] | ITAE [rad s²] | overshoot [%] | rise [s] | "
+      "settling 2 % [s] | steady-state error [rad] | peak tension [N] | effort [N² s] |\n";
   out += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ComparisonRow& r : rows) {
     const ControlMetrics& m = r.metrics;
-    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", mdCell(r.controller), mdCell(r.scenario), toString(r.status),
-                       num(m.iae), num(m.ise), num(m.itae), num(m.overshoot), num(m.rise_time), num(m.settling_time),
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", mdCell(r.controller), mdCell(r.scenario),
+                       toString(r.status), num(m.iae), num(m.ise), num(m.itae), num(m.overshoot), num(m.rise_time), num(m.settling_time),
                        num(m.steady_state_error), num(m.peak_tension), num(m.control_effort));
   }
   out += "\nNaN: the response never reached 90 % (rise) or did not stay within 2 % by the end (settling).\n";

@@ -62,8 +62,8 @@ CsvData parseCsv(const std::string& text, const std::string& path) {
       continue;
     }
     if (cells.size() != data.header.size())
-      throw InvalidParameter(fmt::format("{}:{}: expected {} values (as in the header), got {}", path, lineno,
-                                         data.header.size(), cells.size()));
+      throw InvalidParameter(
+          fmt::format("{}:{}: expected {} values (as in the header), got {}", path, lineno, data.header.size(), cells.size()));
     for (std::size_t j = 0; j < cells.size(); ++j) {
       double v = 0;
       if (parseNumber(cells[j], v) != NumberStatus::Ok)

@@ -13,7 +13,7 @@ using json = nlohmann::ordered_json;
 
 // The paper's sheets (Sec. 2): 48 mm across, 3.4 mm thick, for cables d = 46 mm apart.
 constexpr double kSheetSpanPerCableDistance = 24.0 / 46.0;  // half span / d
-constexpr double kSheetThickness = 3.4e-3;                   // [m]
+constexpr double kSheetThickness = 3.4e-3;                  // [m]
 // Drawing choices (the paper gives no arm width; the backbone is a 26 x 0.6 mm strip).
 constexpr double kArmWidthPerCableDistance = 0.15;
 constexpr double kBackboneRadiusPerCableDistance = 0.035;
@@ -21,8 +21,8 @@ constexpr double kBackboneRadiusPerCableDistance = 0.035;
 json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json sheetJson(const SheetDrawing& s) {
-  return {{"node", s.node},           {"arm_a", vec3(s.arm_a)},         {"arm_b", vec3(s.arm_b)},
-          {"half_span", s.half_span}, {"arm_width", s.arm_width},       {"thickness", s.thickness}};
+  return {{"node", s.node},           {"arm_a", vec3(s.arm_a)},   {"arm_b", vec3(s.arm_b)},
+          {"half_span", s.half_span}, {"arm_width", s.arm_width}, {"thickness", s.thickness}};
 }
 
 }  // namespace

@@ -43,11 +43,12 @@ std::string readInputFile(const std::string& path, const char* what) {
   if (f.fd < 0) throw InvalidParameter(fmt::format("{}: cannot open {}: {}", path, what, std::strerror(errno)));
   struct stat st {};
   if (::fstat(f.fd, &st) != 0) throw InvalidParameter(fmt::format("{}: cannot open {}: {}", path, what, std::strerror(errno)));
-  if (!S_ISREG(st.st_mode)) throw InvalidParameter(fmt::format("{}: cannot open {}: {}, not a regular file", path, what, kindOf(st.st_mode)));
+  if (!S_ISREG(st.st_mode))
+    throw InvalidParameter(fmt::format("{}: cannot open {}: {}, not a regular file", path, what, kindOf(st.st_mode)));
   const auto limit = limits::kInputFileBytes;
   if (static_cast<unsigned long long>(st.st_size) > limit)
-    throw InvalidParameter(fmt::format("{}: {} of {} bytes, above the limit of {} bytes (docs/scenario-file.md, Limits)", path, what,
-                                       st.st_size, limit));
+    throw InvalidParameter(
+        fmt::format("{}: {} of {} bytes, above the limit of {} bytes (docs/scenario-file.md, Limits)", path, what, st.st_size, limit));
   // Read once, to the end or one byte past the limit (the file may grow while it is read).
   std::string text;
   text.resize(std::min<std::size_t>(static_cast<std::size_t>(st.st_size), limit) + 1);
@@ -87,15 +88,24 @@ std::size_t invalidUtf8(std::string_view s) {
     }
     std::size_t len = 0;
     unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte (RFC 3629, table 3-7)
-    if (c >= 0xC2 && c <= 0xDF) len = 2;
-    else if (c == 0xE0) len = 3, lo = 0xA0;
-    else if (c >= 0xE1 && c <= 0xEC) len = 3;
-    else if (c == 0xED) len = 3, hi = 0x9F;  // no surrogates
-    else if (c >= 0xEE && c <= 0xEF) len = 3;
-    else if (c == 0xF0) len = 4, lo = 0x90;
-    else if (c >= 0xF1 && c <= 0xF3) len = 4;
-    else if (c == 0xF4) len = 4, hi = 0x8F;  // not above U+10FFFF
-    else return i;
+    if (c >= 0xC2 && c <= 0xDF)
+      len = 2;
+    else if (c == 0xE0)
+      len = 3, lo = 0xA0;
+    else if (c >= 0xE1 && c <= 0xEC)
+      len = 3;
+    else if (c == 0xED)
+      len = 3, hi = 0x9F;  // no surrogates
+    else if (c >= 0xEE && c <= 0xEF)
+      len = 3;
+    else if (c == 0xF0)
+      len = 4, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3)
+      len = 4;
+    else if (c == 0xF4)
+      len = 4, hi = 0x8F;  // not above U+10FFFF
+    else
+      return i;
     if (i + len > n) return i;
     if (p[i + 1] < lo || p[i + 1] > hi) return i;
     for (std::size_t k = 2; k < len; ++k)

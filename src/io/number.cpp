@@ -85,8 +85,7 @@ NumberStatus parseWholeNumber(std::string_view text, long& out) {
 std::string numberProblem(NumberStatus status, std::string_view text) {
   // The text as given (long ones shortened), or only its length if it is not printable.
   const bool printable = invalidUtf8(text) == std::string_view::npos && text.find('\0') == std::string_view::npos;
-  const std::string plain = !printable       ? fmt::format("{} bytes that are not UTF-8 text", text.size())
-                                             : shortText(text, 80);
+  const std::string plain = !printable ? fmt::format("{} bytes that are not UTF-8 text", text.size()) : shortText(text, 80);
   const std::string quoted = printable ? fmt::format("'{}'", plain) : plain;
   switch (status) {
     case NumberStatus::Ok: return {};

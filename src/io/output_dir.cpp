@@ -22,9 +22,8 @@ namespace fs = std::filesystem;
 
 void checkPathName(const std::string& key, const std::string& name) {
   auto bad = [&](const std::string& why) {
-    const std::string shown = invalidUtf8(name) == std::string::npos && name.find('\0') == std::string::npos
-                                  ? shortText(name)
-                                  : "(not UTF-8 text)";
+    const std::string shown =
+        invalidUtf8(name) == std::string::npos && name.find('\0') == std::string::npos ? shortText(name) : "(not UTF-8 text)";
     throw InvalidParameter(fmt::format("{}: '{}' cannot name a file or folder: {}", key, shown, why));
   };
   if (name.empty()) bad("it is empty");
@@ -110,15 +109,15 @@ void removeStale(const fs::path& target) {
 // summary at its top) may be replaced although it has no marker.
 bool legacyFile(const fs::path& rel) {
   static const std::set<std::string> names = {
-      "timeseries.csv", "summary.json", "static.csv", "calibration.json", "residuals.csv", "robot.yaml",   "comparison.csv",
-      "comparison.md",  "comparison.json", "best.json", "run.json",       "history.csv",   "pareto.csv",   "tuned_compare.yaml",
-      "workspace.csv",  "index.md",     "geometry.json", "view.html", kRunMarker};
+      "timeseries.csv", "summary.json",    "static.csv",    "calibration.json", "residuals.csv", "robot.yaml", "comparison.csv",
+      "comparison.md",  "comparison.json", "best.json",     "run.json",         "history.csv",   "pareto.csv", "tuned_compare.yaml",
+      "workspace.csv",  "index.md",        "geometry.json", "view.html",        kRunMarker};
   const std::string f = rel.filename().string(), ext = rel.extension().string();
   if (names.count(f)) return true;
-  if (ext == ".png" || ext == ".pdf" || ext == ".svg") return true;                    // figures of cdcr plot
+  if (ext == ".png" || ext == ".pdf" || ext == ".svg") return true;  // figures of cdcr plot
   if (ext == ".yaml" && rel.has_parent_path() && rel.parent_path().filename() == "tuned") return true;
   if (f.rfind(".view.html.", 0) == 0 && ext == ".tmp") return true;  // cdcr view's interrupted write
-  const auto tmp = f.rfind(".tmp.");  // .<file>.tmp.<pid> of an interrupted write
+  const auto tmp = f.rfind(".tmp.");                                 // .<file>.tmp.<pid> of an interrupted write
   return f[0] == '.' && tmp != std::string::npos && f.find_first_not_of("0123456789", tmp + 5) == std::string::npos;
 }
 
@@ -161,7 +160,8 @@ void syncPath(const fs::path& p, bool directory) {
   const int r = ::fsync(fd);
   const int err = errno;
   ::close(fd);
-  if (r != 0 && !(directory && err == EINVAL)) throw std::runtime_error(fmt::format("{}: fsync failed: {}", p.string(), std::strerror(err)));
+  if (r != 0 && !(directory && err == EINVAL))
+    throw std::runtime_error(fmt::format("{}: fsync failed: {}", p.string(), std::strerror(err)));
 }
 
 }  // namespace
@@ -171,8 +171,7 @@ void OutputDir::check(const std::string& option, const std::string& path) { norm
 OutputDir::OutputDir(std::string option, const std::string& path) : option_(std::move(option)), given_(path) {
   target_ = normalise(option_, given_);
   std::string why;
-  if (occupant(target_, why) == Occupant::Foreign)
-    refuse(option_, given_, why + ": give a new or empty folder, or remove it first");
+  if (occupant(target_, why) == Occupant::Foreign) refuse(option_, given_, why + ": give a new or empty folder, or remove it first");
   // The nearest existing ancestor must be a folder; make the missing ones.
   std::vector<fs::path> missing;
   std::error_code ec;
@@ -181,7 +180,8 @@ OutputDir::OutputDir(std::string option, const std::string& path) : option_(std:
     missing.push_back(up);
     up = up.parent_path();
   }
-  if (!fs::is_directory(up, ec)) refuse(option_, given_, fmt::format("{} is {}, not a folder", up.string(), typeName(fs::status(up, ec).type())));
+  if (!fs::is_directory(up, ec))
+    refuse(option_, given_, fmt::format("{} is {}, not a folder", up.string(), typeName(fs::status(up, ec).type())));
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
     if (::mkdir(it->c_str(), 0777) != 0 && errno != EEXIST) {
       const int err = errno;
@@ -218,8 +218,7 @@ void OutputDir::commit(const std::vector<std::pair<std::string, std::string>>& f
     const fs::path r(rel);
     if (rel.empty() || r.is_absolute()) throw std::runtime_error(fmt::format("writing results: '{}' is not a relative file name", rel));
     for (const fs::path& part : r) checkPathName("output file " + rel, part.string());
-    if (rel == kRunMarker || !seen.insert(rel).second)
-      throw std::runtime_error(fmt::format("writing results: two files named '{}'", rel));
+    if (rel == kRunMarker || !seen.insert(rel).second) throw std::runtime_error(fmt::format("writing results: two files named '{}'", rel));
     listing += rel + "\n";
   }
   try {
@@ -251,8 +250,8 @@ void OutputDir::commit(const std::vector<std::pair<std::string, std::string>>& f
   const Occupant now = occupant(target_, why);
   if (now == Occupant::Foreign) {
     committed_ = true;  // keep the staging folder: it holds the results
-    throw std::runtime_error(fmt::format("{} {}: {} (it changed during the run); the results are in {}", option_, given_, why,
-                                         staging_.string()));
+    throw std::runtime_error(
+        fmt::format("{} {}: {} (it changed during the run); the results are in {}", option_, given_, why, staging_.string()));
   }
   std::error_code ec;
   if (now == Occupant::Absent && ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_NOREPLACE) == 0) {
@@ -265,16 +264,19 @@ void OutputDir::commit(const std::vector<std::pair<std::string, std::string>>& f
     const fs::path old = target_.parent_path() / fmt::format(".{}{}{}", target_.filename().string(), kOld, ::getpid());
     fs::remove_all(old, ec);
     if (fs::exists(fs::symlink_status(target_, ec)) && ::rename(target_.c_str(), old.c_str()) != 0)
-      throw std::runtime_error(fmt::format("writing results: cannot move the previous {} aside: {}", target_.string(), std::strerror(errno)));
+      throw std::runtime_error(
+          fmt::format("writing results: cannot move the previous {} aside: {}", target_.string(), std::strerror(errno)));
     if (::rename(staging_.c_str(), target_.c_str()) != 0) {
       const int err = errno;
       ::rename(old.c_str(), target_.c_str());
-      throw std::runtime_error(fmt::format("writing results: cannot rename {} to {}: {}", staging_.string(), target_.string(), std::strerror(err)));
+      throw std::runtime_error(
+          fmt::format("writing results: cannot rename {} to {}: {}", staging_.string(), target_.string(), std::strerror(err)));
     }
     committed_ = true;
     fs::remove_all(old, ec);
   } else {
-    throw std::runtime_error(fmt::format("writing results: cannot rename {} to {}: {}", staging_.string(), target_.string(), std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("writing results: cannot rename {} to {}: {}", staging_.string(), target_.string(), std::strerror(errno)));
   }
   try {
     syncPath(target_.parent_path(), true);

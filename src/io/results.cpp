@@ -33,10 +33,8 @@ json summaryJson(const Scenario& sc, const Trajectory& tr, const RunSummary& s, 
                        {"peak_time", s.peak_time[k]},
                        {"dominant_frequency", s.dominant_frequency[k]}});
   j["module_response"] = modules;
-  j["energy"] = {{"initial", s.energy_initial},
-                 {"final", s.energy_final},
-                 {"max_drift", s.energy_max_drift},
-                 {"conservative", s.conservative}};
+  j["energy"] = {
+      {"initial", s.energy_initial}, {"final", s.energy_final}, {"max_drift", s.energy_max_drift}, {"conservative", s.conservative}};
   return j;
 }
 

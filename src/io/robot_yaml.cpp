@@ -28,10 +28,22 @@ using detail::number;
 using detail::rejectUnknownKeys;
 
 const std::vector<std::string> kTopKeys = {"name", "gravity", "model", "module_defaults", "modules", "uniform"};
-const std::vector<std::string> kModuleKeys = {
-    "length",  "plane_angle",       "plane_angle_deg", "mass",          "inertia_x",   "inertia_y", "inertia_z",
-    "damping", "bending_stiffness", "youngs_modulus",  "area_moment",   "cable_distance", "sheets",
-    "bending_stiffness_out", "torsional_stiffness", "friction_coefficient"};
+const std::vector<std::string> kModuleKeys = {"length",
+                                              "plane_angle",
+                                              "plane_angle_deg",
+                                              "mass",
+                                              "inertia_x",
+                                              "inertia_y",
+                                              "inertia_z",
+                                              "damping",
+                                              "bending_stiffness",
+                                              "youngs_modulus",
+                                              "area_moment",
+                                              "cable_distance",
+                                              "sheets",
+                                              "bending_stiffness_out",
+                                              "torsional_stiffness",
+                                              "friction_coefficient"};
 const std::vector<std::string> kSheetKeys = {"count", "mass", "inertia_x", "inertia_y", "inertia_z", "positions"};
 
 // A module's keys: its own mapping first, then module_defaults.
@@ -48,8 +60,8 @@ struct ModuleView {
   // Alternative spellings of one quantity form a group: a module that gives any key of a
   // group takes none of that group from module_defaults.
   static const std::vector<std::string>& groupOf(const std::string& key) {
-    static const std::vector<std::vector<std::string>> groups = {
-        {"plane_angle", "plane_angle_deg"}, {"bending_stiffness", "youngs_modulus", "area_moment"}};
+    static const std::vector<std::vector<std::string>> groups = {{"plane_angle", "plane_angle_deg"},
+                                                                 {"bending_stiffness", "youngs_modulus", "area_moment"}};
     static const std::vector<std::string> none;
     for (const auto& g : groups)
       if (std::find(g.begin(), g.end(), key) != g.end()) return g;
@@ -85,8 +97,7 @@ Module parseModule(const ModuleView& view) {
   m.inertia.x() = view.required("inertia_x", "kg m^2");
   m.inertia.y() = view.required("inertia_y", "kg m^2");
   m.inertia.z() = view.optional("inertia_z").value_or(m.inertia.x() + m.inertia.y());  // thin-plate rule
-  const auto ei = view.optional("bending_stiffness"), e = view.optional("youngs_modulus"),
-             ib = view.optional("area_moment");
+  const auto ei = view.optional("bending_stiffness"), e = view.optional("youngs_modulus"), ib = view.optional("area_moment");
   if (ei && (e || ib))
     view.ctx.fail(view.own, view.own_path, "give bending_stiffness [N m^2] or youngs_modulus [Pa] with area_moment [m^4], not both");
   if (ei) {
@@ -115,8 +126,8 @@ Module parseModule(const ModuleView& view) {
     m.sheets.mass = req("mass", "kg");
     m.sheets.inertia.x() = req("inertia_x", "kg m^2");
     m.sheets.inertia.y() = req("inertia_y", "kg m^2");
-    m.sheets.inertia.z() = sh->node["inertia_z"] ? number(ctx, sh->node["inertia_z"], sh->path + ".inertia_z")
-                                                 : m.sheets.inertia.x() + m.sheets.inertia.y();
+    m.sheets.inertia.z() =
+        sh->node["inertia_z"] ? number(ctx, sh->node["inertia_z"], sh->path + ".inertia_z") : m.sheets.inertia.x() + m.sheets.inertia.y();
     if (sh->node["positions"]) m.sheets.positions = detail::numbers(ctx, sh->node["positions"], sh->path + ".positions");
   }
   return m;
@@ -157,8 +168,7 @@ ModelSpec modelFromYaml(const YAML::Node& node, const std::string& source, const
     else if (t == "auto")
       spec.mass_distribution = MassDistribution::automatic;
     else
-      ctx.fail(node["mass_distribution"], path + ".mass_distribution",
-               fmt::format("expected uniform, sheets or auto, got '{}'", t));
+      ctx.fail(node["mass_distribution"], path + ".mass_distribution", fmt::format("expected uniform, sheets or auto, got '{}'", t));
   }
   return spec;
 }
@@ -190,7 +200,8 @@ Robot robotFromYaml(const YAML::Node& node, const std::string& source, const std
     const std::string ap = up + (rad ? ".plane_angles" : ".plane_angles_deg");
     std::vector<double> angles = detail::numbers(ctx, rad ? u["plane_angles"] : u["plane_angles_deg"], ap);
     if (static_cast<long>(angles.size()) != n)
-      ctx.fail(rad ? u["plane_angles"] : u["plane_angles_deg"], ap, fmt::format("expected {} values (one per module), got {}", n, angles.size()));
+      ctx.fail(rad ? u["plane_angles"] : u["plane_angles_deg"], ap,
+               fmt::format("expected {} values (one per module), got {}", n, angles.size()));
     if (deg)
       for (double& a : angles) a *= std::numbers::pi / 180.0;
     const Robot shape = presets::uniform(static_cast<int>(n), angles);
@@ -232,16 +243,15 @@ Robot loadRobotFile(const std::string& path) { return parseRobotYaml(detail::rea
 std::string robotToYaml(const Robot& robot) {
   std::string out;
   out += fmt::format("name: {}\n", nlohmann::json(robot.name).dump());  // a JSON string is a YAML scalar
-  out += fmt::format("gravity: [{}, {}, {}]        # m/s^2, base frame (z up)\n", robot.gravity.x(), robot.gravity.y(),
-                     robot.gravity.z());
-  if (robot.model.type != ModelType::cc || robot.model.segments != 1 ||
-      robot.model.mass_distribution != MassDistribution::automatic || robot.model.nodes != ModelSpec{}.nodes) {
+  out += fmt::format("gravity: [{}, {}, {}]        # m/s^2, base frame (z up)\n", robot.gravity.x(), robot.gravity.y(), robot.gravity.z());
+  if (robot.model.type != ModelType::cc || robot.model.segments != 1 || robot.model.mass_distribution != MassDistribution::automatic ||
+      robot.model.nodes != ModelSpec{}.nodes) {
     const char* dist = robot.model.mass_distribution == MassDistribution::uniform  ? "uniform"
                        : robot.model.mass_distribution == MassDistribution::sheets ? "sheets"
                                                                                    : "auto";
     const char* type = robot.model.type == ModelType::cc ? "cc" : robot.model.type == ModelType::pcc ? "pcc" : "cosserat";
-    out += fmt::format("model: {{type: {}, segments: {}, mass_distribution: {}, nodes: {}}}\n", type, robot.model.segments,
-                       dist, robot.model.nodes);
+    out += fmt::format("model: {{type: {}, segments: {}, mass_distribution: {}, nodes: {}}}\n", type, robot.model.segments, dist,
+                       robot.model.nodes);
   }
   out += "modules:                     # base to tip\n";
   for (const Module& m : robot.modules) {
@@ -254,13 +264,14 @@ std::string robotToYaml(const Robot& robot) {
     out += fmt::format("    bending_stiffness: {}   # E I_b, N m^2\n", m.bending_stiffness);
     out += fmt::format("    damping: {}             # N m s/rad\n", m.damping);
     out += fmt::format("    cable_distance: {}      # m\n", m.cable_distance);
-    if (m.bending_stiffness_out > 0) out += fmt::format("    bending_stiffness_out: {}   # E I out of the plane, N m^2\n", m.bending_stiffness_out);
+    if (m.bending_stiffness_out > 0)
+      out += fmt::format("    bending_stiffness_out: {}   # E I out of the plane, N m^2\n", m.bending_stiffness_out);
     if (m.torsional_stiffness > 0) out += fmt::format("    torsional_stiffness: {}   # G J, N m^2\n", m.torsional_stiffness);
     if (m.friction_coefficient > 0)
       out += fmt::format("    friction_coefficient: {}   # cables in the sheets' holes (cosserat), -\n", m.friction_coefficient);
     if (m.sheets.count > 0) {
-      out += fmt::format("    sheets: {{count: {}, mass: {}, inertia_x: {}, inertia_y: {}, inertia_z: {}", m.sheets.count,
-                         m.sheets.mass, m.sheets.inertia.x(), m.sheets.inertia.y(), m.sheets.inertia.z());
+      out += fmt::format("    sheets: {{count: {}, mass: {}, inertia_x: {}, inertia_y: {}, inertia_z: {}", m.sheets.count, m.sheets.mass,
+                         m.sheets.inertia.x(), m.sheets.inertia.y(), m.sheets.inertia.z());
       if (!m.sheets.positions.empty()) out += fmt::format(", positions: [{}]", fmt::join(m.sheets.positions, ", "));
       out += "}   # kg, kg m^2, m\n";
     }

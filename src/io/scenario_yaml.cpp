@@ -22,10 +22,9 @@ namespace {
 using namespace detail;
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kScenarioKeys = {"name",     "description", "robot",      "initial",    "inputs",
-                                                "duration", "output",      "integrator", "controller", "reference", "model"};
+const std::vector<std::string> kScenarioKeys = {"name",   "description", "robot",      "initial",   "inputs", "duration",
+                                                "output", "integrator",  "controller", "reference", "model"};
 const std::vector<std::string> kGainKeys = {"kp", "ki", "kd", "lambda", "mu"};
-
 
 int cableIndex(const Ctx& ctx, const YAML::Node& n, const std::string& path, int ncables) {
   const std::string s = text(ctx, n, path);
@@ -162,8 +161,7 @@ void applyModelKey(const Ctx& ctx, const YAML::Node& root, Robot& robot) {
 
 }  // namespace detail
 
-Robot robotFromScenarioNode(const YAML::Node& node, const std::string& source, const std::string& base_dir,
-                            const std::string& key_path) {
+Robot robotFromScenarioNode(const YAML::Node& node, const std::string& source, const std::string& base_dir, const std::string& key_path) {
   const Ctx ctx{source};
   try {
     if (node.IsScalar()) return presets::byName(node.Scalar());
@@ -180,14 +178,14 @@ Robot robotFromScenarioNode(const YAML::Node& node, const std::string& source, c
     ctx.fail(node, key_path, e.what());
   }
   if (node.IsMap()) return robotFromYaml(node, source, key_path);
-  ctx.fail(node, key_path, fmt::format("expected a preset name, {{preset: NAME}}, {{file: PATH}} or a robot mapping, got {}", describe(node)));
+  ctx.fail(node, key_path,
+           fmt::format("expected a preset name, {{preset: NAME}}, {{file: PATH}} or a robot mapping, got {}", describe(node)));
 }
 
 void applyOverride(YAML::Node& root, const std::string& assignment) {
   requireText(assignment, "--set");
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InvalidParameter(fmt::format("--set '{}': expected key.path=value", assignment));
+  if (eq == std::string::npos || eq == 0) throw InvalidParameter(fmt::format("--set '{}': expected key.path=value", assignment));
   const std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
   // Every key of the path is a name ([A-Za-z0-9_-], as in the schemas) and none is empty:
   // "duration.=1" or "a..b=1" are typos, not other keys.
@@ -265,8 +263,8 @@ namespace detail {
 
 ControllerSpec parseController(const Ctx& ctx, const YAML::Node& c, int n) {
   rejectUnknownKeys(ctx, c, "controller",
-                    {"preset", "gains", "derivative_on", "u_min", "u_max", "feedforward", "pretension", "max_tension",
-                     "sample_time", "gl_memory", "derivative_filter", "sampled_fractional"});
+                    {"preset", "gains", "derivative_on", "u_min", "u_max", "feedforward", "pretension", "max_tension", "sample_time",
+                     "gl_memory", "derivative_filter", "sampled_fractional"});
   ControllerSpec spec;
   spec.modules.assign(n, PidGains{});
   if (c["preset"]) {
@@ -278,7 +276,8 @@ ControllerSpec parseController(const Ctx& ctx, const YAML::Node& c, int n) {
   }
   if (const YAML::Node g = c["gains"]) {
     if (g.IsSequence()) {
-      if (static_cast<int>(g.size()) != n) ctx.fail(g, "controller.gains", fmt::format("expected {} entries (one per module), got {}", n, g.size()));
+      if (static_cast<int>(g.size()) != n)
+        ctx.fail(g, "controller.gains", fmt::format("expected {} entries (one per module), got {}", n, g.size()));
       for (int k = 0; k < n; ++k) spec.modules[k] = parseGains(ctx, g[k], fmt::format("controller.gains[{}]", k), spec.modules[k]);
     } else {
       for (int k = 0; k < n; ++k) spec.modules[k] = parseGains(ctx, g, "controller.gains", spec.modules[k]);
@@ -304,7 +303,8 @@ ControllerSpec parseController(const Ctx& ctx, const YAML::Node& c, int n) {
   if (c["sampled_fractional"]) {
     const std::string m = text(ctx, c["sampled_fractional"], "controller.sampled_fractional");
     if (m != "grunwald_letnikov" && m != "oustaloup")
-      ctx.fail(c["sampled_fractional"], "controller.sampled_fractional", fmt::format("expected grunwald_letnikov or oustaloup, got '{}'", m));
+      ctx.fail(c["sampled_fractional"], "controller.sampled_fractional",
+               fmt::format("expected grunwald_letnikov or oustaloup, got '{}'", m));
     spec.sampled_oustaloup = m == "oustaloup";
   }
   if (c["sample_time"]) spec.sample_time = number(ctx, c["sample_time"], "controller.sample_time");
@@ -342,7 +342,8 @@ ClosedLoopScenario parseClosedLoop(const Ctx& ctx, const YAML::Node& root, const
     for (int i = 0; i < plant.robot.ncables(); ++i)
       if (eqn[cableName(i)]) {
         F[i] = number(ctx, eqn[cableName(i)], "reference.equilibrium_of." + cableName(i));
-        if (F[i] < 0) ctx.fail(eqn[cableName(i)], "reference.equilibrium_of." + cableName(i), fmt::format("must be >= 0 [N], got {}", F[i]));
+        if (F[i] < 0)
+          ctx.fail(eqn[cableName(i)], "reference.equilibrium_of." + cableName(i), fmt::format("must be >= 0 [N], got {}", F[i]));
       }
     Data d(plant.robot);
     const Equilibrium eq = solveEquilibrium(plant.robot, d, generalizedForce(plant.robot, F), Eigen::VectorXd::Zero(n));
@@ -417,8 +418,10 @@ ScenarioFile parseScenarioFileYaml(const std::string& text_in, const std::string
   }
   ScenarioFile file;
   file.plant = sc;
-  if (root["controller"]) file.closed_loop = parseClosedLoop(ctx, root, sc);
-  else if (root["reference"]) ctx.fail(root["reference"], "reference", "needs a controller block");
+  if (root["controller"])
+    file.closed_loop = parseClosedLoop(ctx, root, sc);
+  else if (root["reference"])
+    ctx.fail(root["reference"], "reference", "needs a controller block");
   return file;
 }
 

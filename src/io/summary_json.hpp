@@ -32,9 +32,12 @@ inline void putRunStats(ojson& j, const Scenario& sc, const Trajectory& tr) {
   j["end_time"] = tr.t.empty() ? 0.0 : tr.t.back();
   j["samples"] = tr.t.size();
   j["dt_out"] = sc.dt_out;
-  j["integrator"] = {{"method", toString(sc.integrator.method)}, {"rtol", sc.integrator.rtol},
-                     {"atol", sc.integrator.atol},           {"step", sc.integrator.step},
-                     {"steps", ig.stats.steps},              {"rhs_evaluations", ig.stats.rhs_evaluations},
+  j["integrator"] = {{"method", toString(sc.integrator.method)},
+                     {"rtol", sc.integrator.rtol},
+                     {"atol", sc.integrator.atol},
+                     {"step", sc.integrator.step},
+                     {"steps", ig.stats.steps},
+                     {"rhs_evaluations", ig.stats.rhs_evaluations},
                      {"jacobian_evaluations", ig.stats.jacobian_evaluations}};
   j["wall_time"] = ig.stats.wall_time;
 }

@@ -20,18 +20,17 @@ namespace {
 using namespace detail;
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kTrackKeys = {"name",       "description", "robot",    "trajectory", "ik",     "mode",
-                                             "controller", "initial",     "duration", "output",     "integrator", "workspace", "model"};
-const std::vector<std::string> kPathKeys = {"type",  "shape", "center",   "height", "radius",       "radius_start",
+const std::vector<std::string> kTrackKeys = {"name",    "description", "robot",  "trajectory", "ik",        "mode", "controller",
+                                             "initial", "duration",    "output", "integrator", "workspace", "model"};
+const std::vector<std::string> kPathKeys = {"type",  "shape", "center",   "height", "radius",      "radius_start",
                                             "turns", "phase", "duration", "timing", "knot_spacing"};
-
 
 // A validate() message "<prefix>.<key>[i]: what" located at map[key] (and honouring --set).
 [[noreturn]] void failAtKey(const Ctx& ctx, const YAML::Node& map, const std::string& prefix, const std::string& path,
                             const std::string& what) {
   if (path.rfind(prefix + ".", 0) == 0 && map.IsMap()) {
-    const std::string key = path.substr(prefix.size() + 1, path.find('[') == std::string::npos ? std::string::npos
-                                                                                              : path.find('[') - prefix.size() - 1);
+    const std::string key =
+        path.substr(prefix.size() + 1, path.find('[') == std::string::npos ? std::string::npos : path.find('[') - prefix.size() - 1);
     if (map[key]) ctx.fail(map[key], path, what);
   }
   ctx.fail(map, path, what);
@@ -95,7 +94,8 @@ Waypoints parseWaypoints(const Ctx& ctx, const YAML::Node& tr, int nq, const std
   Waypoints w;
   if (tr["points"] && tr["file"]) ctx.fail(tr, "trajectory", "give points or file, not both");
   if (const YAML::Node pts = tr["points"]) {
-    if (!pts.IsSequence() || pts.size() < 2) ctx.fail(pts, "trajectory.points", fmt::format("expected a list of at least 2 waypoints, got {}", describe(pts)));
+    if (!pts.IsSequence() || pts.size() < 2)
+      ctx.fail(pts, "trajectory.points", fmt::format("expected a list of at least 2 waypoints, got {}", describe(pts)));
     w.tip = pts[0].IsMap() && pts[0]["tip"];
     const int cols = w.tip ? 3 : nq;
     w.values.resize(static_cast<Eigen::Index>(pts.size()), cols);
@@ -105,11 +105,13 @@ Waypoints parseWaypoints(const Ctx& ctx, const YAML::Node& tr, int nq, const std
       rejectUnknownKeys(ctx, p, path, {"t", w.tip ? "tip" : "theta"});
       if (!p["t"]) ctx.fail(p, path + ".t", "missing (the time the waypoint is reached [s])");
       const double t = number(ctx, p["t"], path + ".t");
-      if (!w.t.empty() && !(t > w.t.back())) ctx.fail(p["t"], path + ".t", fmt::format("must be later than the previous waypoint's {} s, got {}", w.t.back(), t));
+      if (!w.t.empty() && !(t > w.t.back()))
+        ctx.fail(p["t"], path + ".t", fmt::format("must be later than the previous waypoint's {} s, got {}", w.t.back(), t));
       if (w.t.empty() && t != 0.0) ctx.fail(p["t"], path + ".t", fmt::format("the first waypoint must be at t = 0, got {}", t));
       w.t.push_back(t);
       const char* key = w.tip ? "tip" : "theta";
-      if (!p[key]) ctx.fail(p, path + "." + key, w.tip ? "missing (tip position [x, y, z] in m)" : "missing (angles [rad], one per module)");
+      if (!p[key])
+        ctx.fail(p, path + "." + key, w.tip ? "missing (tip position [x, y, z] in m)" : "missing (angles [rad], one per module)");
       w.values.row(static_cast<Eigen::Index>(i)) =
           fixedNumbers(ctx, p[key], path + "." + key, cols, w.tip ? "x, y, z [m]" : "one per module [rad]").transpose();
     }
@@ -137,17 +139,20 @@ Waypoints parseWaypoints(const Ctx& ctx, const YAML::Node& tr, int nq, const std
       ctx.fail(tr["file"], "trajectory.file",
                fmt::format("{}: expected columns t and theta1..theta{} [rad], or t, tip_x, tip_y, tip_z [m]", file, nq));
   if (csv.header.size() != cols.size() + 1)
-    ctx.fail(tr["file"], "trajectory.file", fmt::format("{}: {} columns, expected {} (t and the waypoint's values)", file, csv.header.size(), cols.size() + 1));
+    ctx.fail(tr["file"], "trajectory.file",
+             fmt::format("{}: {} columns, expected {} (t and the waypoint's values)", file, csv.header.size(), cols.size() + 1));
   const std::size_t rows = csv.columns[tc].size();
   if (rows < 2) ctx.fail(tr["file"], "trajectory.file", fmt::format("{}: needs at least 2 waypoints, got {}", file, rows));
   w.values.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols.size()));
   for (std::size_t i = 0; i < rows; ++i) {
     const double t = csv.columns[tc][i];
-    if (i == 0 && t != 0.0) ctx.fail(tr["file"], "trajectory.file", fmt::format("{}: the first waypoint must be at t = 0, got {}", file, t));
+    if (i == 0 && t != 0.0)
+      ctx.fail(tr["file"], "trajectory.file", fmt::format("{}: the first waypoint must be at t = 0, got {}", file, t));
     if (i > 0 && !(t > w.t.back()))
       ctx.fail(tr["file"], "trajectory.file", fmt::format("{}: row {}: t = {} is not after {}", file, i + 1, t, w.t.back()));
     w.t.push_back(t);
-    for (std::size_t j = 0; j < cols.size(); ++j) w.values(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = csv.columns[cols[j]][i];
+    for (std::size_t j = 0; j < cols.size(); ++j)
+      w.values(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = csv.columns[cols[j]][i];
   }
   return w;
 }
@@ -245,7 +250,9 @@ TrackFile parseTrackYaml(const std::string& text_in, const std::string& source, 
   if (const YAML::Node c = root["controller"]) {
     ts.controller = parseController(ctx, c, n);
     if (c.IsMap() && !c["derivative_on"]) ts.controller.derivative_on_measurement = false;
-    if (c.IsMap() && c["feedforward"]) ctx.fail(c["feedforward"], "controller.feedforward", "not used by tracking files: set mode (feedforward_feedback, feedback, feedforward)");
+    if (c.IsMap() && c["feedforward"])
+      ctx.fail(c["feedforward"], "controller.feedforward",
+               "not used by tracking files: set mode (feedforward_feedback, feedback, feedforward)");
   } else if (ts.mode != TrackingMode::Feedforward) {
     ctx.fail(root, "controller", fmt::format("missing (mode {} needs a controller: preset PID, OPID, FOPID or gains)", toString(ts.mode)));
   } else {

@@ -44,7 +44,8 @@ unsigned unsignedOf(const Ctx& ctx, const YAML::Node& n, const std::string& p) {
 // `scenarios`: closed-loop scenario files (or {file, weight}), each loaded with `set`.
 void parseScenarios(const Ctx& ctx, const YAML::Node& root, const std::string& base, TuningFile& f) {
   const YAML::Node sc = root["scenarios"];
-  if (!sc || !sc.IsSequence() || sc.size() == 0) ctx.fail(sc ? sc : root, "scenarios", "expected a non-empty list of closed-loop scenario files");
+  if (!sc || !sc.IsSequence() || sc.size() == 0)
+    ctx.fail(sc ? sc : root, "scenarios", "expected a non-empty list of closed-loop scenario files");
   for (std::size_t i = 0; i < sc.size(); ++i) {
     const std::string p = fmt::format("scenarios[{}]", i);
     std::string file;
@@ -63,7 +64,8 @@ void parseScenarios(const Ctx& ctx, const YAML::Node& root, const std::string& b
     std::string scenario_text;  // read once: tuned/<name>.yaml is written from this text
     try {
       scenario_text = readTextFile(file, "scenario file");
-      loaded = locatedYamlErrors(file, [&] { return parseScenarioFileYaml(scenario_text, file, fs::path(file).parent_path().string(), f.set); });
+      loaded =
+          locatedYamlErrors(file, [&] { return parseScenarioFileYaml(scenario_text, file, fs::path(file).parent_path().string(), f.set); });
     } catch (const InvalidParameter& e) {
       ctx.fail(sc[i], p, e.what());
     }
@@ -206,9 +208,9 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
   }
   const std::string base = fs::path(path).parent_path().string();
   return locatedYamlErrors(path, [&] {
-    rejectUnknownKeys(ctx, root, "",
-                      {"name", "description", "scenarios", "set", "parameters", "cost", "objectives", "algorithm", "budget", "seed",
-                       "threads"});
+    rejectUnknownKeys(
+        ctx, root, "",
+        {"name", "description", "scenarios", "set", "parameters", "cost", "objectives", "algorithm", "budget", "seed", "threads"});
     TuningFile f;
     f.source = path;
     tuning::TuningSpec& spec = f.spec;
@@ -240,7 +242,8 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
 std::string gainsOverride(const ControllerSpec& c) {
   std::vector<std::string> mods;
   for (const PidGains& g : c.modules)
-    mods.push_back(fmt::format("{{kp: {}, ki: {}, kd: {}, lambda: {}, mu: {}}}", g17(g.kp), g17(g.ki), g17(g.kd), g17(g.lambda), g17(g.mu)));
+    mods.push_back(
+        fmt::format("{{kp: {}, ki: {}, kd: {}, lambda: {}, mu: {}}}", g17(g.kp), g17(g.ki), g17(g.kd), g17(g.lambda), g17(g.mu)));
   return fmt::format("controller.gains=[{}]", fmt::join(mods, ", "));
 }
 
@@ -255,8 +258,7 @@ std::string tuningBestJson(const TuningFile& file, const tuning::TuningResult& r
   j["cost"] = r.run.best_f.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.best.cost);
   if (!file.spec.objectives.empty() || file.spec.algorithm.kind == tuning::Algorithm::Nsga2) j["objectives"] = r.best.objectives;
   if (!r.run.best_x.empty()) {
-    const ControllerSpec tuned =
-        tuning::withParameters(file.spec.scenarios[0].scenario.controller, file.spec.parameters, r.run.best_x);
+    const ControllerSpec tuned = tuning::withParameters(file.spec.scenarios[0].scenario.controller, file.spec.parameters, r.run.best_x);
     j["gains"] = gainsJson(tuned);
   }
   j["scenarios"] = outcomeJson(r.best, file.spec.scenarios);
@@ -302,8 +304,8 @@ std::string tuningParetoCsv(const TuningFile& file, const tuning::TuningResult& 
 
 std::string tunedScenarioYaml(const TuningFile& file, std::size_t i, const ControllerSpec& tuned) {
   const std::string& src = file.scenario_files.at(i);
-  YAML::Node root = loadDocument(i < file.scenario_texts.size() ? file.scenario_texts[i] : readTextFile(src, "scenario file"), src,
-                                 "scenario file");
+  YAML::Node root =
+      loadDocument(i < file.scenario_texts.size() ? file.scenario_texts[i] : readTextFile(src, "scenario file"), src, "scenario file");
   for (const std::string& o : file.set) applyOverride(root, o);
   applyOverride(root, gainsOverride(tuned));
   const std::string base = fs::path(src).parent_path().string();
@@ -332,9 +334,10 @@ std::string tunedComparisonYaml(const TuningFile& file, const ControllerSpec& tu
   root["controllers"].push_back(best);
   YAML::Emitter em;
   em << root;
-  return fmt::format("# The starting controller of {} against the tuned one, written by cdcr tune.\n"
-                     "# cdcr compare THIS_FILE --out DIR\n{}\n",
-                     file.source, em.c_str());
+  return fmt::format(
+      "# The starting controller of {} against the tuned one, written by cdcr tune.\n"
+      "# cdcr compare THIS_FILE --out DIR\n{}\n",
+      file.source, em.c_str());
 }
 
 }  // namespace cdcr::io

@@ -44,7 +44,8 @@ struct Ctx {
 inline std::string describe(const YAML::Node& n) {
   if (n.IsScalar()) {
     const std::string& v = n.Scalar();
-    if (invalidUtf8(v) != std::string::npos || v.find('\0') != std::string::npos) return fmt::format("{} bytes that are not text", v.size());
+    if (invalidUtf8(v) != std::string::npos || v.find('\0') != std::string::npos)
+      return fmt::format("{} bytes that are not text", v.size());
     return fmt::format("'{}'", shortText(v, 80));
   }
   if (n.IsSequence()) return "a list";
@@ -65,7 +66,8 @@ inline double number(const Ctx& ctx, const YAML::Node& n, const std::string& pat
   if (!numericScalar(n)) ctx.fail(n, path, fmt::format("expected a number, got {}", describe(n)));
   double v = 0.0;
   const NumberStatus s = parseNumber(n.Scalar(), v);
-  if (s != NumberStatus::Ok) ctx.fail(n, path, s == NumberStatus::NotANumber ? fmt::format("expected a number, got {}", describe(n)) : numberProblem(s, n.Scalar()));
+  if (s != NumberStatus::Ok)
+    ctx.fail(n, path, s == NumberStatus::NotANumber ? fmt::format("expected a number, got {}", describe(n)) : numberProblem(s, n.Scalar()));
   return v;
 }
 
@@ -104,8 +106,7 @@ inline std::vector<double> numbers(const Ctx& ctx, const YAML::Node& n, const st
 }
 
 /// Fails on the first key of `map` not in `allowed` (and if `map` is not a mapping).
-inline void rejectUnknownKeys(const Ctx& ctx, const YAML::Node& map, const std::string& path,
-                              const std::vector<std::string>& allowed) {
+inline void rejectUnknownKeys(const Ctx& ctx, const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed) {
   if (!map.IsMap()) ctx.fail(map, path.empty() ? "(top level)" : path, fmt::format("expected a mapping, got {}", describe(map)));
   std::vector<std::string> seen;
   for (const auto& kv : map) {
@@ -113,8 +114,7 @@ inline void rejectUnknownKeys(const Ctx& ctx, const YAML::Node& map, const std::
     const std::string key = kv.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
       ctx.fail(kv.first, join(path, key), fmt::format("unknown key (expected one of: {})", fmt::join(allowed, ", ")));
-    if (std::find(seen.begin(), seen.end(), key) != seen.end())
-      ctx.fail(kv.first, join(path, key), "given twice");
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) ctx.fail(kv.first, join(path, key), "given twice");
     seen.push_back(key);
   }
 }

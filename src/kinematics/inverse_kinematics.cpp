@@ -195,7 +195,7 @@ IkResult solveIk(const Robot& robot, Data& data, const Eigen::Vector3d& target, 
     total = 1;
     for (int k = 0; k < n; ++k) total *= g;
   }
-  static constexpr int kPrimes[] = {2,  3,  5,  7,  11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53,
+  static constexpr int kPrimes[] = {2,  3,  5,  7,  11, 13, 17, 19, 23, 29,  31,  37,  41,  43,  47,  53,
                                     59, 61, 67, 71, 73, 79, 83, 89, 97, 101, 103, 107, 109, 113, 127, 131};
   int iterations = best.iterations, starts = 1;
   Eigen::VectorXd start(n);
@@ -208,7 +208,7 @@ IkResult solveIk(const Robot& robot, Data& data, const Eigen::Vector3d& target, 
         start[k] = b[k] * static_cast<double>(2 * i - (g - 1)) / g;
       }
     } else {
-      for (int k = 0; k < n; ++k) {  // radical inverse of s + 1 in base p_k
+      for (int k = 0; k < n; ++k) {                       // radical inverse of s + 1 in base p_k
         const int base = kPrimes[k % 32] + (k / 32) * 2;  // beyond 32 modules: a shifted base (still deterministic)
         double f = 1.0, u = 0.0;
         for (long i = s + 1; i > 0; i /= base) {

@@ -13,8 +13,7 @@ namespace cdcr {
 namespace detail {
 
 void checkSize(const char* what, Eigen::Index got, int expected) {
-  if (got != expected)
-    throw std::invalid_argument(fmt::format("{}: expected {} values (one per module), got {}", what, expected, got));
+  if (got != expected) throw std::invalid_argument(fmt::format("{}: expected {} values (one per module), got {}", what, expected, got));
 }
 
 ModuleGeometry moduleGeometry(const Module& mod, double theta) { return moduleGeometry(mod, theta, planeSinCos(mod.plane_angle)); }
@@ -115,8 +114,7 @@ Pose backbonePose(const Robot& robot, Eigen::Ref<const Eigen::VectorXd> q, int k
   return pose;
 }
 
-Eigen::Matrix<double, 6, Eigen::Dynamic> backboneJacobian(const Robot& robot, Eigen::Ref<const Eigen::VectorXd> q, int k,
-                                                          double s) {
+Eigen::Matrix<double, 6, Eigen::Dynamic> backboneJacobian(const Robot& robot, Eigen::Ref<const Eigen::VectorXd> q, int k, double s) {
   const Pose pose = backbonePose(robot, q, k, s);  // validates the arguments
   const int n = robot.nq();
   Eigen::Matrix<double, 6, Eigen::Dynamic> J = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, n);

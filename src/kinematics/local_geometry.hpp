@@ -47,9 +47,9 @@ inline Eigen::Matrix3d axisRotation(const Eigen::Vector3d& a, double s, double c
 
 /// Module k in its base frame, with derivatives with respect to theta_k.
 struct ModuleGeometry {
-  Eigen::Vector3d axis;          ///< bending axis Rz(phi) y [-]
-  Eigen::Matrix3d tip_rotation;  ///< R_k,lcl(l), Eq. (2)
-  Eigen::Matrix3d mid_rotation;  ///< R_k,lcl(l/2)
+  Eigen::Vector3d axis;                 ///< bending axis Rz(phi) y [-]
+  Eigen::Matrix3d tip_rotation;         ///< R_k,lcl(l), Eq. (2)
+  Eigen::Matrix3d mid_rotation;         ///< R_k,lcl(l/2)
   Eigen::Vector3d tip, tip_d1, tip_d2;  ///< r_k,lcl(l), Eqs. (3)-(4), and d/dtheta, d2/dtheta2 [m, m/rad, m/rad^2]
   Eigen::Vector3d com, com_d1, com_d2;  ///< (1/l) int_0^l r_k,lcl ds, Eq. (8), and derivatives
 };

@@ -12,15 +12,15 @@ namespace {
 
 Module dcmModule(double plane_angle) {
   Module m;
-  m.length = 0.090;                    // l, Table 1: 90 mm
+  m.length = 0.090;  // l, Table 1: 90 mm
   m.plane_angle = plane_angle;
-  m.mass = 0.02621;                    // m, Table 1: 26.21e-3 kg
-  const double ix = 1.7570e-7;         // Table 1: 175.70e-3 kg mm^2
-  const double iy = 1.7313e-7;         // Table 1: 173.13e-3 kg mm^2
-  m.inertia = {ix, iy, ix + iy};       // I_z: thin-plate rule (docs/conventions.md, "Table 1 in SI")
+  m.mass = 0.02621;                           // m, Table 1: 26.21e-3 kg
+  const double ix = 1.7570e-7;                // Table 1: 175.70e-3 kg mm^2
+  const double iy = 1.7313e-7;                // Table 1: 173.13e-3 kg mm^2
+  m.inertia = {ix, iy, ix + iy};              // I_z: thin-plate rule (docs/conventions.md, "Table 1 in SI")
   m.bending_stiffness = 2.0e11 * 8.1797e-13;  // E = 2e11 Pa, I_b = 0.81797 mm^4 = 8.1797e-13 m^4
   m.damping = 0.0;
-  m.cable_distance = 0.046;            // d, Table 1: 46 mm
+  m.cable_distance = 0.046;  // d, Table 1: 46 mm
   // The 15 cross-shaped sheets (Sec. 2 of the paper), for the pcc model. Each has Table 1's
   // I_x, I_y ("local inertia moment of the cross-shaped sheet"); its mass is what the module's
   // movable mass leaves after the 90 x 26 x 0.6 mm steel strip (7850 kg/m^3: 0.0110214 kg):

@@ -44,9 +44,8 @@ void Robot::validate() const {
     for (int a = 0; a < 3; ++a) {
       const double others = m.inertia[(a + 1) % 3] + m.inertia[(a + 2) % 3];
       if (m.inertia[a] > others * (1.0 + 1e-12))
-        throw InvalidParameter(fmt::format(
-            "{}{}: principal moments must satisfy the triangle inequality ({} <= {} + {}), got {} > {}", p,
-            axes[a], axes[a], axes[(a + 1) % 3], axes[(a + 2) % 3], m.inertia[a], others));
+        throw InvalidParameter(fmt::format("{}{}: principal moments must satisfy the triangle inequality ({} <= {} + {}), got {} > {}", p,
+                                           axes[a], axes[a], axes[(a + 1) % 3], axes[(a + 2) % 3], m.inertia[a], others));
     }
     requirePositive(p + "bending_stiffness", m.bending_stiffness, "N m^2");
     requireNonNegative(p + "damping", m.damping, "N m s/rad");
@@ -60,13 +59,14 @@ void Robot::validate() const {
       requirePositive(p + "sheets.mass", sh.mass, "kg");
       for (int a = 0; a < 3; ++a) requireNonNegative(p + "sheets." + axes[a], sh.inertia[a], "kg m^2");
       if (sh.count * sh.mass > m.mass * (1.0 + 1e-12))
-        throw InvalidParameter(fmt::format("{}sheets: {} sheets of {} kg do not fit in the module's mass {} kg "
-                                           "(count * mass must be <= modules[{}].mass)",
-                                           p, sh.count, sh.mass, m.mass, k));
+        throw InvalidParameter(
+            fmt::format("{}sheets: {} sheets of {} kg do not fit in the module's mass {} kg "
+                        "(count * mass must be <= modules[{}].mass)",
+                        p, sh.count, sh.mass, m.mass, k));
       if (!sh.positions.empty()) {
         if (static_cast<int>(sh.positions.size()) != sh.count)
-          throw InvalidParameter(fmt::format("{}sheets.positions: expected {} positions (sheets.count), got {}", p,
-                                             sh.count, sh.positions.size()));
+          throw InvalidParameter(
+              fmt::format("{}sheets.positions: expected {} positions (sheets.count), got {}", p, sh.count, sh.positions.size()));
         double prev = 0.0;
         for (std::size_t i = 0; i < sh.positions.size(); ++i) {
           const double s = sh.positions[i];
@@ -98,14 +98,13 @@ void Robot::validate() const {
   if (model.segments < 1) fail("model.segments", model.segments, "must be an integer >= 1");
   if (model.segments > 4096) fail("model.segments", model.segments, "must be <= 4096 (the largest supported resolution)");
   if (model.type == ModelType::pcc)
-    limits::require("model.segments", static_cast<double>(model.segments) * static_cast<double>(modules.size()),
-                    limits::kCoordinates,
+    limits::require("model.segments", static_cast<double>(model.segments) * static_cast<double>(modules.size()), limits::kCoordinates,
                     fmt::format("{} segments x {} modules: the pcc model's coordinates", model.segments, modules.size()));
   if (model.mass_distribution == MassDistribution::sheets)
     for (std::size_t k = 0; k < modules.size(); ++k)
       if (modules[k].sheets.count == 0)
-        throw InvalidParameter(fmt::format(
-            "model.mass_distribution: sheets needs every module's sheets (modules[{}].sheets.count is 0)", k));
+        throw InvalidParameter(
+            fmt::format("model.mass_distribution: sheets needs every module's sheets (modules[{}].sheets.count is 0)", k));
 }
 
 }  // namespace cdcr

@@ -65,7 +65,8 @@ CosseratRod::CosseratRod(const Robot& robot, std::vector<CosseratSection> sectio
   const int N = robot_.nq();
   if (static_cast<int>(sections_.size()) != N)
     throw InvalidParameter(fmt::format("sections: expected {} (one per module), got {}", N, sections_.size()));
-  if (options_.steps_per_module < 1) throw InvalidParameter(fmt::format("steps_per_module: must be >= 1, got {}", options_.steps_per_module));
+  if (options_.steps_per_module < 1)
+    throw InvalidParameter(fmt::format("steps_per_module: must be >= 1, got {}", options_.steps_per_module));
   for (int k = 0; k < N; ++k) {
     const Module& mk = robot_.modules[static_cast<std::size_t>(k)];
     const CosseratSection& sec = sections_[static_cast<std::size_t>(k)];
@@ -246,8 +247,8 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
   return y.m;
 }
 
-CosseratStatics CosseratRod::solve(const Eigen::VectorXd& F, const Vector3d& tip_force, const Vector3d& tip_moment,
-                                   const Vector3d& guess, const Eigen::MatrixXd* previous) const {
+CosseratStatics CosseratRod::solve(const Eigen::VectorXd& F, const Vector3d& tip_force, const Vector3d& tip_moment, const Vector3d& guess,
+                                   const Eigen::MatrixXd* previous) const {
   if (previous && (previous->rows() != tensionPoints() || previous->cols() != static_cast<Eigen::Index>(offsets_.size())))
     throw InvalidParameter(fmt::format("previous tension profile: expected {} x {} (points x cables), got {} x {}", tensionPoints(),
                                        offsets_.size(), previous->rows(), previous->cols()));
@@ -302,7 +303,7 @@ CosseratStatics CosseratRod::solveFrom(const Eigen::VectorXd& F, const Vector3d&
     if (!std::isfinite(residual) || residual <= tol) break;
     if (!have) {
       const Vector3d m_at = r + tip_moment;  // the shot at m0
-      for (int j = 0; j < 3; ++j) {  // forward differences of the shot
+      for (int j = 0; j < 3; ++j) {          // forward differences of the shot
         const double h = 1e-7 * std::max(scale, m0.norm());
         Vector3d mp = m0;
         mp[j] += h;
@@ -318,7 +319,7 @@ CosseratStatics CosseratRod::solveFrom(const Eigen::VectorXd& F, const Vector3d&
     }
     double alpha = 1.0;
     Vector3d m_new, r_new;
-    const int tries = fresh ? 30 : 1;  // a Broyden step that does not pay is not searched along
+    const int tries = fresh ? 30 : 1;                   // a Broyden step that does not pay is not searched along
     for (int ls = 0; ls < tries; ++ls, alpha *= 0.5) {  // backtracking on |r|
       m_new = m0 + alpha * step;
       r_new = shoot(m_new, F, n0, previous, &trial) - tip_moment;

@@ -5,7 +5,6 @@
 
 #include <Eigen/Geometry>
 
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -66,8 +65,7 @@ PccModel::PccModel(const Robot& robot) {
   gravity_ = robot.gravity;
   MassDistribution dist = spec.mass_distribution;
   if (dist == MassDistribution::automatic) {
-    const bool all = std::all_of(robot.modules.begin(), robot.modules.end(),
-                                 [](const Module& m) { return m.sheets.count > 0; });
+    const bool all = std::all_of(robot.modules.begin(), robot.modules.end(), [](const Module& m) { return m.sheets.count > 0; });
     dist = all ? MassDistribution::sheets : MassDistribution::uniform;
   }
 
@@ -76,8 +74,7 @@ PccModel::PccModel(const Robot& robot) {
     first_segment_.push_back(static_cast<int>(segments_.size()));
     const double h = mod.length / n;
     const int first = static_cast<int>(segments_.size());
-    for (int i = 0; i < n; ++i)
-      segments_.push_back({k, h, mod.plane_angle, mod.bending_stiffness / h, mod.damping * mod.length / h});
+    for (int i = 0; i < n; ++i) segments_.push_back({k, h, mod.plane_angle, mod.bending_stiffness / h, mod.damping * mod.length / h});
 
     // The distributed part: the whole module (uniform) or the strip alone (sheets).
     double strip_mass = mod.mass;
@@ -89,8 +86,7 @@ PccModel::PccModel(const Robot& robot) {
     for (int i = 0; i < n; ++i)
       for (int g = 0; g < 3; ++g)
         if (strip_mass > 0.0)
-          bodies_.push_back({first + i, kGaussSigma[g], strip_mass / n * kGaussWeight[g],
-                             strip_inertia / n * kGaussWeight[g], false});
+          bodies_.push_back({first + i, kGaussSigma[g], strip_mass / n * kGaussWeight[g], strip_inertia / n * kGaussWeight[g], false});
 
     if (dist == MassDistribution::sheets) {
       const SheetSpec& sh = mod.sheets;
@@ -107,8 +103,7 @@ PccModel::PccModel(const Robot& robot) {
     }
   }
   first_segment_.push_back(static_cast<int>(segments_.size()));
-  std::stable_sort(bodies_.begin(), bodies_.end(),
-                   [](const PccBody& a, const PccBody& b) { return a.segment < b.segment; });
+  std::stable_sort(bodies_.begin(), bodies_.end(), [](const PccBody& a, const PccBody& b) { return a.segment < b.segment; });
   const int S = nq();
   body_begin_.assign(static_cast<std::size_t>(S) + 1, 0);
   {
@@ -203,8 +198,8 @@ void pccKinematics(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::Ve
 // segment l's twist (omega = w_l, v0 = u_l - w_l x p_{l+1}) that moves everything distal of
 // its tip rigidly, eta_b the own-segment twist of body b (omega = sigma w_l, v0 = a_b - sigma w_l x x_b),
 // and F_l the momentum of all bodies moved by theta_l under its motion.
-void pccBackbonePoint(const PccModel& model, const PccData& d, Eigen::Ref<const Eigen::VectorXd> q, int k, double s,
-                      Eigen::Vector3d& p, Eigen::Matrix3d& R) {
+void pccBackbonePoint(const PccModel& model, const PccData& d, Eigen::Ref<const Eigen::VectorXd> q, int k, double s, Eigen::Vector3d& p,
+                      Eigen::Matrix3d& R) {
   const int first = model.firstSegment(k), n = model.firstSegment(k + 1) - first;
   // The segments of a module are equally long: s falls in segment first + floor(s / h).
   const double h = model.segments()[static_cast<std::size_t>(first)].length;
@@ -220,8 +215,7 @@ void pccBackbonePoint(const PccModel& model, const PccData& d, Eigen::Ref<const 
 namespace {
 void massMatrixAtKinematics(const PccModel& model, PccData& d);
 void coriolisAtKinematics(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::VectorXd> qd);
-void potentialAtKinematics(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::VectorXd> q,
-                           const Eigen::Vector3d& tip_force);
+void potentialAtKinematics(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::VectorXd> q, const Eigen::Vector3d& tip_force);
 }  // namespace
 
 const Eigen::MatrixXd& pccMassMatrix(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::VectorXd> q) {
@@ -339,8 +333,7 @@ void coriolisAtKinematics(const PccModel& model, PccData& d, Eigen::Ref<const Ei
 }
 
 // K_l = k_l theta_l - (generalized force of the dead loads m_b g and the tip load f).
-void potentialAtKinematics(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::VectorXd> q,
-                           const Eigen::Vector3d& tip_force) {
+void potentialAtKinematics(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::VectorXd> q, const Eigen::Vector3d& tip_force) {
   const int S = model.nq();
   const auto& bodies = model.bodies();
   const Vector3d& g = model.gravity();
@@ -420,20 +413,17 @@ const Eigen::VectorXd& pccForwardDynamics(const PccModel& model, PccData& d, Eig
   coriolisAtKinematics(model, d, qd);
   potentialAtKinematics(model, d, q, Eigen::Vector3d::Zero());
   const auto& segs = model.segments();
-  for (int j = 0; j < model.nq(); ++j)
-    d.tau(j) = Q(j) - d.c(j) - d.K(j) - segs[static_cast<std::size_t>(j)].damping * qd(j);
+  for (int j = 0; j < model.nq(); ++j) d.tau(j) = Q(j) - d.c(j) - d.K(j) - segs[static_cast<std::size_t>(j)].damping * qd(j);
   d.llt.compute(d.M);
   d.qdd = d.llt.solve(d.tau);
   return d.qdd;
 }
 
-double pccKineticEnergy(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::VectorXd> q,
-                        Eigen::Ref<const Eigen::VectorXd> qd) {
+double pccKineticEnergy(const PccModel& model, PccData& d, Eigen::Ref<const Eigen::VectorXd> q, Eigen::Ref<const Eigen::VectorXd> qd) {
   pccCoriolis(model, d, q, qd);  // fills the body velocities
   double T = 0.0;
   const auto& bodies = model.bodies();
-  for (std::size_t b = 0; b < bodies.size(); ++b)
-    T += 0.5 * (bodies[b].mass * d.xd[b].squaredNorm() + d.om[b].dot(d.Ib[b] * d.om[b]));
+  for (std::size_t b = 0; b < bodies.size(); ++b) T += 0.5 * (bodies[b].mass * d.xd[b].squaredNorm() + d.om[b].dot(d.Ib[b] * d.om[b]));
   return T;
 }
 

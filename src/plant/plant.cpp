@@ -64,9 +64,7 @@ class CcPlant final : public Plant {
     }
   }
 
-  const Eigen::VectorXd& forwardDynamics(Vec q, Vec qd, Vec Q) override {
-    return cdcr::forwardDynamics(robot_, data_, q, qd, Q);
-  }
+  const Eigen::VectorXd& forwardDynamics(Vec q, Vec qd, Vec Q) override { return cdcr::forwardDynamics(robot_, data_, q, qd, Q); }
   const Eigen::MatrixXd& massMatrix(Vec q) override { return computeMassMatrix(robot_, data_, q); }
   const Eigen::VectorXd& coriolisForces(Vec q, Vec qd) override { return computeCoriolis(robot_, data_, q, qd); }
 
@@ -154,17 +152,11 @@ class PccPlant final : public Plant {
     for (std::size_t i = 0; i < s.size(); ++i) pccBackbonePoint(model_, data_, q, k, s[i], p[i], R[i]);
   }
 
-  const Eigen::VectorXd& forwardDynamics(Vec q, Vec qd, Vec Q) override {
-    return pccForwardDynamics(model_, data_, q, qd, Q);
-  }
+  const Eigen::VectorXd& forwardDynamics(Vec q, Vec qd, Vec Q) override { return pccForwardDynamics(model_, data_, q, qd, Q); }
   const Eigen::MatrixXd& massMatrix(Vec q) override { return pccMassMatrix(model_, data_, q); }
   const Eigen::VectorXd& coriolisForces(Vec q, Vec qd) override { return pccCoriolis(model_, data_, q, qd); }
-  const Eigen::VectorXd& potentialForces(Vec q, const Eigen::Vector3d& f) override {
-    return pccPotentialForces(model_, data_, q, f);
-  }
-  const Eigen::MatrixXd& stiffnessMatrix(Vec q, const Eigen::Vector3d& f) override {
-    return pccStiffnessMatrix(model_, data_, q, f);
-  }
+  const Eigen::VectorXd& potentialForces(Vec q, const Eigen::Vector3d& f) override { return pccPotentialForces(model_, data_, q, f); }
+  const Eigen::MatrixXd& stiffnessMatrix(Vec q, const Eigen::Vector3d& f) override { return pccStiffnessMatrix(model_, data_, q, f); }
   void cableLengths(Vec q, VecOut L) const override { L = pccCableLengths(model_, q); }
   double kineticEnergy(Vec q, Vec qd) override { return pccKineticEnergy(model_, data_, q, qd); }
   double potentialEnergy(Vec q) override { return pccPotentialEnergy(model_, data_, q); }
@@ -179,13 +171,12 @@ class PccPlant final : public Plant {
 std::unique_ptr<Plant> makePlant(const Robot& robot) {
   robot.validate();
   switch (robot.model.type) {
-    case ModelType::pcc:
-      return std::make_unique<PccPlant>(robot);
+    case ModelType::pcc: return std::make_unique<PccPlant>(robot);
     case ModelType::cosserat:
-      throw InvalidParameter("model.type: the cosserat model has statics only in this version (cdcr static, cdcr verify); "
-                             "dynamics, controllers and modes need cc or pcc");
-    case ModelType::cc:
-      break;
+      throw InvalidParameter(
+          "model.type: the cosserat model has statics only in this version (cdcr static, cdcr verify); "
+          "dynamics, controllers and modes need cc or pcc");
+    case ModelType::cc: break;
   }
   return std::make_unique<CcPlant>(robot);
 }

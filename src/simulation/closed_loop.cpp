@@ -38,8 +38,10 @@ namespace {
 Eigen::VectorXd staticFeedforward(Plant& plant, const Eigen::VectorXd& theta_d) {
   const HoldingTorques h = holdingTorques(plant, theta_d, EquilibriumOptions{1e-10, 50});
   if (!h.converged)
-    throw InvalidParameter(fmt::format("controller.feedforward: no equilibrium of the {} model holds reference.theta (residual {:.3g} "
-                                       "after {} Newton iterations)", plant.modelName(), h.residual, h.iterations));
+    throw InvalidParameter(
+        fmt::format("controller.feedforward: no equilibrium of the {} model holds reference.theta (residual {:.3g} "
+                    "after {} Newton iterations)",
+                    plant.modelName(), h.residual, h.iterations));
   return h.tau;
 }
 
@@ -75,8 +77,10 @@ std::string outOfRange(const Robot& robot, const Eigen::Ref<const Eigen::VectorX
   for (int k = 0; k < robot.nq(); ++k) {
     const double range = 2.0 * robot.modules[k].length / robot.modules[k].cable_distance;
     if (std::abs(q[k]) > range)
-      return fmt::format("theta{} = {:.4g} rad left the model's range (|theta| < 2 l/d = {:.4g} rad) at t = {} s: "
-                         "the closed loop is unstable", k + 1, q[k], range, t);
+      return fmt::format(
+          "theta{} = {:.4g} rad left the model's range (|theta| < 2 l/d = {:.4g} rad) at t = {} s: "
+          "the closed loop is unstable",
+          k + 1, q[k], range, t);
   }
   return {};
 }
@@ -99,13 +103,19 @@ void truncate(ClosedLoopTrajectory& out, Eigen::Index m) {
 // Trajectory holds theta in q and, for a resolved model (nq > N), the coordinates in x.
 struct LoopPlant {
   std::unique_ptr<Plant> plant;
-  int nx, n;            // model coordinates, modules
-  bool resolved;        // nx != n
+  int nx, n;             // model coordinates, modules
+  bool resolved;         // nx != n
   Eigen::MatrixXd B, A;  // Q = B F; theta = A q
   Eigen::VectorXd theta, dtheta;
   explicit LoopPlant(const Robot& robot)
-      : plant(makePlant(robot)), nx(plant->nq()), n(plant->nmodules()), resolved(nx != n), B(plant->inputMatrix()),
-        A(plant->angleMatrix()), theta(n), dtheta(n) {}
+      : plant(makePlant(robot)),
+        nx(plant->nq()),
+        n(plant->nmodules()),
+        resolved(nx != n),
+        B(plant->inputMatrix()),
+        A(plant->angleMatrix()),
+        theta(n),
+        dtheta(n) {}
   /// theta and dtheta at the state (q, qd).
   void measure(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) {
     plant->moduleAngles(q, theta);
@@ -147,9 +157,23 @@ struct LoopPlant {
 class SampledLoop {
  public:
   explicit SampledLoop(const ClosedLoopScenario& s)
-      : sc(s), robot(sc.plant.robot), ctl(sc.controller), n(robot.nq()), nc(robot.ncables()), laws(buildSampledLaws(ctl, sc.plant.duration)),
-        lp(robot), nx(lp.nx), data(robot), act(sc, *lp.plant), F(Eigen::VectorXd::Zero(nc)), Q(nx), u(Eigen::VectorXd::Zero(n)), raw(u),
-        ref{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)}, x(2 * nx), x1(2 * nx),
+      : sc(s),
+        robot(sc.plant.robot),
+        ctl(sc.controller),
+        n(robot.nq()),
+        nc(robot.ncables()),
+        laws(buildSampledLaws(ctl, sc.plant.duration)),
+        lp(robot),
+        nx(lp.nx),
+        data(robot),
+        act(sc, *lp.plant),
+        F(Eigen::VectorXd::Zero(nc)),
+        Q(nx),
+        u(Eigen::VectorXd::Zero(n)),
+        raw(u),
+        ref{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)},
+        x(2 * nx),
+        x1(2 * nx),
         sys{2 * nx, [this](double, OdeSystem::Vec xs, OdeSystem::VecOut dx) { plant(xs, dx); }, {}, {}},
         integrator(sys, sc.plant.integrator) {
     for (const SampledLaw& l : laws) mods.emplace_back(l);
@@ -312,12 +336,20 @@ struct ContinuousLoop {
   Actuation act;
   Eigen::VectorXd e, edot, F, Q, qdd, fp, fm, up;
   LawOutput lo;
-  ReferenceSample ref;  // the time-varying reference at the current t (tracking)
+  ReferenceSample ref;             // the time-varying reference at the current t (tracking)
   Eigen::MatrixXd du, dc, Pq, Pu;  // law derivatives; plant derivatives in (q, qd) and u
 
   explicit ContinuousLoop(const ClosedLoopScenario& s)
-      : sc(s), robot(sc.plant.robot), ctl(sc.controller), n(robot.nq()), nc(robot.ncables()), laws(buildLaws(ctl)),
-        lp(robot), nx(lp.nx), data(robot), act(sc, *lp.plant) {
+      : sc(s),
+        robot(sc.plant.robot),
+        ctl(sc.controller),
+        n(robot.nq()),
+        nc(robot.ncables()),
+        laws(buildLaws(ctl)),
+        lp(robot),
+        nx(lp.nx),
+        data(robot),
+        act(sc, *lp.plant) {
     ns = controllerStates(laws);
     e.resize(n), edot.resize(n), F.resize(nc), Q.resize(nx), qdd.resize(nx), fp.resize(nx), fm.resize(nx), up.resize(n);
     lo = LawOutput(n, ns);
@@ -436,7 +468,8 @@ OdeSystem odeOf(const std::shared_ptr<ContinuousLoop>& loop, Eigen::VectorXd& x0
 
 OdeSystem closedLoopOde(const ClosedLoopScenario& sc, Eigen::VectorXd& x0) {
   sc.validate();
-  if (sc.controller.sample_time > 0) throw std::invalid_argument("closedLoopOde: a sampled loop is not an ODE (controller.sample_time > 0)");
+  if (sc.controller.sample_time > 0)
+    throw std::invalid_argument("closedLoopOde: a sampled loop is not an ODE (controller.sample_time > 0)");
   return odeOf(std::make_shared<ContinuousLoop>(sc), x0);
 }
 

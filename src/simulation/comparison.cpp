@@ -14,7 +14,9 @@ std::vector<ComparisonRow> runComparison(const ComparisonStudy& study, const std
     r.run = simulateClosedLoop(r.setup);
     r.setup.plant.integrator.stop = nullptr;
     const IntegrationStatus st = r.run.plant.integration.status;
-    r.status = st == IntegrationStatus::Ok ? RunStatus::Ok : st == IntegrationStatus::Interrupted ? RunStatus::Interrupted : RunStatus::Diverged;
+    r.status = st == IntegrationStatus::Ok            ? RunStatus::Ok
+               : st == IntegrationStatus::Interrupted ? RunStatus::Interrupted
+                                                      : RunStatus::Diverged;
     r.metrics = controlMetrics(r.setup, r.run);
     r.wall_time = r.run.plant.integration.stats.wall_time;
     rows.push_back(std::move(r));

@@ -51,7 +51,8 @@ void TensionProfile::validate(const std::string& where, int ncables) const {
     if (!std::isfinite(v) || v < 0) bad(field, v, "must be a finite tension >= 0 [N] (cables can only pull)");
   };
   if (cable < 0 || cable >= ncables)
-    throw InvalidParameter(fmt::format("{}.cable", where), fmt::format("the robot has cables 1_1 .. {}_2, got index {}", ncables / 2, cable));
+    throw InvalidParameter(fmt::format("{}.cable", where),
+                           fmt::format("the robot has cables 1_1 .. {}_2, got index {}", ncables / 2, cable));
   switch (kind) {
     case Kind::Constant: tension("value", value); break;
     case Kind::Step:

@@ -24,10 +24,12 @@ void Scenario::validate() const {
   if (qd0.size() != n) throw InvalidParameter("initial.qd", fmt::format("expected {} values (one per module), got {}", n, qd0.size()));
   for (int i = 0; i < n; ++i) {  // 1e100: the integrator's divergence bound
     if (!(std::abs(q0[i]) < 1e100)) throw InvalidParameter(fmt::format("initial.q[{}]", i), fmt::format("must be finite, got {}", q0[i]));
-    if (!(std::abs(qd0[i]) < 1e100)) throw InvalidParameter(fmt::format("initial.qd[{}]", i), fmt::format("must be finite, got {}", qd0[i]));
+    if (!(std::abs(qd0[i]) < 1e100))
+      throw InvalidParameter(fmt::format("initial.qd[{}]", i), fmt::format("must be finite, got {}", qd0[i]));
     if (!(std::abs(q0[i]) < modelRange(robot, i)))
-      throw InvalidParameter(fmt::format("initial.q[{}]", i), fmt::format("{} rad is outside the model's range (|theta| < 2 l/d = {:.4g} rad)",
-                                                                       q0[i], modelRange(robot, i)));
+      throw InvalidParameter(
+          fmt::format("initial.q[{}]", i),
+          fmt::format("{} rad is outside the model's range (|theta| < 2 l/d = {:.4g} rad)", q0[i], modelRange(robot, i)));
   }
   if (!std::isfinite(duration) || !(duration > 0))
     throw InvalidParameter("duration", fmt::format("must be a finite number > 0 [s], got {}", duration));
@@ -52,8 +54,10 @@ std::vector<double> Scenario::outputTimes() const {
   std::vector<double> t;
   t.reserve(n + 2);
   for (long i = 0; i <= n; ++i) t.push_back(i * dt_out);  // i * dt, not a running sum: no drift
-  if (t.size() == 1 || duration - t.back() > 1e-9 * dt_out) t.push_back(duration);  // never relabel t = 0
-  else t.back() = duration;
+  if (t.size() == 1 || duration - t.back() > 1e-9 * dt_out)
+    t.push_back(duration);  // never relabel t = 0
+  else
+    t.back() = duration;
   return t;
 }
 

@@ -21,8 +21,8 @@ namespace {
 // tangent stiffness J = dr/dq; where J is not positive definite the step is a Levenberg
 // step, which still descends. Shared by every model's equilibrium.
 template <class Residual, class Stiffness>
-Equilibrium newtonEquilibrium(const Residual& residual, const Stiffness& stiffness, const Eigen::VectorXd& guess,
-                              double tol, const EquilibriumOptions& opt) {
+Equilibrium newtonEquilibrium(const Residual& residual, const Stiffness& stiffness, const Eigen::VectorXd& guess, double tol,
+                              const EquilibriumOptions& opt) {
   const auto n = guess.size();
   Equilibrium eq;
   eq.q = guess;
@@ -73,21 +73,21 @@ Equilibrium solveEquilibrium(const Robot& robot, Data& data, const Eigen::Vector
     throw std::invalid_argument(fmt::format("solveEquilibrium: expected {} values for Q and the guess", n));
   const double tol = opt.tolerance * std::max(1.0, Q.cwiseAbs().maxCoeff());
   return newtonEquilibrium([&](const Eigen::VectorXd& q) -> Eigen::VectorXd { return computePotentialForces(robot, data, q) - Q; },
-                           [&](const Eigen::VectorXd& q) -> Eigen::MatrixXd { return computeStiffnessMatrix(robot, data, q); },
-                           guess, tol, opt);
+                           [&](const Eigen::VectorXd& q) -> Eigen::MatrixXd { return computeStiffnessMatrix(robot, data, q); }, guess, tol,
+                           opt);
 }
 
-Equilibrium solveEquilibrium(Plant& plant, const Eigen::VectorXd& Q, const Eigen::Vector3d& tip_force,
-                             const Eigen::VectorXd& guess, const EquilibriumOptions& opt) {
+Equilibrium solveEquilibrium(Plant& plant, const Eigen::VectorXd& Q, const Eigen::Vector3d& tip_force, const Eigen::VectorXd& guess,
+                             const EquilibriumOptions& opt) {
   const int n = plant.nq();
   if (Q.size() != n || guess.size() != n)
     throw std::invalid_argument(fmt::format("solveEquilibrium: expected {} values for Q and the guess", n));
   double length = 0;
   for (const Module& m : plant.robot().modules) length += m.length;
   const double tol = opt.tolerance * std::max({1.0, Q.cwiseAbs().maxCoeff(), tip_force.stableNorm() * length});
-  return newtonEquilibrium(
-      [&](const Eigen::VectorXd& q) -> Eigen::VectorXd { return plant.potentialForces(q, tip_force) - Q; },
-      [&](const Eigen::VectorXd& q) -> Eigen::MatrixXd { return plant.stiffnessMatrix(q, tip_force); }, guess, tol, opt);
+  return newtonEquilibrium([&](const Eigen::VectorXd& q) -> Eigen::VectorXd { return plant.potentialForces(q, tip_force) - Q; },
+                           [&](const Eigen::VectorXd& q) -> Eigen::MatrixXd { return plant.stiffnessMatrix(q, tip_force); }, guess, tol,
+                           opt);
 }
 
 HoldingTorques holdingTorques(Plant& plant, const Eigen::VectorXd& theta, const EquilibriumOptions& opt) {
@@ -133,8 +133,7 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
                                     const EquilibriumOptions& opt, const Eigen::Vector3d& tip_force) {
   robot.validate();
   for (int c : cables)
-    if (c < 0 || c >= robot.ncables())
-      throw InvalidParameter("cables", fmt::format("index {} outside 0..{}", c, robot.ncables() - 1));
+    if (c < 0 || c >= robot.ncables()) throw InvalidParameter("cables", fmt::format("index {} outside 0..{}", c, robot.ncables() - 1));
   if (!tip_force.allFinite())
     throw InvalidParameter("tip force", fmt::format("must be finite [N], got ({}, {}, {})", tip_force.x(), tip_force.y(), tip_force.z()));
   if (robot.model.type == ModelType::cosserat) {

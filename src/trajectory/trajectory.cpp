@@ -21,10 +21,12 @@ JointTrajectory::JointTrajectory(std::vector<double> times, Eigen::MatrixXd thet
   if (m < 2) throw InvalidParameter("trajectory", fmt::format("needs at least 2 knots, got {}", m));
   if (theta_.rows() != m || dtheta_.rows() != m || ddtheta_.rows() != m || dtheta_.cols() != theta_.cols() ||
       ddtheta_.cols() != theta_.cols() || theta_.cols() < 1)
-    throw InvalidParameter("trajectory", fmt::format("{} knots but {}x{}, {}x{}, {}x{} values", m, theta_.rows(), theta_.cols(), dtheta_.rows(), dtheta_.cols(), ddtheta_.rows(), ddtheta_.cols()));
+    throw InvalidParameter("trajectory", fmt::format("{} knots but {}x{}, {}x{}, {}x{} values", m, theta_.rows(), theta_.cols(),
+                                                     dtheta_.rows(), dtheta_.cols(), ddtheta_.rows(), ddtheta_.cols()));
   for (Eigen::Index i = 0; i < m; ++i) {
     if (!std::isfinite(t_[i]) || (i > 0 && !(t_[i] > t_[i - 1])))
-      throw InvalidParameter("trajectory", fmt::format("knot times must be finite and strictly increasing, got t[{}] = {} after {}", i, t_[i], i > 0 ? t_[i - 1] : 0.0));
+      throw InvalidParameter("trajectory", fmt::format("knot times must be finite and strictly increasing, got t[{}] = {} after {}", i,
+                                                       t_[i], i > 0 ? t_[i - 1] : 0.0));
   }
   if (!theta_.allFinite() || !dtheta_.allFinite() || !ddtheta_.allFinite())
     throw InvalidParameter("trajectory", "knot values must be finite");
@@ -51,9 +53,8 @@ void JointTrajectory::evaluate(double t, Eigen::Ref<Eigen::VectorXd> th, Eigen::
   const double h = t_[i + 1] - t_[i], s = (t - t_[i]) / h;
   const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
   // Quintic Hermite basis on [0, 1] (values, first and second derivatives in s).
-  const double H0 = 1 - 10 * s3 + 15 * s4 - 6 * s5, H1 = s - 6 * s3 + 8 * s4 - 3 * s5,
-               H2 = 0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5, H3 = 10 * s3 - 15 * s4 + 6 * s5,
-               H4 = -4 * s3 + 7 * s4 - 3 * s5, H5 = 0.5 * s3 - s4 + 0.5 * s5;
+  const double H0 = 1 - 10 * s3 + 15 * s4 - 6 * s5, H1 = s - 6 * s3 + 8 * s4 - 3 * s5, H2 = 0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5,
+               H3 = 10 * s3 - 15 * s4 + 6 * s5, H4 = -4 * s3 + 7 * s4 - 3 * s5, H5 = 0.5 * s3 - s4 + 0.5 * s5;
   const double D0 = -30 * s2 + 60 * s3 - 30 * s4, D1 = 1 - 18 * s2 + 32 * s3 - 15 * s4, D2 = s - 4.5 * s2 + 6 * s3 - 2.5 * s4,
                D4 = -12 * s2 + 28 * s3 - 15 * s4, D5 = 1.5 * s2 - 4 * s3 + 2.5 * s4;
   const double E0 = -60 * s + 180 * s2 - 120 * s3, E1 = -36 * s + 96 * s2 - 60 * s3, E2 = 1 - 9 * s + 18 * s2 - 10 * s3,
@@ -87,8 +88,8 @@ void accumulate(TrajectoryIkReport* report, const IkResult& r) {
 
 }  // namespace
 
-JointTrajectory pointToPointTask(const Robot& robot, const std::vector<double>& times, const Eigen::MatrixX3d& tips,
-                                 const IkOptions& ik, TrajectoryIkReport* report) {
+JointTrajectory pointToPointTask(const Robot& robot, const std::vector<double>& times, const Eigen::MatrixX3d& tips, const IkOptions& ik,
+                                 TrajectoryIkReport* report) {
   const int n = robot.nq();
   Data data(robot);
   Eigen::MatrixXd q(tips.rows(), n);
@@ -99,7 +100,8 @@ JointTrajectory pointToPointTask(const Robot& robot, const std::vector<double>& 
     const IkResult r = solveIk(robot, data, tips.row(i).transpose(), guess, o);
     accumulate(report, r);
     if (r.status == IkStatus::NotConverged)
-      throw InvalidParameter(fmt::format("trajectory.waypoints[{}]", i), fmt::format("the IK did not converge for tip ({}, {}, {}) m", tips(i, 0), tips(i, 1), tips(i, 2)));
+      throw InvalidParameter(fmt::format("trajectory.waypoints[{}]", i),
+                             fmt::format("the IK did not converge for tip ({}, {}, {}) m", tips(i, 0), tips(i, 1), tips(i, 2)));
     q.row(i) = r.theta.transpose();
     guess = r.theta;
   }
@@ -160,8 +162,7 @@ TaskPath builtInPath(const PathShape& sh) {
   return path;
 }
 
-JointTrajectory followPath(const Robot& robot, const TaskPath& path, const IkOptions& ik, double knot_spacing,
-                           TrajectoryIkReport* report) {
+JointTrajectory followPath(const Robot& robot, const TaskPath& path, const IkOptions& ik, double knot_spacing, TrajectoryIkReport* report) {
   if (!std::isfinite(knot_spacing) || !(knot_spacing > 0))
     throw InvalidParameter("trajectory.knot_spacing", fmt::format("must be a finite time > 0 [s], got {}", knot_spacing));
   if (!std::isfinite(path.duration) || !(path.duration > 0) || !path.at)
@@ -187,15 +188,18 @@ JointTrajectory followPath(const Robot& robot, const TaskPath& path, const IkOpt
     const IkResult r = solveIk(robot, data, p, guess, o);
     accumulate(report, r);
     if (r.status == IkStatus::NotConverged)
-      throw InvalidParameter("trajectory", fmt::format("the IK did not converge at t = {} s (tip target ({}, {}, {}) m)", t, p.x(), p.y(), p.z()));
+      throw InvalidParameter("trajectory",
+                             fmt::format("the IK did not converge at t = {} s (tip target ({}, {}, {}) m)", t, p.x(), p.y(), p.z()));
     guess = r.theta;
     // Rates from the time derivative of J^T W^2 (p(theta) - p*) = 0 (Gauss-Newton form).
     tipJacobian(robot, data, r.theta, J);
     const Eigen::MatrixXd A = J.transpose() * w2.asDiagonal() * J;
     const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
     if (lu.rank() < n || lu.rcond() < 1e-12)
-      throw InvalidParameter("trajectory", fmt::format("the task (ik.weights) does not determine the {} angles at t = {} s (J^T W^2 J is singular); "
-          "give at least as many weighted tip axes as modules", n, t));
+      throw InvalidParameter("trajectory",
+                             fmt::format("the task (ik.weights) does not determine the {} angles at t = {} s (J^T W^2 J is singular); "
+                                         "give at least as many weighted tip axes as modules",
+                                         n, t));
     const Eigen::VectorXd v = lu.solve(J.transpose() * w2.cwiseProduct(dp));
     Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
     const double speed = v.norm();

@@ -102,7 +102,8 @@ void Objective::validate() const {
     throw std::invalid_argument(fmt::format("objective: {} lower and {} upper bounds", lower.size(), upper.size()));
   for (std::size_t i = 0; i < lower.size(); ++i)
     if (!(std::isfinite(lower[i]) && std::isfinite(upper[i]) && lower[i] < upper[i]))
-      throw std::invalid_argument(fmt::format("objective: bounds of parameter {} are [{}, {}] (need finite lower < upper)", i, lower[i], upper[i]));
+      throw std::invalid_argument(
+          fmt::format("objective: bounds of parameter {} are [{}, {}] (need finite lower < upper)", i, lower[i], upper[i]));
   if (objectives < 1) throw std::invalid_argument(fmt::format("objective: {} objectives", objectives));
   if (!f) throw std::invalid_argument("objective: no cost function");
 }
@@ -122,12 +123,12 @@ struct Shared {
   Clock::time_point t0;
   std::atomic<bool> halted{false};  // every further candidate gets kHalted
   StopReason halted_by = StopReason::Generations;
-  long evaluations = 0;      // real evaluations
-  long in_generation = 0;    // candidates seen in the current generation
-  double generation_sum = 0; // their first-objective costs (real ones)
+  long evaluations = 0;       // real evaluations
+  long in_generation = 0;     // candidates seen in the current generation
+  double generation_sum = 0;  // their first-objective costs (real ones)
   long generation_real = 0;
   bool generation_cut = false;
-  int generation = -1;       // completed generations (-1: the initial population is running)
+  int generation = -1;  // completed generations (-1: the initial population is running)
   double best = std::numeric_limits<double>::infinity();
   std::vector<double> best_u;
   std::vector<GenerationRecord> history;
@@ -181,8 +182,7 @@ struct Shared {
       r.mean = generation_sum / static_cast<double>(generation_real);
       r.wall_time = now;
       history.push_back(r);
-      if (generation > 0)
-        mean_generation_time = (mean_generation_time * (generation - 1) + (now - last_generation_end)) / generation;
+      if (generation > 0) mean_generation_time = (mean_generation_time * (generation - 1) + (now - last_generation_end)) / generation;
       if (options->on_generation) {
         const Budget& b = options->budget;
         double left = std::numeric_limits<double>::quiet_NaN();
@@ -272,8 +272,7 @@ pagmo::algorithm makeAlgorithm(const AlgorithmSpec& a, int nobj, unsigned gens, 
       case Algorithm::Cmaes:
         // ftol = xtol = 0: the budget, not pagmo's convergence test, ends the run.
         return pagmo::algorithm{pagmo::cmaes(gens, -1, -1, -1, -1, a.cmaes.sigma0, 0.0, 0.0, false, /*force_bounds=*/true, seed)};
-      case Algorithm::De:
-        return pagmo::algorithm{pagmo::de(gens, a.de.F, a.de.CR, a.de.variant, 0.0, 0.0, seed)};
+      case Algorithm::De: return pagmo::algorithm{pagmo::de(gens, a.de.F, a.de.CR, a.de.variant, 0.0, 0.0, seed)};
       case Algorithm::Nsga2: {
         pagmo::nsga2 g(gens, a.nsga2.cr, a.nsga2.eta_c, a.nsga2.m, a.nsga2.eta_m, seed);
         g.set_bfe(bfe);

@@ -13,17 +13,15 @@ namespace {
 
 const std::vector<std::string> kGainNames = {"kp", "ki", "kd", "lambda", "mu"};
 const std::vector<std::string> kMetricNames = {"itae", "iae", "ise", "itse"};
-const std::vector<std::string> kObjectiveNames = {"cost",          "itae",         "iae",          "ise",
-                                                  "itse",          "overshoot",    "settling_time", "peak_tension",
-                                                  "control_effort", "steady_state_error"};
+const std::vector<std::string> kObjectiveNames = {
+    "cost", "itae", "iae", "ise", "itse", "overshoot", "settling_time", "peak_tension", "control_effort", "steady_state_error"};
 
 bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
 
 // "kp" -> (kp, -1: every module); "kp_2" -> (kp, 1); "kp_0" or an absurd index -> (kp, -2)
 std::pair<std::string, int> splitName(const std::string& name) {
   const auto us = name.rfind('_');
-  if (us != std::string::npos && us + 1 < name.size() &&
-      name.find_first_not_of("0123456789", us + 1) == std::string::npos) {
+  if (us != std::string::npos && us + 1 < name.size() && name.find_first_not_of("0123456789", us + 1) == std::string::npos) {
     const std::string digits = name.substr(us + 1);
     const int k = digits.size() > 6 ? 0 : std::stoi(digits);
     return {name.substr(0, us), k >= 1 ? k - 1 : -2};
@@ -97,8 +95,10 @@ void TuningSpec::validate() const {
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j)
       if (scenarios[j].name == scenarios[i].name)
-        throw InvalidParameter(fmt::format("scenarios[{}]", i), fmt::format("the name '{}' is also scenarios[{}]'s (the tuned files are named "
-                                                "by it; give one entry a larger weight instead)", scenarios[i].name, j));
+        throw InvalidParameter(fmt::format("scenarios[{}]", i),
+                               fmt::format("the name '{}' is also scenarios[{}]'s (the tuned files are named "
+                                           "by it; give one entry a larger weight instead)",
+                                           scenarios[i].name, j));
     // Every output (best.json's gains, tuned/*.yaml, tuned_compare.yaml) is one set of gains:
     // the scenarios must start from the same gains for that to be what each was scored with.
     const auto& g0 = scenarios[0].scenario.controller.modules;
@@ -107,12 +107,16 @@ void TuningSpec::validate() const {
     for (std::size_t k = 0; same && k < g0.size(); ++k)
       same = g0[k].kp == gi[k].kp && g0[k].ki == gi[k].ki && g0[k].kd == gi[k].kd && g0[k].lambda == gi[k].lambda && g0[k].mu == gi[k].mu;
     if (!same)
-      throw InvalidParameter(fmt::format("scenarios[{}]", i), "its controller starts from other gains than scenarios[0]'s "
-                                              "(use `set` to give every scenario the same controller)");
+      throw InvalidParameter(fmt::format("scenarios[{}]", i),
+                             "its controller starts from other gains than scenarios[0]'s "
+                             "(use `set` to give every scenario the same controller)");
     const double w = scenarios[i].weight;
-    if (!(w > 0) || !std::isfinite(w)) throw InvalidParameter(fmt::format("scenarios[{}].weight", i), fmt::format("{} (need a finite number > 0)", w));
+    if (!(w > 0) || !std::isfinite(w))
+      throw InvalidParameter(fmt::format("scenarios[{}].weight", i), fmt::format("{} (need a finite number > 0)", w));
     if (scenarios[i].scenario.plant.robot.nq() != scenarios[0].scenario.plant.robot.nq())
-      throw InvalidParameter(fmt::format("scenarios[{}]", i), fmt::format("{} modules, scenarios[0] has {}", scenarios[i].scenario.plant.robot.nq(), scenarios[0].scenario.plant.robot.nq()));
+      throw InvalidParameter(
+          fmt::format("scenarios[{}]", i),
+          fmt::format("{} modules, scenarios[0] has {}", scenarios[i].scenario.plant.robot.nq(), scenarios[0].scenario.plant.robot.nq()));
   }
   const int nq = scenarios[0].scenario.plant.robot.nq();
   if (parameters.empty()) throw InvalidParameter("parameters", "at least one free parameter is needed");
@@ -120,10 +124,8 @@ void TuningSpec::validate() const {
     const FreeParameter& p = parameters[i];
     const std::string at = fmt::format("parameters.{}", p.name);
     const auto [field, module] = splitName(p.name);
-    if (!contains(kGainNames, field))
-      throw InvalidParameter(at, "unknown parameter (kp, ki, kd, lambda, mu, or e.g. kp_1 for one module)");
-    if (module >= nq || module < -1)
-      throw InvalidParameter(at, fmt::format("no such module (the robot has modules 1..{})", nq));
+    if (!contains(kGainNames, field)) throw InvalidParameter(at, "unknown parameter (kp, ki, kd, lambda, mu, or e.g. kp_1 for one module)");
+    if (module >= nq || module < -1) throw InvalidParameter(at, fmt::format("no such module (the robot has modules 1..{})", nq));
     if (!(std::isfinite(p.lower) && std::isfinite(p.upper) && p.lower < p.upper))
       throw InvalidParameter(at, fmt::format("bounds [{}, {}] (need finite min < max)", p.lower, p.upper));
     if ((field == "kp" || field == "ki" || field == "kd") && p.lower < 0)
@@ -139,26 +141,29 @@ void TuningSpec::validate() const {
   }
   if (!contains(kMetricNames, cost.metric))
     throw InvalidParameter("cost.metric", fmt::format("'{}' is not one of itae, iae, ise, itse", cost.metric));
-  for (auto [name, v] : {std::pair{"overshoot", cost.overshoot}, {"settling_time", cost.settling_time},
-                         {"peak_tension", cost.peak_tension}, {"control_effort", cost.control_effort}})
-    if (!(v >= 0) || !std::isfinite(v)) throw InvalidParameter(fmt::format("cost.penalties.{}", name), fmt::format("{} (need a finite number >= 0)", v));
+  for (auto [name, v] : {std::pair{"overshoot", cost.overshoot},
+                         {"settling_time", cost.settling_time},
+                         {"peak_tension", cost.peak_tension},
+                         {"control_effort", cost.control_effort}})
+    if (!(v >= 0) || !std::isfinite(v))
+      throw InvalidParameter(fmt::format("cost.penalties.{}", name), fmt::format("{} (need a finite number >= 0)", v));
   if (!(cost.diverged > 0) || !std::isfinite(cost.diverged))
     throw InvalidParameter("cost.diverged", fmt::format("{} (need a finite number > 0)", cost.diverged));
   for (const std::string& o : objectives)
     if (!contains(kObjectiveNames, o))
       throw InvalidParameter("objectives", fmt::format("'{}' is not one of cost, itae, iae, ise, itse, overshoot, settling_time, "
-                                              "peak_tension, control_effort, steady_state_error", o));
+                                                       "peak_tension, control_effort, steady_state_error",
+                                                       o));
   if (!objectives.empty() && algorithm.kind != Algorithm::Nsga2)
-    throw InvalidParameter("objectives", fmt::format("only nsga2 takes several objectives (algorithm is {})", algorithmName(algorithm.kind)));
-  if (algorithm.kind == Algorithm::Nsga2 && objectives.size() == 1)
-    throw InvalidParameter("objectives", "nsga2 needs two or more");
+    throw InvalidParameter("objectives",
+                           fmt::format("only nsga2 takes several objectives (algorithm is {})", algorithmName(algorithm.kind)));
+  if (algorithm.kind == Algorithm::Nsga2 && objectives.size() == 1) throw InvalidParameter("objectives", "nsga2 needs two or more");
   if (threads < 0) throw InvalidParameter("threads", fmt::format("{} (need >= 0; 0: every core)", threads));
   budget.validate();
   for (const TuningScenario& s : scenarios) s.scenario.validate();
 }
 
-ControllerSpec withParameters(const ControllerSpec& base, const std::vector<FreeParameter>& parameters,
-                              const std::vector<double>& values) {
+ControllerSpec withParameters(const ControllerSpec& base, const std::vector<FreeParameter>& parameters, const std::vector<double>& values) {
   ControllerSpec c = base;
   c.name = base.name + " (tuned)";
   for (std::size_t i = 0; i < parameters.size(); ++i) {
@@ -220,7 +225,8 @@ CandidateOutcome evaluateCandidate(const TuningSpec& spec, const std::vector<dou
     for (std::size_t i = 0; i < n; ++i) {
       const ScenarioOutcome& o = out.scenarios[i];
       const double T = spec.scenarios[i].scenario.plant.duration;
-      s += spec.scenarios[i].weight * (o.status == RunStatus::Ok ? metricValue(o.metrics, name, T) : divergedCost(spec.cost, o.end_time, T));
+      s +=
+          spec.scenarios[i].weight * (o.status == RunStatus::Ok ? metricValue(o.metrics, name, T) : divergedCost(spec.cost, o.end_time, T));
     }
     out.objectives.push_back(s);
   }

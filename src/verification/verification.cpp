@@ -25,8 +25,7 @@ Eigen::Vector4d rk4(const F& f, Eigen::Vector4d y, int steps) {
   const double h = 1.0 / steps;
   double s = 0.0;
   for (int i = 0; i < steps; ++i, s += h) {
-    const Eigen::Vector4d k1 = f(s, y), k2 = f(s + h / 2, y + h / 2 * k1), k3 = f(s + h / 2, y + h / 2 * k2),
-                          k4 = f(s + h, y + h * k3);
+    const Eigen::Vector4d k1 = f(s, y), k2 = f(s + h / 2, y + h / 2 * k1), k3 = f(s + h / 2, y + h / 2 * k2), k4 = f(s + h, y + h * k3);
     y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
   return y;
@@ -50,8 +49,8 @@ double bisect(const G& g, double a, double b) {
 
 double relativeError(double computed, double reference) { return std::abs(computed - reference) / std::abs(reference); }
 
-Check makeCheck(std::string name, ModelType type, int n, double computed, double reference, double error,
-                double tolerance, std::string unit) {
+Check makeCheck(std::string name, ModelType type, int n, double computed, double reference, double error, double tolerance,
+                std::string unit) {
   Check c;
   c.name = std::move(name);
   c.model = type == ModelType::cc ? "cc" : "pcc";
@@ -96,9 +95,7 @@ Eigen::Vector2d elasticaTip(double alpha) {
 double greenhillCriticalLoad() {
   // y = (theta, theta', unused, unused); theta'' = -lambda (1 - s) theta.
   auto slopeAtTip = [](double lambda) {
-    auto f = [lambda](double s, const Eigen::Vector4d& y) {
-      return Eigen::Vector4d(y(1), -lambda * (1.0 - s) * y(0), 0, 0);
-    };
+    auto f = [lambda](double s, const Eigen::Vector4d& y) { return Eigen::Vector4d(y(1), -lambda * (1.0 - s) * y(0), 0, 0); };
     return rk4(f, Eigen::Vector4d(0, 1, 0, 0), 4000)(1);
   };
   double a = 0.5;
@@ -198,8 +195,8 @@ std::vector<Check> runAll(bool quick) {
       const Eigen::Vector3d tip = plant->tipPosition(eq.q);
       const double err = std::hypot(tip.x() - exact.x(), tip.z() - exact.y()) / l;
       const bool finest = n == ne.back();
-      Check c = makeCheck(fmt::format("elastica.alpha={}.tip_x", alpha), ModelType::pcc, n, tip.x(), exact.x(), err,
-                          finest ? 1e-4 : 0.0, "m");
+      Check c =
+          makeCheck(fmt::format("elastica.alpha={}.tip_x", alpha), ModelType::pcc, n, tip.x(), exact.x(), err, finest ? 1e-4 : 0.0, "m");
       if (!eq.converged) c.passed = false;
       out.push_back(c);
     }
@@ -221,8 +218,8 @@ std::vector<Check> runAll(bool quick) {
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kel - dK1, Kel);
     const double g_crit = 1.0 / es.eigenvalues().maxCoeff();
     const double load = mu * g_crit * l * l * l / EI;
-    out.push_back(makeCheck("greenhill.load", ModelType::pcc, n, load, lambda, relativeError(load, lambda),
-                            n == ng.back() ? 5e-3 : 0.0, "-"));
+    out.push_back(
+        makeCheck("greenhill.load", ModelType::pcc, n, load, lambda, relativeError(load, lambda), n == ng.back() ? 5e-3 : 0.0, "-"));
   }
 
   // 5. The Cosserat rod's statics (its resolution: Runge-Kutta steps per module), with the
@@ -265,7 +262,8 @@ std::vector<Check> runAll(bool quick) {
     const double th_up = std::log1p(10 * a) / mu, th_down = -std::log1p(-2 * a) / mu;
     cosserat("friction.loading.theta", std::abs(up.theta[0]), th_up, relativeError(std::abs(up.theta[0]), th_up), up.converged ? 1e-8 : 0.0,
              "rad");
-    const CosseratStatics down = rough.solve(Eigen::Vector2d(2, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), up.base_moment, &up.tension);
+    const CosseratStatics down =
+        rough.solve(Eigen::Vector2d(2, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), up.base_moment, &up.tension);
     cosserat("friction.unloading.theta", std::abs(down.theta[0]), th_down, relativeError(std::abs(down.theta[0]), th_down),
              down.converged ? 1e-8 : 0.0, "rad");
   }

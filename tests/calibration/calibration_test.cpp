@@ -70,14 +70,14 @@ TEST(Calibration, KnownValuesLieWithinTheReportedUncertainty) {
     const auto data = bench(truth, offset, sigma, seed);
     const CalibrationResult r = calibrate(presets::dcmCdcr(), data, {"bending_stiffness", "mass", "offset"});
     ASSERT_TRUE(r.converged) << r.message;
-    const Eigen::VectorXd known = (Eigen::VectorXd(5) << truth.modules[0].bending_stiffness, truth.modules[0].mass,
-                                   offset.x(), offset.y(), offset.z()).finished();
+    const Eigen::VectorXd known =
+        (Eigen::VectorXd(5) << truth.modules[0].bending_stiffness, truth.modules[0].mass, offset.x(), offset.y(), offset.z()).finished();
     for (int i = 0; i < 5; ++i) {
       EXPECT_LT(std::abs(r.values[i] - known[i]), 4.0 * r.std_errors[i]) << r.names[i] << " seed " << seed;
       inside += std::abs(r.values[i] - known[i]) < r.std_errors[i];
       ++total;
     }
-    EXPECT_NEAR(r.rms, sigma, 0.3 * sigma);  // the residuals are the noise
+    EXPECT_NEAR(r.rms, sigma, 0.3 * sigma);       // the residuals are the noise
     EXPECT_LT(r.std_errors[0], 0.01 * known[0]);  // E I_b determined to better than 1 %
   }
   // About 68 % of 1-sigma intervals should cover the truth; allow a wide band for 25 draws.
@@ -141,7 +141,8 @@ TEST(Calibration, RecoversKnownParametersOfThePccModel) {
     for (double T = 5; T <= 30; T += 5) {
       Eigen::VectorXd F = Eigen::VectorXd::Zero(4);
       F[c] = T;
-      const Equilibrium eq = solveEquilibrium(*plant, plant->inputMatrix() * F, Eigen::Vector3d::Zero(), Eigen::VectorXd::Zero(plant->nq()));
+      const Equilibrium eq =
+          solveEquilibrium(*plant, plant->inputMatrix() * F, Eigen::Vector3d::Zero(), Eigen::VectorXd::Zero(plant->nq()));
       ASSERT_TRUE(eq.converged);
       data.push_back({F, plant->tipPosition(eq.q) + offset});
     }

@@ -84,10 +84,8 @@ TEST(CliEval, BadInputExitsTwoWithOneLine) {
   expectUsageError("eval --q 0.3,nan", "cdcr: --q: 'nan' is not a finite number (in '0.3,nan')");
   expectUsageError("eval --q 0.3,,1", "cdcr: --q: '' is not a finite number (in '0.3,,1')");
   expectUsageError("eval --q 0,0 --qd 1,2,3", "cdcr: --qd: expected 2 values (one per module), got 3");
-  expectUsageError("eval --q 0,0 --tensions 1,2",
-                   "cdcr: --tensions: expected 4 values (F1_1,F1_2,...: two per module), got 2");
-  expectUsageError("eval --q 0,0 --tensions 1,-2,0,0",
-                   "cdcr: --tensions: cable 1_2 has -2 N, but cables can only pull (>= 0)");
+  expectUsageError("eval --q 0,0 --tensions 1,2", "cdcr: --tensions: expected 4 values (F1_1,F1_2,...: two per module), got 2");
+  expectUsageError("eval --q 0,0 --tensions 1,-2,0,0", "cdcr: --tensions: cable 1_2 has -2 N, but cables can only pull (>= 0)");
   expectUsageError("eval --q 0,0 --robot /nonexistent.yaml", "cdcr: /nonexistent.yaml: cannot open robot file");
   expectUsageError("eval --q 0,0 --preset nope", "cdcr: robot preset: unknown name 'nope' (known: dcm-cdcr)");
   const CliRun missing = runCli("eval");

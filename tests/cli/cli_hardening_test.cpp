@@ -116,13 +116,12 @@ TEST(CliHardening, UnusableOutFoldersAreRefusedBeforeAnyWork) {
   std::ofstream(dir + "/a_file") << "x";
   const std::pair<std::string, std::string> outs[] = {
       {"''", "--out: an empty value"}, {dir + "/a_file", "a file, not a folder"}, {"/dev/null", "a device"}, {"/proc/x", "cannot create"}};
-  const std::string cmds[] = {
-      "simulate " + kPaper + "fig7a_step_cable11.yaml",
-      "static --cables 1_1 --tension 0:1:1",
-      "calibrate --data " + std::string(CDCR_SOURCE_DIR) + "/examples/calibration/bench_synthetic.csv",
-      "compare " + kPaper + "fig15_compare.yaml",
-      "tune " + kPaper + "tune_opid.yaml",  // today's cost would be minutes of optimisation first
-      "track " + kPaper + "track_p2p.yaml"};
+  const std::string cmds[] = {"simulate " + kPaper + "fig7a_step_cable11.yaml",
+                              "static --cables 1_1 --tension 0:1:1",
+                              "calibrate --data " + std::string(CDCR_SOURCE_DIR) + "/examples/calibration/bench_synthetic.csv",
+                              "compare " + kPaper + "fig15_compare.yaml",
+                              "tune " + kPaper + "tune_opid.yaml",  // today's cost would be minutes of optimisation first
+                              "track " + kPaper + "track_p2p.yaml"};
   for (const std::string& cmd : cmds)
     for (const auto& [out, message] : outs) expectExit(cmd + " --out " + out, 2, message, 20);
   for (int i = 0; i < 3; ++i) expectExit("plot " + dir + " --out " + outs[i].first, 2, outs[i].second, 20);
@@ -150,8 +149,9 @@ TEST(CliHardening, SpecialFilesAsInputsAreRefusedAtOnce) {
   const std::string fifo = dir + "/input.yaml";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const std::string out = " --out " + dir + "/out";
-  const std::string cmds[] = {"simulate " + fifo + out, "compare " + fifo + out, "tune " + fifo + out, "track " + fifo + out,
-                              "info --robot " + fifo,   "calibrate --data " + fifo + out, "eval --q 0,0 --robot " + fifo};
+  const std::string cmds[] = {"simulate " + fifo + out,      "compare " + fifo + out, "tune " + fifo + out,
+                              "track " + fifo + out,         "info --robot " + fifo,  "calibrate --data " + fifo + out,
+                              "eval --q 0,0 --robot " + fifo};
   for (const std::string& c : cmds) expectExit(c, 2, "a FIFO (named pipe), not a regular file", 10);
   EXPECT_FALSE(fs::exists(dir + "/out"));
   expectExit("info --robot /dev/zero", 2, "a device, not a regular file", 10);
@@ -195,7 +195,7 @@ TEST(CliHardening, MessagesAreOneClearLine) {
   expectExit("calibrate --data " + dir + "/dup.csv --out " + out, 2, "dup.csv: column 'tip_x' appears twice");
   // A robot file with an error, named in a scenario: each file's location once, not repeated.
   std::ofstream(dir + "/bad_robot.yaml") << "modules:\n  - {length: 0.1, plane_angle: 0, mass: -1, inertia_x: 1e-5, inertia_y: 1e-5, "
-                                           "bending_stiffness: 0.1, cable_distance: 0.05}\n";
+                                            "bending_stiffness: 0.1, cable_distance: 0.05}\n";
   std::ofstream(dir + "/s.yaml") << "robot: {file: bad_robot.yaml}\nduration: 0.1\n";
   const CliRun r = runCli("simulate " + dir + "/s.yaml --out " + out);
   EXPECT_EQ(r.code, 2);
@@ -244,7 +244,8 @@ TEST(CliHardening, ExtremeNumbersGiveAnHonestStatusOrAClearError) {
 
 TEST(CliHardening, ARerunReplacesThePreviousResultsWhole) {
   const std::string out = fresh("rerun");
-  ASSERT_EQ(runCli("track " + kPaper + "track_p2p.yaml --out " + out + " --workspace --set duration=0.2 --set workspace.samples=5").code, 0);
+  ASSERT_EQ(runCli("track " + kPaper + "track_p2p.yaml --out " + out + " --workspace --set duration=0.2 --set workspace.samples=5").code,
+            0);
   ASSERT_TRUE(fs::exists(out + "/workspace.csv"));
   ASSERT_EQ(runCli("track " + kPaper + "track_p2p.yaml --out " + out + " --set duration=0.1").code, 0);
   EXPECT_FALSE(fs::exists(out + "/workspace.csv"));  // not a file of this run

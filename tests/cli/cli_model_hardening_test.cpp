@@ -97,12 +97,12 @@ TEST(CliModelHardening, ResolutionsBeyondTheModelsMemoryAreRefusedUpFront) {
   const std::string dir = fresh("resolution");
   const std::string out = dir + "/out";
   const std::string two = robotFile(dir, "two", "{type: pcc, segments: 4096}", "");
-  const std::string many = robotFile(dir, "many", "{type: pcc, segments: 100}", "",
-                                     "[" + [] {
-                                       std::string m;
-                                       for (int k = 0; k < 50; ++k) m += fmt::format("{}{{plane_angle_deg: {}}}", k ? ", " : "", 90 * k);
-                                       return m;
-                                     }() + "]");
+  const std::string many = robotFile(
+      dir, "many", "{type: pcc, segments: 100}", "", "[" + [] {
+        std::string m;
+        for (int k = 0; k < 50; ++k) m += fmt::format("{}{{plane_angle_deg: {}}}", k ? ", " : "", 90 * k);
+        return m;
+      }() + "]");
   for (const std::string& robot : {two, many}) {
     const std::string message = "model.segments: ";
     expectExit("info --robot " + robot, 2, message, 20);
@@ -113,8 +113,7 @@ TEST(CliModelHardening, ResolutionsBeyondTheModelsMemoryAreRefusedUpFront) {
   }
   // The same bound through --set on a scenario (the limit names the key the file set).
   const std::string scenario = std::string(CDCR_SOURCE_DIR) + "/examples/paper/fig7a_step_cable11.yaml";
-  expectExit("simulate " + scenario + " --out " + out + " --set model.type=pcc --set model.segments=4000000", 2,
-             "model.segments", 20);
+  expectExit("simulate " + scenario + " --out " + out + " --set model.type=pcc --set model.segments=4000000", 2, "model.segments", 20);
   expectExit("simulate " + scenario + " --out " + out + " --set model.type=pcc --set model.segments=4096", 2,
              "model.segments: 4096 segments x 2 modules: the pcc model's coordinates is 8192, above the limit of 4096", 20);
   EXPECT_FALSE(fs::exists(out));
@@ -161,15 +160,14 @@ TEST(CliModelHardening, BadSheetsNameTheModuleKeyAndValue) {
 TEST(CliModelHardening, TipForceArgumentsAreCheckedBeforeTheSweep) {
   const std::string dir = fresh("tip_force");
   const std::string out = dir + "/out";
-  const std::pair<std::string, std::string> cases[] = {
-      {"''", "--tip-force: an empty value"},
-      {"1,2", "--tip-force: expected FX,FY,FZ [N], got '1,2'"},
-      {"1,2,3,4", "--tip-force: expected FX,FY,FZ [N], got '1,2,3,4'"},
-      {"nan,0,0", "--tip-force: 'nan' is not a finite number"},
-      {"1e999,0,0", "--tip-force: '1e999' is not a finite number"},
-      {"x,0,0", "--tip-force: 'x' is not a finite number"},
-      {"0x10,0,0", "--tip-force: '0x10' is not a finite number"},
-      {"1,,0", "--tip-force: '' is not a finite number"}};
+  const std::pair<std::string, std::string> cases[] = {{"''", "--tip-force: an empty value"},
+                                                       {"1,2", "--tip-force: expected FX,FY,FZ [N], got '1,2'"},
+                                                       {"1,2,3,4", "--tip-force: expected FX,FY,FZ [N], got '1,2,3,4'"},
+                                                       {"nan,0,0", "--tip-force: 'nan' is not a finite number"},
+                                                       {"1e999,0,0", "--tip-force: '1e999' is not a finite number"},
+                                                       {"x,0,0", "--tip-force: 'x' is not a finite number"},
+                                                       {"0x10,0,0", "--tip-force: '0x10' is not a finite number"},
+                                                       {"1,,0", "--tip-force: '' is not a finite number"}};
   for (const auto& [force, message] : cases) {
     expectExit("static --cables 1_1 --tension 0:1:1 --tip-force " + force + " --out " + out, 2, message, 20);
     expectExit("static --tip-force " + force + " --out " + out, 2, message, 20);

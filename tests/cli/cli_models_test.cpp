@@ -79,7 +79,8 @@ TEST(CliModels, StaticTipForceAloneBendsTheRobot) {
 
 TEST(CliModels, ScenarioModelKeyAndOverrideRunThePccModel) {
   const std::string out = tempDir("pcc_sim");
-  const auto r = runCli("simulate " + kPaper + "fig7a_step_cable11.yaml --duration 0.005 --set model.type=pcc --set model.segments=3 --out " + out);
+  const auto r =
+      runCli("simulate " + kPaper + "fig7a_step_cable11.yaml --duration 0.005 --set model.type=pcc --set model.segments=3 --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(slurp(out + "/timeseries.csv").find("theta1"), std::string::npos);
 }
@@ -107,7 +108,8 @@ modules:
 TEST(CliModels, ClosedLoopRunsOnThePccModel) {
   // The controllers measure the module angles of whatever model the robot uses.
   const std::string out = tempDir("pcc_closed");
-  const auto c = runCli("simulate " + kPaper + "fig15a_module1.yaml --duration 0.02 --set model.type=pcc --set model.segments=3 --out " + out);
+  const auto c =
+      runCli("simulate " + kPaper + "fig15a_module1.yaml --duration 0.02 --set model.type=pcc --set model.segments=3 --out " + out);
   ASSERT_EQ(c.code, 0) << c.err;
   const std::string series = slurp(out + "/timeseries.csv");
   EXPECT_NE(series.find("theta1_d"), std::string::npos);
@@ -130,7 +132,8 @@ TEST(CliModels, EvalGivesAnyModelsQuantitiesFromModuleAnglesOrCoordinates) {
   ASSERT_EQ(ja["q"].size(), 6u);
   EXPECT_NEAR(ja["theta"][0].get<double>(), 0.3, 1e-15);
   // The same state given as the six segment angles of the uniform arcs.
-  const auto c = runCli("eval --robot " + pcc + " --q 0.1,0.1,0.1,-0.0666666666666666657,-0.0666666666666666657,-0.0666666666666666657 "
+  const auto c = runCli("eval --robot " + pcc +
+                        " --q 0.1,0.1,0.1,-0.0666666666666666657,-0.0666666666666666657,-0.0666666666666666657 "
                         "--qd 0.3333333333333333,0.3333333333333333,0.3333333333333333,0.6666666666666666,0.6666666666666666,"
                         "0.6666666666666666 --tensions 2,0,0,1 --json");
   ASSERT_EQ(c.code, 0) << c.err;
@@ -153,15 +156,15 @@ TEST(CliModels, EvalGivesAnyModelsQuantitiesFromModuleAnglesOrCoordinates) {
 TEST(CliModels, CalibrationFitsThePccModelAndRefusesTheCosseratOne) {
   const std::string bench = std::string(CDCR_SOURCE_DIR) + "/examples/calibration/bench_synthetic.csv";
   const std::string out = tempDir("calib_pcc");
-  const auto r = runCli("calibrate --data " + bench + " --robot " +
-                        writeFile("calib_pcc_robot", slurp(kRobot) + "model: {type: pcc, segments: 3}\n") +
-                        " --fit bending_stiffness,offset --out " + out);
+  const auto r =
+      runCli("calibrate --data " + bench + " --robot " + writeFile("calib_pcc_robot", slurp(kRobot) + "model: {type: pcc, segments: 3}\n") +
+             " --fit bending_stiffness,offset --out " + out);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(slurp(out + "/robot.yaml").find("pcc"), std::string::npos);
   const std::string out2 = tempDir("calib_cosserat");
-  const auto c = runCli("calibrate --data " + bench + " --robot " +
-                        writeFile("calib_cosserat_robot", slurp(kRobot) + "model: {type: cosserat}\n") +
-                        " --fit bending_stiffness --out " + out2);
+  const auto c =
+      runCli("calibrate --data " + bench + " --robot " + writeFile("calib_cosserat_robot", slurp(kRobot) + "model: {type: cosserat}\n") +
+             " --fit bending_stiffness --out " + out2);
   EXPECT_EQ(c.code, 2) << c.err;
   EXPECT_NE(c.err.find("model.type"), std::string::npos) << c.err;
   EXPECT_FALSE(fs::exists(out2));
@@ -220,7 +223,6 @@ TEST(CliModels, TheCosseratModelNeedsItsStiffnessesAndHasNoDynamicsYet) {
   EXPECT_NE(s.err.find("model.type"), std::string::npos) << s.err;
   EXPECT_FALSE(fs::exists(out2));
 }
-
 
 TEST(CliModels, AStaticSweepUpAndDownWithCableFrictionTracesAHysteresisLoop) {
   // The paper's robot with friction 0.1 in every hole, pulled to 10 N and released.

@@ -53,13 +53,12 @@ TEST(CliSimulate, BadInputExitsTwoAndWritesNothing) {
   std::ofstream(dir + "bad_type.yaml") << "robot: dcm-cdcr\nduration: [1]\n";
   std::ofstream(dir + "missing_key.yaml") << "duration: 1\n";
   std::ofstream(dir + "nan.yaml") << "robot: dcm-cdcr\nduration: 1\ninitial: {q: [.nan, 0]}\n";
-  const std::pair<const char*, const char*> cases[] = {
-      {"bad_duration", "duration: must be > 0 [s], got -1"},
-      {"bad_preset", "robot: robot preset: unknown name 'nope'"},
-      {"bad_csv", "inputs[0].file: /nonexistent.csv: cannot open CSV file"},
-      {"bad_type", "duration: expected a number, got a list"},
-      {"missing_key", "robot: missing"},
-      {"nan", "initial.q[0]: expected a finite number, got .nan"}};
+  const std::pair<const char*, const char*> cases[] = {{"bad_duration", "duration: must be > 0 [s], got -1"},
+                                                       {"bad_preset", "robot: robot preset: unknown name 'nope'"},
+                                                       {"bad_csv", "inputs[0].file: /nonexistent.csv: cannot open CSV file"},
+                                                       {"bad_type", "duration: expected a number, got a list"},
+                                                       {"missing_key", "robot: missing"},
+                                                       {"nan", "initial.q[0]: expected a finite number, got .nan"}};
   for (const auto& [f, message] : cases) {
     const std::string out = freshDir(std::string("bad_") + f);
     const CliRun r = runCli(std::string("simulate ") + dir + f + ".yaml --out " + out);
@@ -75,7 +74,7 @@ TEST(CliSimulate, BadInputExitsTwoAndWritesNothing) {
 TEST(CliSimulate, DivergedRunExitsOneWithFiniteFilesAndStatus) {
   const std::string out = freshDir("diverge");
   const CliRun r = runCli("simulate " + kPaper + "fig7b_step_cable21.yaml --out " + out +
-                        " --set integrator.method=rk4 --set integrator.step=0.01 --dt-out 0.01 --duration 5");
+                          " --set integrator.method=rk4 --set integrator.step=0.01 --dt-out 0.01 --duration 5");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
   const auto j = nlohmann::json::parse(slurp(out + "/summary.json"));
@@ -113,7 +112,7 @@ namespace {
 TEST(CliCalibrate, FitsTheShippedSyntheticBench) {
   const std::string out = freshDir("calibrate");
   const CliRun r = runCli("calibrate --data " + std::string(CDCR_SOURCE_DIR) +
-                        "/examples/calibration/bench_synthetic.csv --fit bending_stiffness,offset --out " + out);
+                          "/examples/calibration/bench_synthetic.csv --fit bending_stiffness,offset --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(out + "/calibration.json"));
   EXPECT_TRUE(j["converged"].get<bool>());
@@ -123,7 +122,9 @@ TEST(CliCalibrate, FitsTheShippedSyntheticBench) {
   EXPECT_TRUE(fs::exists(out + "/residuals.csv"));
   EXPECT_EQ(runCli("calibrate --data /nonexistent.csv --out " + freshDir("c2")).code, 2);
   EXPECT_EQ(runCli("calibrate --data " + std::string(CDCR_SOURCE_DIR) + "/examples/calibration/bench_synthetic.csv --fit nope --out " +
-                 freshDir("c3")).code, 2);
+                   freshDir("c3"))
+                .code,
+            2);
   EXPECT_FALSE(fs::exists(::testing::TempDir() + "cdcr_cli_c3"));
 }
 

@@ -27,8 +27,8 @@ std::string freshDir(const std::string& name) {
 
 TEST(CliTrack, WritesTimeSeriesSummaryAndWorkspace) {
   const std::string out = freshDir("spatial");
-  const CliRun r = runCli("track " + kPaper + "track_spatial.yaml --out " + out +
-                        " --workspace --set duration=0.5 --set workspace.samples=5");
+  const CliRun r =
+      runCli("track " + kPaper + "track_spatial.yaml --out " + out + " --workspace --set duration=0.5 --set workspace.samples=5");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(out + "/timeseries.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),

@@ -27,7 +27,7 @@ TEST(ContinuousLaw, StatesAreLaidOutModuleAfterModule) {
   EXPECT_EQ(controllerStates(pid), 2);  // one exact integrator each
   EXPECT_EQ(pid[1].offset, 1);
   const std::vector<ModuleLaw> mixed = buildLaws(spec({{1, 1, 1, 0.5, 1}, {1, 1, 1, 1.5, 0.7}}, 1e-3));
-  EXPECT_EQ(mixed[0].states(), filter + 1);      // Oustaloup integral, filtered D
+  EXPECT_EQ(mixed[0].states(), filter + 1);  // Oustaloup integral, filtered D
   EXPECT_EQ(mixed[1].offset, mixed[0].states());
   EXPECT_EQ(mixed[1].states(), 1 + filter + filter + 1);  // z, s^(1 - lambda), s^(mu - 1), filter
   EXPECT_EQ(controllerStates(mixed), mixed[0].states() + mixed[1].states());
@@ -70,9 +70,7 @@ TEST(ContinuousLaw, JacobianMatchesFiniteDifferencesOfTheLaw) {
     Eigen::VectorXd in(m);
     for (int i = 0; i < m; ++i) in[i] = (i < 2 * n ? 0.05 : 0.01) * U(rng);
     LawOutput lo(n, ns), op(n, ns), om(n, ns);
-    auto eval = [&](const Eigen::VectorXd& v, LawOutput& out) {
-      law(cases[c], laws, v.head(n), v.segment(n, n), v.tail(ns), out);
-    };
+    auto eval = [&](const Eigen::VectorXd& v, LawOutput& out) { law(cases[c], laws, v.head(n), v.segment(n, n), v.tail(ns), out); };
     eval(in, lo);
     Eigen::MatrixXd du(n, m), dc(ns, m);
     lawJacobian(laws, lo, du, dc);

@@ -386,7 +386,8 @@ TEST(Oustaloup, IntegerPartIsTheBandLimitedLeadOrLag) {
     const std::complex<double> s(0.0, w);
     std::complex<double> g = std::pow(wh, a);
     for (int k = -N; k <= N; ++k)
-      g *= (s + wb * std::pow(wh / wb, (k + N + 0.5 - 0.5 * a) / (2 * N + 1))) / (s + wb * std::pow(wh / wb, (k + N + 0.5 + 0.5 * a) / (2 * N + 1)));
+      g *= (s + wb * std::pow(wh / wb, (k + N + 0.5 - 0.5 * a) / (2 * N + 1))) /
+           (s + wb * std::pow(wh / wb, (k + N + 0.5 + 0.5 * a) / (2 * N + 1)));
     return g;
   };
   const Oustaloup lead(1.0), lag(-1.0);

@@ -316,8 +316,8 @@ TEST(SampledFopidMemory, WarningAppearsExactlyWhenASampledIntegralForgetsPartOfT
 
 TEST(SampledFopidMemory, RunSummaryWarnsExactlyWhenTheMemoryIsShort) {
   // The CLI's printed line and summary.json, both ways.
-  const std::string base = "simulate " + example("fig15a_module1.yaml") +
-                           " --duration 0.2 --set controller.preset=FOPID --set controller.sample_time=1e-4";
+  const std::string base =
+      "simulate " + example("fig15a_module1.yaml") + " --duration 0.2 --set controller.preset=FOPID --set controller.sample_time=1e-4";
   for (int L : {0, 2000, 1000}) {
     const std::string out = fmt::format("{}sampled_fopid_memory_{}", ::testing::TempDir(), L);
     const test::CliRun r = test::runCli(fmt::format("{} --set controller.gl_memory={} --out {}", base, L, out));

@@ -255,10 +255,9 @@ TEST_P(DynamicsInvariants, DampedMotionSettlesAtTheTipMomentEquilibrium) {
       ds[n + i] = qdd[i];
     }
   };
-  odeint::integrate_adaptive(odeint::make_controlled(1e-10, 1e-10, odeint::runge_kutta_dopri5<std::vector<double>>()), rhs,
-                             x, 0.0, 4.0, 1e-4);
-  for (int k = 0; k < n; ++k)
-    EXPECT_NEAR(x[k], Q[k] * r.modules[k].length / r.modules[k].bending_stiffness, 1e-7) << "module " << k;
+  odeint::integrate_adaptive(odeint::make_controlled(1e-10, 1e-10, odeint::runge_kutta_dopri5<std::vector<double>>()), rhs, x, 0.0, 4.0,
+                             1e-4);
+  for (int k = 0; k < n; ++k) EXPECT_NEAR(x[k], Q[k] * r.modules[k].length / r.modules[k].bending_stiffness, 1e-7) << "module " << k;
 }
 
 TEST_P(DynamicsInvariants, ZeroBendingEqualsLimitAndIsFinite) {
@@ -355,10 +354,9 @@ TEST(Dynamics, SingleModuleRobotEqualsTheDistalModuleOfTheTwoModuleOne) {
   Data d2(two), d1(one);
   for (double th : {-1.0, 0.0, 0.35, 2.4})
     for (double w : {-4.0, 0.0, 6.0}) {
-      const Eigen::VectorXd a2 = forwardDynamics(two, d2, Eigen::Vector2d(0.0, th), Eigen::Vector2d(0.0, w),
-                                                 Eigen::Vector2d(0.0, 0.01));
-      const Eigen::VectorXd a1 = forwardDynamics(one, d1, Eigen::VectorXd::Constant(1, th), Eigen::VectorXd::Constant(1, w),
-                                                 Eigen::VectorXd::Constant(1, 0.01));
+      const Eigen::VectorXd a2 = forwardDynamics(two, d2, Eigen::Vector2d(0.0, th), Eigen::Vector2d(0.0, w), Eigen::Vector2d(0.0, 0.01));
+      const Eigen::VectorXd a1 =
+          forwardDynamics(one, d1, Eigen::VectorXd::Constant(1, th), Eigen::VectorXd::Constant(1, w), Eigen::VectorXd::Constant(1, 0.01));
       EXPECT_NEAR(d2.M(1, 1), d1.M(0, 0), 1e-20);
       EXPECT_EQ(d2.M(0, 1), 0.0);
       EXPECT_NEAR(d2.c[1], d1.c[0], 1e-18);
@@ -393,8 +391,7 @@ TEST(Dynamics, PaperRobotNaturalFrequenciesMatchTheSmallAngleFormulas) {
 TEST(Dynamics, BadSizesAreRejectedWithTheSizes) {
   const Robot r = presets::dcmCdcr();
   Data d(r);
-  EXPECT_THROW(forwardDynamics(r, d, Eigen::Vector2d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero()),
-               std::invalid_argument);
+  EXPECT_THROW(forwardDynamics(r, d, Eigen::Vector2d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero()), std::invalid_argument);
   try {
     generalizedForce(r, Eigen::Vector3d::Zero());
     FAIL();
@@ -419,8 +416,7 @@ TEST(Dynamics, CopiedWorkspacesGiveIdenticalResults) {
 TEST(Dynamics, NonFiniteStateGivesNaNAccelerationNotACrash) {
   const Robot r = presets::dcmCdcr();
   Data d(r);
-  const Eigen::VectorXd qdd = forwardDynamics(r, d, Eigen::Vector2d(std::nan(""), 0.0), Eigen::Vector2d::Zero(),
-                                              Eigen::Vector2d::Zero());
+  const Eigen::VectorXd qdd = forwardDynamics(r, d, Eigen::Vector2d(std::nan(""), 0.0), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
   EXPECT_FALSE(qdd.allFinite());
 }
 

@@ -24,7 +24,11 @@ namespace {
 using test_support::allocationsOf;
 
 TEST(NoAllocation, CounterSeesAllocations) {  // the probe itself works
-  EXPECT_GT(allocationsOf([] { Eigen::VectorXd v = Eigen::VectorXd::Zero(100); (void)v; }), 0);
+  EXPECT_GT(allocationsOf([] {
+              Eigen::VectorXd v = Eigen::VectorXd::Zero(100);
+              (void)v;
+            }),
+            0);
 }
 
 TEST(NoAllocation, ForwardDynamicsAndItsPartsAllocateNothing) {

@@ -20,8 +20,8 @@ const LD kL = 0.09L, kM = 0.02621L, kG = 9.81L;
 // Appendix B, K1 (correct as printed).
 template <class T>
 T paperK1(T t1, T t2, T EI) {
-  return EI * t1 / T(kL) + T(kL * kG * kM) * (std::cos(t1) / t1 + 2 * (std::cos(t1) - 1) / (t1 * t1 * t1) +
-                                            std::sin(t1) * (std::cos(t2) - 1) / (t2 * t2));
+  return EI * t1 / T(kL) +
+         T(kL * kG * kM) * (std::cos(t1) / t1 + 2 * (std::cos(t1) - 1) / (t1 * t1 * t1) + std::sin(t1) * (std::cos(t2) - 1) / (t2 * t2));
 }
 // Appendix B, K2 with the sign of its gravity term corrected (docs/errata.md, 4).
 template <class T>

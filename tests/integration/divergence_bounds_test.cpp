@@ -208,7 +208,7 @@ TEST(DivergenceBounds, GrowingContinuousLoopEndsAtTheModelRange) {
     EXPECT_LT(r.end_time, 5.0);
     EXPECT_TRUE(tr.plant.q.allFinite() && tr.u.allFinite() && tr.plant.F.allFinite());
     EXPECT_LT(tr.plant.q.cwiseAbs().maxCoeff(), 2 * 0.090 / 0.046);  // the samples delivered are in range
-    EXPECT_GT(tr.plant.q.col(k).cwiseAbs().maxCoeff(), 1.0);          // and grew far beyond the set-point
+    EXPECT_GT(tr.plant.q.col(k).cwiseAbs().maxCoeff(), 1.0);         // and grew far beyond the set-point
   }
 }
 

@@ -95,7 +95,7 @@ TEST(GeneralizedAlpha, AnUnresolvedModeDecaysByRhoInfPerStep) {
 TEST(GeneralizedAlpha, TakesStepsThatDivideEachOutputInterval) {
   IntegrationResult r;
   run(oscillator(10), Eigen::Vector2d(1, 0), 0.1, 0.01, alpha(3e-3, 0.5), &r);
-  EXPECT_EQ(r.stats.steps, 10 * 4);  // ceil(0.01 / 3e-3) = 4 steps per interval
+  EXPECT_EQ(r.stats.steps, 10 * 4);            // ceil(0.01 / 3e-3) = 4 steps per interval
   EXPECT_EQ(r.stats.jacobian_evaluations, 1);  // linear: the first iteration matrix serves the run
 }
 

@@ -29,8 +29,9 @@ std::vector<double> grid(double t1, double dt) {
 double maxErrorOscillator(const IntegratorOptions& opt, IntegrationResult* out = nullptr) {
   const double w = 2 * M_PI * 10;
   double err = 0;
-  const auto res = integrate(oscillator(w), Eigen::Vector2d(1, 0), grid(1.0, 1e-3), opt,
-                             [&](std::size_t, double t, const Eigen::VectorXd& x) { err = std::max(err, std::abs(x[0] - std::cos(w * t))); });
+  const auto res =
+      integrate(oscillator(w), Eigen::Vector2d(1, 0), grid(1.0, 1e-3), opt,
+                [&](std::size_t, double t, const Eigen::VectorXd& x) { err = std::max(err, std::abs(x[0] - std::cos(w * t))); });
   if (out) *out = res;
   EXPECT_EQ(res.status, IntegrationStatus::Ok);
   EXPECT_EQ(res.outputs, 1001u);
@@ -83,8 +84,7 @@ TEST(Integrator, RosenbrockIsStableOnAStiffSystem) {
   };
   const double a = 1e4 / (1e4 - 1);
   for (bool analytic : {false, true}) {
-    if (analytic)
-      s.jacobian = [](double, OdeSystem::Vec, Eigen::Ref<Eigen::MatrixXd> J) { J << -1e4, 1e4, 0, -1; };
+    if (analytic) s.jacobian = [](double, OdeSystem::Vec, Eigen::Ref<Eigen::MatrixXd> J) { J << -1e4, 1e4, 0, -1; };
     IntegratorOptions opt;
     opt.method = IntegrationMethod::Rosenbrock4;
     opt.rtol = 1e-8;
@@ -107,14 +107,13 @@ TEST(Integrator, RestartsAtBreakpoints) {
   OdeSystem s;
   s.dim = 1;
   s.rhs = [tb](double t, OdeSystem::Vec, OdeSystem::VecOut dx) { dx[0] = t < tb ? 0.0 : 1.0; };
-  for (IntegrationMethod m : {IntegrationMethod::Dopri5, IntegrationMethod::Rk4, IntegrationMethod::BulirschStoer,
-                              IntegrationMethod::GeneralizedAlpha}) {
+  for (IntegrationMethod m :
+       {IntegrationMethod::Dopri5, IntegrationMethod::Rk4, IntegrationMethod::BulirschStoer, IntegrationMethod::GeneralizedAlpha}) {
     IntegratorOptions opt;
     opt.method = m;
     double err = 0;
     integrate(s, Eigen::VectorXd::Zero(1), grid(1.0, 0.01), opt,
-              [&](std::size_t, double t, const Eigen::VectorXd& x) { err = std::max(err, std::abs(x[0] - std::max(0.0, t - tb))); },
-              {tb});
+              [&](std::size_t, double t, const Eigen::VectorXd& x) { err = std::max(err, std::abs(x[0] - std::max(0.0, t - tb))); }, {tb});
     EXPECT_LT(err, 1e-10) << toString(m);  // rounding of ~1e5 steps; stepping across the jump costs O(h)
   }
   // Without the restart a fixed-step method smears the jump.
@@ -150,7 +149,8 @@ TEST(Integrator, BlowUpEndsAsDivergedWithoutNonFiniteOutput) {
 TEST(Integrator, StepLimitEndsTheRun) {
   IntegratorOptions opt;
   opt.max_steps = 10;
-  const auto res = integrate(oscillator(60.0), Eigen::Vector2d(1, 0), grid(1.0, 0.1), opt, [](std::size_t, double, const Eigen::VectorXd&) {});
+  const auto res =
+      integrate(oscillator(60.0), Eigen::Vector2d(1, 0), grid(1.0, 0.1), opt, [](std::size_t, double, const Eigen::VectorXd&) {});
   EXPECT_EQ(res.status, IntegrationStatus::Diverged);
   EXPECT_NE(res.message.find("step limit"), std::string::npos);
 }
@@ -183,13 +183,14 @@ TEST(Integrator, SystemCheckEndsTheRun) {
   s.check = [](double t, OdeSystem::Vec x) { return x[0] > 2.0 ? "x > 2 at t = " + std::to_string(t) : std::string(); };
   std::vector<double> times;
   for (int i = 0; i <= 100; ++i) times.push_back(0.01 * i);
-  for (IntegrationMethod m : {IntegrationMethod::Dopri5, IntegrationMethod::Rk4, IntegrationMethod::BulirschStoer,
-                              IntegrationMethod::Rosenbrock4}) {
+  for (IntegrationMethod m :
+       {IntegrationMethod::Dopri5, IntegrationMethod::Rk4, IntegrationMethod::BulirschStoer, IntegrationMethod::Rosenbrock4}) {
     IntegratorOptions o;
     o.method = m;
     o.step = 1e-3;
     std::size_t seen = 0;
-    const IntegrationResult r = integrate(s, Eigen::VectorXd::Ones(1), times, o, [&](std::size_t i, double, const Eigen::VectorXd&) { seen = i; });
+    const IntegrationResult r =
+        integrate(s, Eigen::VectorXd::Ones(1), times, o, [&](std::size_t i, double, const Eigen::VectorXd&) { seen = i; });
     EXPECT_EQ(r.status, IntegrationStatus::Diverged) << toString(m);
     EXPECT_EQ(r.message.rfind("x > 2", 0), 0u) << r.message;
     EXPECT_GT(r.end_time, std::log(2.0) - 1e-12) << toString(m);
@@ -252,8 +253,8 @@ TEST(Integrator, ReusedIntegratorEqualsAFreshOneForEveryRun) {
     dx[0] = x[1];
     dx[1] = -400 * x[0] - 30 * x[1] + std::sin(50 * t) + (t > 0.31 ? 1.0 : 0.0);
   };
-  for (IntegrationMethod m : {IntegrationMethod::Dopri5, IntegrationMethod::Rk4, IntegrationMethod::BulirschStoer,
-                              IntegrationMethod::Rosenbrock4}) {
+  for (IntegrationMethod m :
+       {IntegrationMethod::Dopri5, IntegrationMethod::Rk4, IntegrationMethod::BulirschStoer, IntegrationMethod::Rosenbrock4}) {
     IntegratorOptions o;
     o.method = m;
     o.rtol = 1e-8;
@@ -266,8 +267,10 @@ TEST(Integrator, ReusedIntegratorEqualsAFreshOneForEveryRun) {
       const std::vector<double> times = {t0, t0 + 0.037, t1};
       const std::vector<double> breaks = run % 2 ? std::vector<double>{t0 + 0.05} : std::vector<double>{};
       std::vector<Eigen::VectorXd> a, b;
-      const IntegrationResult ra = reused.run(x, times, [&](std::size_t, double, const Eigen::VectorXd& v) { a.push_back(v); }, breaks);
-      const IntegrationResult rb = integrate(s, x, times, o, [&](std::size_t, double, const Eigen::VectorXd& v) { b.push_back(v); }, breaks);
+      const IntegrationResult ra = reused.run(
+          x, times, [&](std::size_t, double, const Eigen::VectorXd& v) { a.push_back(v); }, breaks);
+      const IntegrationResult rb = integrate(
+          s, x, times, o, [&](std::size_t, double, const Eigen::VectorXd& v) { b.push_back(v); }, breaks);
       ASSERT_EQ(ra.status, IntegrationStatus::Ok) << toString(m);
       ASSERT_EQ(a.size(), 3u);
       ASSERT_EQ(b.size(), 3u);

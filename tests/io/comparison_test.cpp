@@ -48,16 +48,14 @@ TEST(Comparison, BadStudiesFailBeforeRunning) {
     return std::string("(accepted)");
   };
   const std::string base = "scenarios: [" + kPaper + "fig15a_module1.yaml]\n";
-  EXPECT_NE(err(writeStudy("c1.yaml", base + "controllers:\n  - {label: X, set: [controller.preset=LQR]}\n"))
-                .find("controller 'X': "),
+  EXPECT_NE(err(writeStudy("c1.yaml", base + "controllers:\n  - {label: X, set: [controller.preset=LQR]}\n")).find("controller 'X': "),
             std::string::npos);
   EXPECT_NE(err(writeStudy("c2.yaml", base + "controllers:\n  - {label: X}\n  - {label: X}\n")).find("'X' is used twice"),
             std::string::npos);
   EXPECT_NE(err(writeStudy("c3.yaml", "scenarios: [" + kPaper + "fig7a_step_cable11.yaml]\ncontrollers:\n  - {label: X}\n"))
                 .find("not a closed-loop scenario"),
             std::string::npos);
-  EXPECT_NE(err(writeStudy("c4.yaml", base + "controllers: []\n")).find("controllers: expected a non-empty list"),
-            std::string::npos);
+  EXPECT_NE(err(writeStudy("c4.yaml", base + "controllers: []\n")).find("controllers: expected a non-empty list"), std::string::npos);
 }
 
 }  // namespace

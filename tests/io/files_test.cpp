@@ -48,8 +48,7 @@ TEST(Files, AtomicBatchWritesEveryFileAndCreatesFolders) {
 TEST(Files, FailedStagingWritesNothingAndLeavesNoTemporary) {
   const fs::path d = freshDir("staging");
   std::ofstream(d / "plain") << "a file, not a folder";
-  EXPECT_THROW(io::writeFilesAtomically({{(d / "first.txt").string(), "1"}, {(d / "plain/second.txt").string(), "2"}}),
-               std::runtime_error);
+  EXPECT_THROW(io::writeFilesAtomically({{(d / "first.txt").string(), "1"}, {(d / "plain/second.txt").string(), "2"}}), std::runtime_error);
   EXPECT_FALSE(fs::exists(d / "first.txt"));  // staged, never renamed
   EXPECT_EQ(temporaries(d), 0);
 }
@@ -57,8 +56,7 @@ TEST(Files, FailedStagingWritesNothingAndLeavesNoTemporary) {
 TEST(Files, FailedRenameRollsBackTheBatch) {
   const fs::path d = freshDir("rename");
   fs::create_directories(d / "occupied/inside");  // a non-empty folder where a file should go
-  EXPECT_THROW(io::writeFilesAtomically({{(d / "first.txt").string(), "1"}, {(d / "occupied").string(), "2"}}),
-               std::runtime_error);
+  EXPECT_THROW(io::writeFilesAtomically({{(d / "first.txt").string(), "1"}, {(d / "occupied").string(), "2"}}), std::runtime_error);
   EXPECT_FALSE(fs::exists(d / "first.txt"));  // renamed, then removed again
   EXPECT_TRUE(fs::is_directory(d / "occupied/inside"));
   EXPECT_EQ(temporaries(d), 0);

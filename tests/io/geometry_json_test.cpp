@@ -88,8 +88,8 @@ TEST(DrawingLayout, CableHolesLieOnTheModelsCables) {
       double predicted = 0;
       for (int j = 0; j <= k; ++j) {
         const Module& mj = robot.modules[j];
-        const double len = mj.length - sign * 0.5 * robot.modules[k].cable_distance *
-                                           std::cos(robot.modules[k].plane_angle - mj.plane_angle) * q[j];
+        const double len =
+            mj.length - sign * 0.5 * robot.modules[k].cable_distance * std::cos(robot.modules[k].plane_angle - mj.plane_angle) * q[j];
         predicted += len * std::pow(q[j] / 15.0, 2) / 24.0;
       }
       EXPECT_NEAR(e15, predicted, 1e-3 * predicted) << cableName(c);

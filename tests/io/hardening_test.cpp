@@ -104,12 +104,12 @@ TEST(InputFiles, SizeIsLimitedAndTheContentReadOnceExactly) {
 TEST(Text, InvalidUtf8IsFoundWhereverItIs) {
   for (const std::string& good : {std::string("plain"), std::string("Größe µ ∂θ/∂t 数 😀"), std::string(), std::string("\x7f")})
     EXPECT_EQ(io::invalidUtf8(good), std::string::npos) << good;
-  const std::pair<std::string, std::size_t> bad[] = {
-      {"ab\xff", 2},          {"\xc0\x80", 0},          // overlong NUL
-      {"x\xed\xa0\x80", 1},   // a surrogate
-      {"\xf4\x90\x80\x80", 0},  // above U+10FFFF
-      {"\xe2\x82", 0},        // truncated
-      {"ok\x80", 2}};         // a lone continuation byte
+  const std::pair<std::string, std::size_t> bad[] = {{"ab\xff", 2},
+                                                     {"\xc0\x80", 0},          // overlong NUL
+                                                     {"x\xed\xa0\x80", 1},     // a surrogate
+                                                     {"\xf4\x90\x80\x80", 0},  // above U+10FFFF
+                                                     {"\xe2\x82", 0},          // truncated
+                                                     {"ok\x80", 2}};           // a lone continuation byte
   for (const auto& [s, at] : bad) EXPECT_EQ(io::invalidUtf8(s), at);
   // In a file: rejected when read, with the line; in --set, a name, or a YAML escape: too.
   const std::string f = tmp("latin1.yaml");
@@ -123,8 +123,8 @@ TEST(Text, InvalidUtf8IsFoundWhereverItIs) {
 }
 
 TEST(Numbers, OneParserForEverySpelling) {
-  const std::pair<const char*, double> good[] = {{"2", 2}, {"-0.5", -0.5}, {"+1e-3", 1e-3}, {".5", 0.5}, {"5.", 5}, {"1E2", 100},
-                                                 {"1e-400", 0.0}, {"-0", -0.0}};
+  const std::pair<const char*, double> good[] = {{"2", 2},  {"-0.5", -0.5}, {"+1e-3", 1e-3}, {".5", 0.5},
+                                                 {"5.", 5}, {"1E2", 100},   {"1e-400", 0.0}, {"-0", -0.0}};
   for (const auto& [text, v] : good) {
     double out = 99;
     EXPECT_EQ(io::parseNumber(text, out), io::NumberStatus::Ok) << text;
@@ -142,7 +142,8 @@ TEST(Numbers, OneParserForEverySpelling) {
   long w = 0;
   EXPECT_EQ(io::parseWholeNumber("-12", w), io::NumberStatus::Ok);
   EXPECT_EQ(w, -12);
-  for (const char* text : {"2.5", "1e3", "99999999999999999999"}) EXPECT_EQ(io::parseWholeNumber(text, w), io::NumberStatus::NotWhole) << text;
+  for (const char* text : {"2.5", "1e3", "99999999999999999999"})
+    EXPECT_EQ(io::parseWholeNumber(text, w), io::NumberStatus::NotWhole) << text;
   EXPECT_EQ(io::parseWholeNumber("x", w), io::NumberStatus::NotANumber);
   // In YAML: text is not a number, however it is spelled.
   auto durationError = [](const std::string& d) {
@@ -159,8 +160,8 @@ TEST(Numbers, OneParserForEverySpelling) {
 
 TEST(SetPaths, EveryKeyOfThePathIsAName) {
   const std::string f = kPaper + "fig7a_step_cable11.yaml";
-  for (const char* set : {"duration.=1", ".duration=1", "a..b=1", "output.dt.=1", "inputs[0].=3", "dura tion=1", "duration\x01=1",
-                          "=1", "duration", "inputs[x].value=1", "inputs[0]x=1"}) {
+  for (const char* set : {"duration.=1", ".duration=1", "a..b=1", "output.dt.=1", "inputs[0].=3", "dura tion=1", "duration\x01=1", "=1",
+                          "duration", "inputs[x].value=1", "inputs[0]x=1"}) {
     const std::string msg = rejection([&] { io::loadScenario(f, {set}); });
     EXPECT_TRUE(contains(msg, "--set")) << set << ": " << msg;
   }
@@ -195,9 +196,11 @@ TEST(PathNames, OneCheckForEveryNameThatBecomesAPath) {
     write(dir + "/c.yaml", fmt::format("scenarios: [{}fig15a_module1.yaml]\ncontrollers:\n  - {{label: {}, set: []}}\n", kPaper, label));
     EXPECT_TRUE(contains(rejection([&] { io::loadComparisonFile(dir + "/c.yaml"); }), "controllers[0].label")) << label;
   }
-  write(dir + "/c.yaml", fmt::format("scenarios: [{}fig15a_module1.yaml]\ncontrollers:\n  - {{label: PID, set: [name=../../x]}}\n", kPaper));
+  write(dir + "/c.yaml",
+        fmt::format("scenarios: [{}fig15a_module1.yaml]\ncontrollers:\n  - {{label: PID, set: [name=../../x]}}\n", kPaper));
   EXPECT_TRUE(contains(rejection([&] { io::loadComparisonFile(dir + "/c.yaml"); }), "cannot name a file or folder"));
-  write(dir + "/c.yaml", fmt::format("scenarios: [{0}fig15a_module1.yaml, {0}fig15a_module1.yaml]\ncontrollers:\n  - {{label: PID}}\n", kPaper));
+  write(dir + "/c.yaml",
+        fmt::format("scenarios: [{0}fig15a_module1.yaml, {0}fig15a_module1.yaml]\ncontrollers:\n  - {{label: PID}}\n", kPaper));
   EXPECT_TRUE(contains(rejection([&] { io::loadComparisonFile(dir + "/c.yaml"); }), "is also that of scenarios[0]"));
   write(dir + "/t.yaml", fmt::format("scenarios: [{}fig15a_module1.yaml]\nset: [name=../x]\nparameters: {{kp: [0, 1]}}\n", kPaper));
   EXPECT_TRUE(contains(rejection([&] { io::loadTuningFile(dir + "/t.yaml"); }), "cannot name a file or folder"));
@@ -211,16 +214,15 @@ TEST(OutputFolders, UnusableOnesAreRefusedBeforeAnything) {
   const std::string foreign = tmp("foreign");
   fs::create_directories(foreign);
   write(foreign + "/notes.txt", "mine");
-  const std::pair<std::string, std::string> cases[] = {
-      {"", "empty"},
-      {file, "a file, not a folder"},
-      {"/dev/null", "a device, not a folder"},
-      {"/proc/x", "cannot create a folder in /proc"},
-      {"/", "the root folder"},
-      {".", "the current folder"},
-      {link, "a symbolic link"},
-      {foreign, "holds files cdcr did not write"},
-      {file + "/sub", "is a file, not a folder"}};
+  const std::pair<std::string, std::string> cases[] = {{"", "empty"},
+                                                       {file, "a file, not a folder"},
+                                                       {"/dev/null", "a device, not a folder"},
+                                                       {"/proc/x", "cannot create a folder in /proc"},
+                                                       {"/", "the root folder"},
+                                                       {".", "the current folder"},
+                                                       {link, "a symbolic link"},
+                                                       {foreign, "holds files cdcr did not write"},
+                                                       {file + "/sub", "is a file, not a folder"}};
   for (const auto& [path, why] : cases) {
     const std::string msg = rejection([&] { io::OutputDir out("--out", path); });
     EXPECT_TRUE(contains(msg, why)) << "'" << path << "': " << msg;
@@ -288,8 +290,8 @@ TEST(OutputFolders, StaleStagingOfKilledRunsIsRemovedAndOldResultsReplaceable) {
 // --- 1. integration intervals below the time resolution -----------------------------------
 
 TEST(TinyIntervals, EveryMethodHandlesSegmentsOfAFewUlp) {
-  for (const IntegrationMethod m : {IntegrationMethod::Dopri5, IntegrationMethod::BulirschStoer, IntegrationMethod::Rosenbrock4,
-                                    IntegrationMethod::Rk4}) {
+  for (const IntegrationMethod m :
+       {IntegrationMethod::Dopri5, IntegrationMethod::BulirschStoer, IntegrationMethod::Rosenbrock4, IntegrationMethod::Rk4}) {
     // A duration of 1e-15 s and of 1e-300 s; an input step at 1e-300 s; two steps one ulp apart.
     std::vector<std::vector<std::string>> sets = {
         {"duration=1e-15"},
@@ -330,7 +332,8 @@ TEST(Limits, EveryUnboundedLoopOrBufferHasAKeyedLimit) {
   const std::pair<std::vector<std::string>, std::string> cases[] = {
       {{"output.dt=1e-9"}, "output.dt: 1e-09 s over 2 s: the time series (samples x columns) is"},
       {{"duration=1e7"}, "above the limit of 5e+07"},
-      {{"controller.sample_time=1e-12"}, "controller.sample_time: 1e-12 s over 2 s: the number of controller samples is 2e+12, above the limit of 1e+08"},
+      {{"controller.sample_time=1e-12"},
+       "controller.sample_time: 1e-12 s over 2 s: the number of controller samples is 2e+12, above the limit of 1e+08"},
       {{"integrator.max_steps=9000000000000"}, "integrator.max_steps: the step budget is 9e+12, above the limit of 1e+09"}};
   for (const auto& [set, message] : cases) EXPECT_TRUE(contains(rejection([&] { io::loadScenario(f, set); }), message)) << set[0];
   const std::string t = kPaper + "track_spatial.yaml";
@@ -343,10 +346,13 @@ TEST(Limits, EveryUnboundedLoopOrBufferHasAKeyedLimit) {
   Robot big = presets::uniform(100, std::vector<double>(100, 0.0));
   EXPECT_EQ(rejection([&] { big.validate(); }), "(accepted)");
   big.modules.resize(1000, big.modules[0]);
-  EXPECT_EQ(rejection([&] { Data d(big); }), "modules: the number of modules is 1000, above the limit of 100 (docs/scenario-file.md, Limits)");
+  EXPECT_EQ(rejection([&] { Data d(big); }),
+            "modules: the number of modules is 1000, above the limit of 100 (docs/scenario-file.md, Limits)");
   EXPECT_TRUE(contains(rejection([] { presets::uniform(1000, std::vector<double>(1000, 0.0)); }), "above the limit of 100"));
   std::string yaml = "modules:\n";
-  for (int k = 0; k < 101; ++k) yaml += "  - {length: 0.1, plane_angle: 0, mass: 0.1, inertia_x: 1e-5, inertia_y: 1e-5, bending_stiffness: 0.1, cable_distance: 0.05}\n";
+  for (int k = 0; k < 101; ++k)
+    yaml +=
+        "  - {length: 0.1, plane_angle: 0, mass: 0.1, inertia_x: 1e-5, inertia_y: 1e-5, bending_stiffness: 0.1, cable_distance: 0.05}\n";
   EXPECT_TRUE(contains(rejection([&] { io::parseRobotYaml(yaml, "r.yaml"); }), "r.yaml: modules: the number of modules is 101"));
 }
 

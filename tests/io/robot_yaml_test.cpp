@@ -88,8 +88,7 @@ TEST(RobotYaml, ModelAndSheetsAreReadWithTheirKeys) {
   auto err = [&](const std::string& text) { return errorOf(text); };
   EXPECT_NE(err(std::string("model: {type: pcc, segments: 0}\n") + kMinimal).find("model.segments"), std::string::npos);
   EXPECT_NE(err(std::string("model: {type: rod}\n") + kMinimal).find("model.type"), std::string::npos);
-  EXPECT_NE(err(std::string("model: {mass_distribution: lumpy}\n") + kMinimal).find("model.mass_distribution"),
-            std::string::npos);
+  EXPECT_NE(err(std::string("model: {mass_distribution: lumpy}\n") + kMinimal).find("model.mass_distribution"), std::string::npos);
   EXPECT_NE(err(std::string(kMinimal) + "    sheets: {count: 4, mass: 0.1, inertia_x: 0, inertia_y: 0}\n").find("sheets"),
             std::string::npos);  // 4 x 0.1 kg do not fit in 0.02 kg
   EXPECT_NE(err(std::string(kMinimal) + "    sheets: {count: 2, mass: 0.001, inertia_x: 0, inertia_y: 0, positions: [0.05, 0.2]}\n")
@@ -117,8 +116,7 @@ TEST(RobotYaml, BadValuesNameTheKeyPath) {
   yaml = kMinimal;
   yaml.replace(yaml.find("    mass: 0.02\n"), 15, "");
   EXPECT_EQ(errorOf(yaml), "robot.yaml:3: modules[0].mass: missing (a number in kg)");
-  EXPECT_EQ(errorOf("gravity: [0, 0]\nmodules: []\n"),
-            "robot.yaml:1: gravity: expected a list of 3 numbers [m/s^2], got a list");
+  EXPECT_EQ(errorOf("gravity: [0, 0]\nmodules: []\n"), "robot.yaml:1: gravity: expected a list of 3 numbers [m/s^2], got a list");
   EXPECT_EQ(errorOf("modules: []\n"), "robot.yaml:1: modules: expected a non-empty list of modules, got a list");
   EXPECT_EQ(errorOf("modules: [\n"), errorOf("modules: [\n"));  // syntax errors are InvalidParameter too
   EXPECT_NE(errorOf("modules: [\n").find("YAML syntax error"), std::string::npos);
@@ -172,9 +170,7 @@ TEST(RobotYaml, NamesWithYamlSyntaxRoundTrip) {
   EXPECT_EQ(io::parseRobotYaml(io::robotToYaml(r)).name, r.name);
 }
 
-TEST(RobotYaml, MissingFileIsAClearError) {
-  EXPECT_THROW(io::loadRobotFile("/nonexistent/robot.yaml"), InvalidParameter);
-}
+TEST(RobotYaml, MissingFileIsAClearError) { EXPECT_THROW(io::loadRobotFile("/nonexistent/robot.yaml"), InvalidParameter); }
 
 }  // namespace
 }  // namespace cdcr

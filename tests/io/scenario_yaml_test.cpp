@@ -39,9 +39,9 @@ TEST(ScenarioYaml, PaperScenariosLoad) {
 }
 
 TEST(ScenarioYaml, OverridesChangeAnyKey) {
-  const Scenario sc = io::parseScenarioYaml(kBase, "s.yaml", "",
-                                            {"integrator.rtol=1e-7", "inputs[0].value=3.5", "initial.q=[0.1, -0.2]",
-                                             "output.dt=0.002", "integrator.method=rk4"});
+  const Scenario sc = io::parseScenarioYaml(
+      kBase, "s.yaml", "",
+      {"integrator.rtol=1e-7", "inputs[0].value=3.5", "initial.q=[0.1, -0.2]", "output.dt=0.002", "integrator.method=rk4"});
   EXPECT_EQ(sc.integrator.rtol, 1e-7);
   EXPECT_EQ(sc.inputs.profiles[0].value, 3.5);
   EXPECT_EQ(sc.q0, Eigen::Vector2d(0.1, -0.2));
@@ -65,8 +65,7 @@ TEST(ScenarioYaml, BadFilesNameTheKey) {
   EXPECT_EQ(errorOf("robot: dcm-cdcr\nduration: soon\n"), "s.yaml:2: duration: expected a number, got 'soon'");
   EXPECT_EQ(errorOf("robot: dcm-cdcr\nduration: \"0.3\"\n"), "s.yaml:2: duration: expected a number, got '0.3'");
   EXPECT_EQ(errorOf("robot: dcm-cdcr\nduration: 1\nduration: 2\n"), "s.yaml:3: duration: given twice");
-  EXPECT_EQ(errorOf("robot: robby\nduration: 1\n"),
-            "s.yaml:1: robot: robot preset: unknown name 'robby' (known: dcm-cdcr)");
+  EXPECT_EQ(errorOf("robot: robby\nduration: 1\n"), "s.yaml:1: robot: robot preset: unknown name 'robby' (known: dcm-cdcr)");
   EXPECT_EQ(errorOf(base + "colour: red\n").substr(0, 32), "s.yaml:5: colour: unknown key (e");
   EXPECT_EQ(errorOf(base + "initial: {q: [0.1]}\n"), "s.yaml:5: initial.q: expected 2 values (one per module), got 1");
   EXPECT_EQ(errorOf("robot: dcm-cdcr\nduration: 1\ninputs:\n  - {cable: 3_1, type: step, value: 2}\n"),
@@ -80,7 +79,8 @@ TEST(ScenarioYaml, BadFilesNameTheKey) {
   EXPECT_EQ(errorOf("robot: dcm-cdcr\nduration: 1\ninputs:\n  - {type: csv, file: missing.csv}\n"),
             "s.yaml:4: inputs[0].file: " + ::testing::TempDir() + "missing.csv: cannot open CSV file");
   EXPECT_EQ(errorOf("robot: dcm-cdcr\nduration: 1\nintegrator: {method: euler}\n"),
-            "s.yaml:3: integrator.method: unknown integration method 'euler' (expected dopri5, rk4, bulirsch_stoer, rosenbrock4 or generalized_alpha)");
+            "s.yaml:3: integrator.method: unknown integration method 'euler' (expected dopri5, rk4, bulirsch_stoer, rosenbrock4 or "
+            "generalized_alpha)");
   EXPECT_EQ(errorOf("robot: dcm-cdcr\nduration: 1\nintegrator: {rtol: 0}\n"),
             "s.yaml: integrator.rtol: must be a finite number > 0, got 0");
 }
@@ -88,8 +88,7 @@ TEST(ScenarioYaml, BadFilesNameTheKey) {
 TEST(ScenarioYaml, CsvInputsInterpolateLinearly) {
   const std::string dir = ::testing::TempDir();
   std::ofstream(dir + "tensions.csv") << "t,F1_1,F2_2\n0,0,1\n1,2,1\n2,2,0\n";
-  const Scenario sc = io::parseScenarioYaml("robot: dcm-cdcr\nduration: 2\ninputs:\n  - {type: csv, file: tensions.csv}\n",
-                                            "s.yaml", dir);
+  const Scenario sc = io::parseScenarioYaml("robot: dcm-cdcr\nduration: 2\ninputs:\n  - {type: csv, file: tensions.csv}\n", "s.yaml", dir);
   Eigen::VectorXd F(4);
   sc.inputs.tensions(0.25, F);
   EXPECT_EQ(F, Eigen::Vector4d(0.5, 0, 0, 1));

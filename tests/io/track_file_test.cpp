@@ -47,10 +47,13 @@ TEST(TrackFile, ErrorsNameTheField) {
   const std::pair<std::string, std::string> cases[] = {
       {kBase + "bogus: 1\n", "t.yaml:4: bogus: unknown key"},
       {"robot: dcm-cdcr\ncontroller: {preset: PID}\n", "trajectory: missing"},
-      {"robot: dcm-cdcr\ntrajectory: {type: spline}\ncontroller: {preset: PID}\n", "trajectory.type: expected path or waypoints, got 'spline'"},
+      {"robot: dcm-cdcr\ntrajectory: {type: spline}\ncontroller: {preset: PID}\n",
+       "trajectory.type: expected path or waypoints, got 'spline'"},
       {"robot: dcm-cdcr\ntrajectory: {type: path, shape: square}\ncontroller: {preset: PID}\n", "trajectory.shape: expected circle"},
-      {"robot: dcm-cdcr\ntrajectory: {type: path, radius: -1}\ncontroller: {preset: PID}\n", "trajectory.radius: must be a finite distance > 0"},
-      {"robot: dcm-cdcr\ntrajectory: {type: path, duration: [1]}\ncontroller: {preset: PID}\n", "trajectory.duration: expected a number, got a list"},
+      {"robot: dcm-cdcr\ntrajectory: {type: path, radius: -1}\ncontroller: {preset: PID}\n",
+       "trajectory.radius: must be a finite distance > 0"},
+      {"robot: dcm-cdcr\ntrajectory: {type: path, duration: [1]}\ncontroller: {preset: PID}\n",
+       "trajectory.duration: expected a number, got a list"},
       {"robot: dcm-cdcr\ntrajectory: {type: path, speed: 1}\ncontroller: {preset: PID}\n", "trajectory.speed: unknown key"},
       {kBase + "ik: {limits: [1, 0]}\n", "ik.limits[1]: must be a finite angle > 0"},
       {kBase + "ik: {weights: [1, 1]}\n", "ik.weights: expected 3 values"},
@@ -69,16 +72,19 @@ TEST(TrackFile, ErrorsNameTheField) {
        "trajectory.points[1].theta: expected 2 values"},
       {"robot: dcm-cdcr\ntrajectory: {type: waypoints, file: /nonexistent.csv}\ncontroller: {preset: PID}\n",
        "trajectory.file: /nonexistent.csv: cannot open CSV file"},
-      {"robot: dcm-cdcr\ntrajectory: {type: path, knot_spacing: 0}\ncontroller: {preset: PID}\n", "trajectory.knot_spacing: must be a finite time > 0"},
+      {"robot: dcm-cdcr\ntrajectory: {type: path, knot_spacing: 0}\ncontroller: {preset: PID}\n",
+       "trajectory.knot_spacing: must be a finite time > 0"},
       {kBase + "controller: {preset: PID, feedforward: true}\n", "given twice"},
   };
   for (const auto& [yaml, message] : cases) {
     const std::string e = errorOf(yaml);
     EXPECT_NE(e.find(message), std::string::npos) << "expected '" << message << "' in: " << e;
   }
-  EXPECT_NE(errorOf("robot: dcm-cdcr\ntrajectory: {type: path}\ncontroller: {preset: PID, feedforward: true}\n").find("controller.feedforward: not used"),
+  EXPECT_NE(errorOf("robot: dcm-cdcr\ntrajectory: {type: path}\ncontroller: {preset: PID, feedforward: true}\n")
+                .find("controller.feedforward: not used"),
             std::string::npos);
-  EXPECT_NE(errorOf(kBase, {"trajectory.radius=0"}).find("--set trajectory.radius"), std::string::npos) << errorOf(kBase, {"trajectory.radius=0"});
+  EXPECT_NE(errorOf(kBase, {"trajectory.radius=0"}).find("--set trajectory.radius"), std::string::npos)
+      << errorOf(kBase, {"trajectory.radius=0"});
 }
 
 TEST(TrackFile, CsvWaypointsInJointOrTipSpace) {
@@ -86,10 +92,12 @@ TEST(TrackFile, CsvWaypointsInJointOrTipSpace) {
   std::ofstream(dir + "wp_joint.csv") << "t,theta1,theta2\n0,0,0\n1,0.2,-0.1\n2,0,0\n";
   std::ofstream(dir + "wp_tip.csv") << "t,tip_x,tip_y,tip_z\n0,0,0,0.18\n1,0.5,0.5,0\n";  // the second is unreachable
   std::ofstream(dir + "wp_bad.csv") << "t,theta1\n0,0\n1,0.2\n";
-  const TrackFile j = parseTrackYaml("robot: dcm-cdcr\ntrajectory: {type: waypoints, file: wp_joint.csv}\nmode: feedforward\n", "t.yaml", dir);
+  const TrackFile j =
+      parseTrackYaml("robot: dcm-cdcr\ntrajectory: {type: waypoints, file: wp_joint.csv}\nmode: feedforward\n", "t.yaml", dir);
   EXPECT_EQ(j.trajectory, "waypoints joint");
   EXPECT_EQ(j.scenario.reference.knotTheta()(1, 0), 0.2);
-  const TrackFile t = parseTrackYaml("robot: dcm-cdcr\ntrajectory: {type: waypoints, file: wp_tip.csv}\nmode: feedforward\n", "t.yaml", dir);
+  const TrackFile t =
+      parseTrackYaml("robot: dcm-cdcr\ntrajectory: {type: waypoints, file: wp_tip.csv}\nmode: feedforward\n", "t.yaml", dir);
   EXPECT_EQ(t.ik_report.points, 2);
   EXPECT_EQ(t.ik_report.nearest_points, 1);  // the nearest point is used, and reported
   EXPECT_GT(t.ik_report.max_distance, 0.3);

@@ -106,7 +106,8 @@ std::vector<std::string> nearMisses(const std::string& key, const std::vector<st
   std::vector<std::string> v;
   if (key.size() > 1) v.push_back(key.substr(0, key.size() - 1));
   if (key.size() > 1 && key[0] != key[1]) v.push_back(std::string{key[1], key[0]} + key.substr(2));
-  if (std::islower(static_cast<unsigned char>(key[0]))) v.push_back(std::string(1, static_cast<char>(std::toupper(key[0]))) + key.substr(1));
+  if (std::islower(static_cast<unsigned char>(key[0])))
+    v.push_back(std::string(1, static_cast<char>(std::toupper(key[0]))) + key.substr(1));
   v.push_back(key + "s");
   std::vector<std::string> out;
   for (const std::string& s : v)
@@ -172,7 +173,8 @@ class Walker {
     // An unknown key, with a sibling's value so that only its name is wrong.
     const std::string unknown = childPath(loc, "zz_unknown");
     const std::string e0 = error(edited(doc, loc, "", "zz_unknown", sibling), name);
-    EXPECT_NE(e0.find(": " + unknown + ": unknown"), std::string::npos) << where << ": an unknown key was " << (e0.empty() ? "accepted" : "misreported: " + e0);
+    EXPECT_NE(e0.find(": " + unknown + ": unknown"), std::string::npos)
+        << where << ": an unknown key was " << (e0.empty() ? "accepted" : "misreported: " + e0);
     const std::vector<std::string> accepted = acceptedKeys(e0, unknown).value_or(std::vector<std::string>{});
     // (Levels of named entries, such as tuning parameters, reject an unknown name in their own words.)
     if (acceptedKeys(e0, unknown)) {
@@ -186,7 +188,8 @@ class Walker {
         const std::string e = error(edited(doc, loc, k, miss, YAML::Node()), name);
         const bool unknown_named = e.find(": " + childPath(loc, miss) + ": unknown") != std::string::npos;
         const bool missing_named = e.find(childPath(loc, k) + ": missing") != std::string::npos;
-        EXPECT_TRUE(unknown_named || missing_named) << where << ": '" << k << "' misspelled '" << miss << "' gave: " << (e.empty() ? "no error" : e);
+        EXPECT_TRUE(unknown_named || missing_named)
+            << where << ": '" << k << "' misspelled '" << miss << "' gave: " << (e.empty() ? "no error" : e);
       }
     for (const std::string& k : accepted) {
       if (map[k]) continue;
@@ -224,7 +227,8 @@ class Walker {
         at(copy, base)[k] = value;
         return error(copy, name);
       };
-      if (probed(probe).find(": " + p + ".zz_probe: unknown") != std::string::npos) required_.insert(pathOf(loc, true) + (loc.empty() ? "" : ".") + k);
+      if (probed(probe).find(": " + p + ".zz_probe: unknown") != std::string::npos)
+        required_.insert(pathOf(loc, true) + (loc.empty() ? "" : ".") + k);
       if (probed(list).find(": " + p + "[0].zz_probe: unknown") != std::string::npos)
         required_.insert(pathOf(loc, true) + (loc.empty() ? "" : ".") + k + "[]");
     }
@@ -248,9 +252,10 @@ const char* kModules =
     " {length: 0.09, plane_angle_deg: 90, youngs_modulus: 2.0e11, area_moment: 8.1797e-13, inertia_z: 3.4883e-7}]";
 
 std::string robotDoc() {
-  return fmt::format("name: two\ngravity: [0, 0, -9.81]\nmodel: {{type: pcc, segments: 2, mass_distribution: sheets}}\n"
-                     "module_defaults: {}\nmodules: {}\n",
-                     kModuleDefaults, kModules);
+  return fmt::format(
+      "name: two\ngravity: [0, 0, -9.81]\nmodel: {{type: pcc, segments: 2, mass_distribution: sheets}}\n"
+      "module_defaults: {}\nmodules: {}\n",
+      kModuleDefaults, kModules);
 }
 
 const char* kClosedLoopHelper = "robot: dcm-cdcr\ncontroller: {preset: PID}\nreference: {theta: [0.01, 0.0]}\nduration: 0.05\n";
@@ -258,30 +263,31 @@ const char* kClosedLoopHelper = "robot: dcm-cdcr\ncontroller: {preset: PID}\nref
 std::vector<Kind> kinds() {
   std::vector<Kind> k;
   k.push_back({"robot file", {{"robot.yaml", robotDoc()}}, [](const std::string& p) { loadRobotFile(p); }});
-  k.push_back({"scenario file",
-               {{"open.yaml", fmt::format("name: open\ndescription: every input type\n"
-                                          "robot: {{name: inline, gravity: [0, 0, -9.81], model: {{type: cc}}, module_defaults: {}, modules: {}}}\n"
-                                          "model: {{type: pcc, segments: 2, mass_distribution: uniform}}\n"
-                                          "initial: {{q: [0.01, 0.0], qd: [0.0, 0.0]}}\n"
-                                          "inputs:\n"
-                                          "  - {{type: constant, cable: 1_1, value: 0.5}}\n"
-                                          "  - {{type: step, cable: 1_2, value: 0.3, before: 0.1, t0: 0.01}}\n"
-                                          "  - {{type: ramp, cable: 2_1, from: 0.0, to: 0.4, t0: 0.0, t1: 0.02}}\n"
-                                          "  - {{type: sine, cable: 2_2, offset: 0.5, amplitude: 0.2, frequency: 5.0, phase: 0.1}}\n"
-                                          "  - {{type: csv, file: tensions.csv}}\n"
-                                          "duration: 0.05\noutput: {{dt: 0.01}}\n"
-                                          "integrator: {{method: dopri5, rtol: 1.0e-8, atol: 1.0e-10, step: 1.0e-4, max_steps: 1000000}}\n",
-                                          kModuleDefaults, kModules)},
-                {"closed_a.yaml",
-                 "robot: {preset: dcm-cdcr}\n"
-                 "controller: {preset: PID, gains: [{kp: 6, ki: 3, kd: 1, lambda: 1.0, mu: 1.0}, {kp: 6, ki: 3, kd: 1, lambda: 0.9, mu: 1.1}],"
-                 " derivative_on: error, u_min: -10, u_max: 10, feedforward: true, pretension: 0.1, max_tension: 50,"
-                 " sample_time: 0.001, gl_memory: 100, derivative_filter: 0.001, sampled_fractional: oustaloup}\n"
-                 "reference: {equilibrium_of: {1_1: 2.0, 2_2: 1.0}}\nduration: 0.05\n"},
-                {"closed_b.yaml",
-                 "robot: {file: robot.yaml}\nmodel: {type: cc}\ncontroller: {gains: {kp: 5, ki: 1, kd: 1}}\n"
-                 "reference: {theta: [0.01, 0.02]}\nduration: 0.05\n"}},
-               [](const std::string& p) { loadScenario(p); }});
+  k.push_back(
+      {"scenario file",
+       {{"open.yaml", fmt::format("name: open\ndescription: every input type\n"
+                                  "robot: {{name: inline, gravity: [0, 0, -9.81], model: {{type: cc}}, module_defaults: {}, modules: {}}}\n"
+                                  "model: {{type: pcc, segments: 2, mass_distribution: uniform}}\n"
+                                  "initial: {{q: [0.01, 0.0], qd: [0.0, 0.0]}}\n"
+                                  "inputs:\n"
+                                  "  - {{type: constant, cable: 1_1, value: 0.5}}\n"
+                                  "  - {{type: step, cable: 1_2, value: 0.3, before: 0.1, t0: 0.01}}\n"
+                                  "  - {{type: ramp, cable: 2_1, from: 0.0, to: 0.4, t0: 0.0, t1: 0.02}}\n"
+                                  "  - {{type: sine, cable: 2_2, offset: 0.5, amplitude: 0.2, frequency: 5.0, phase: 0.1}}\n"
+                                  "  - {{type: csv, file: tensions.csv}}\n"
+                                  "duration: 0.05\noutput: {{dt: 0.01}}\n"
+                                  "integrator: {{method: dopri5, rtol: 1.0e-8, atol: 1.0e-10, step: 1.0e-4, max_steps: 1000000}}\n",
+                                  kModuleDefaults, kModules)},
+        {"closed_a.yaml",
+         "robot: {preset: dcm-cdcr}\n"
+         "controller: {preset: PID, gains: [{kp: 6, ki: 3, kd: 1, lambda: 1.0, mu: 1.0}, {kp: 6, ki: 3, kd: 1, lambda: 0.9, mu: 1.1}],"
+         " derivative_on: error, u_min: -10, u_max: 10, feedforward: true, pretension: 0.1, max_tension: 50,"
+         " sample_time: 0.001, gl_memory: 100, derivative_filter: 0.001, sampled_fractional: oustaloup}\n"
+         "reference: {equilibrium_of: {1_1: 2.0, 2_2: 1.0}}\nduration: 0.05\n"},
+        {"closed_b.yaml",
+         "robot: {file: robot.yaml}\nmodel: {type: cc}\ncontroller: {gains: {kp: 5, ki: 1, kd: 1}}\n"
+         "reference: {theta: [0.01, 0.02]}\nduration: 0.05\n"}},
+       [](const std::string& p) { loadScenario(p); }});
   k.push_back({"tracking file",
                {{"path.yaml",
                  "name: circle\ndescription: a path\nrobot: dcm-cdcr\n"

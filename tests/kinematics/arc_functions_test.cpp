@@ -11,16 +11,24 @@ namespace {
 
 // Reference values in long double (64-bit mantissa) from the closed forms, valid away from 0.
 struct Ref {
-  long double f0, f1, g1, g2;           // values
-  long double f0d, f1d, g1d, g2d;       // first derivatives
-  long double f0dd, f1dd, g1dd, g2dd;   // second derivatives
+  long double f0, f1, g1, g2;          // values
+  long double f0d, f1d, g1d, g2d;      // first derivatives
+  long double f0dd, f1dd, g1dd, g2dd;  // second derivatives
 };
 Ref closedFormLong(long double x) {
   const long double s = std::sin(x), c = std::cos(x), x2 = x * x, x3 = x2 * x, x4 = x2 * x2, omc = 1 - c;
-  return {s / x, omc / x, (x - s) / x2, omc / x2,
-          (x * c - s) / x2, (x * s - omc) / x2, (2 * s - x - x * c) / x3, (x * s - 2 * omc) / x3,
-          (2 * s - 2 * x * c - x2 * s) / x3, (x2 * c - 2 * x * s + 2 * omc) / x3,
-          (2 * x + 4 * x * c + x2 * s - 6 * s) / x4, (x2 * c - 4 * x * s + 6 * omc) / x4};
+  return {s / x,
+          omc / x,
+          (x - s) / x2,
+          omc / x2,
+          (x * c - s) / x2,
+          (x * s - omc) / x2,
+          (2 * s - x - x * c) / x3,
+          (x * s - 2 * omc) / x3,
+          (2 * s - 2 * x * c - x2 * s) / x3,
+          (x2 * c - 2 * x * s + 2 * omc) / x3,
+          (2 * x + 4 * x * c + x2 * s - 6 * s) / x4,
+          (x2 * c - 4 * x * s + 6 * omc) / x4};
 }
 
 TEST(ArcFunctions, ExactLimitsAtZero) {

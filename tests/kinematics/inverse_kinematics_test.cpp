@@ -76,7 +76,7 @@ TEST(Ik, UnreachableTargetsGiveTheGloballyNearestPointAndTheDistance) {
   Data d(r);
   IkOptions o;
   o.limits = Eigen::Vector2d(1.5, 1.5);
-  const Eigen::Vector3d targets[] = {{0.05, 0.05, 0.10}, {0.0, 0.0, 0.25}, {0.02, -0.03, 0.17},
+  const Eigen::Vector3d targets[] = {{0.05, 0.05, 0.10}, {0.0, 0.0, 0.25},  {0.02, -0.03, 0.17},
                                      {0.5, 0.5, 0.0},    {-0.1, 0.0, 0.05}, {0.0, 0.12, 0.12}};
   for (const Eigen::Vector3d& t : targets) {
     const IkResult ik = solveIk(r, d, t, Eigen::Vector2d::Zero(), o);

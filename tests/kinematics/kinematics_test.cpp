@@ -101,8 +101,8 @@ TEST_P(KinematicsInvariants, JacobiansMatchFiniteDifferences) {
   const double h = 1e-6;
   for (int trial = 0; trial < 6; ++trial) {
     Eigen::VectorXd q = test::randomVector(rng, n, 2.5);
-    if (trial == 0) q.setZero();          // exactly straight
-    if (trial == 1) q[0] = 0.0;           // one straight module
+    if (trial == 0) q.setZero();  // exactly straight
+    if (trial == 1) q[0] = 0.0;   // one straight module
     computeJacobians(r, d, q);
     for (int j = 0; j < n; ++j) {
       Eigen::VectorXd qp = q, qm = q;
@@ -175,31 +175,31 @@ TEST_P(KinematicsInvariants, CableLengthsMatchOffsetCurveLength) {
   // Several states: the lengths are affine in q, so this also checks dL/dq.
   std::mt19937 rng(6);
   for (int trial = 0; trial < 3; ++trial) {
-  const Eigen::VectorXd q = test::randomVector(rng, n, 1.5);
-  const Eigen::VectorXd L = cableLengths(r, q);
-  for (int c = 0; c < 2 * n; ++c) {
-    const int k = c / 2;
-    const double sign = c % 2 == 0 ? 1.0 : -1.0;
-    const double phi = r.modules[k].plane_angle;
-    const Eigen::Vector3d o = sign * 0.5 * r.modules[k].cable_distance * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0);
-    // Polygon length with `steps` chords per module; the chord error is O(h^2), so a
-    // Richardson step on 1000 and 2000 chords leaves O(h^4) ~ 1e-15 m.
-    auto polygon = [&](int steps) {
-      double length = 0.0;
-      for (int j = 0; j <= k; ++j) {
-        const double l = r.modules[j].length;
-        Pose prev = backbonePose(r, q, j, 0.0);
-        for (int i = 1; i <= steps; ++i) {
-          const Pose cur = backbonePose(r, q, j, l * i / steps);
-          length += ((cur.position + cur.rotation * o) - (prev.position + prev.rotation * o)).norm();
-          prev = cur;
+    const Eigen::VectorXd q = test::randomVector(rng, n, 1.5);
+    const Eigen::VectorXd L = cableLengths(r, q);
+    for (int c = 0; c < 2 * n; ++c) {
+      const int k = c / 2;
+      const double sign = c % 2 == 0 ? 1.0 : -1.0;
+      const double phi = r.modules[k].plane_angle;
+      const Eigen::Vector3d o = sign * 0.5 * r.modules[k].cable_distance * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0);
+      // Polygon length with `steps` chords per module; the chord error is O(h^2), so a
+      // Richardson step on 1000 and 2000 chords leaves O(h^4) ~ 1e-15 m.
+      auto polygon = [&](int steps) {
+        double length = 0.0;
+        for (int j = 0; j <= k; ++j) {
+          const double l = r.modules[j].length;
+          Pose prev = backbonePose(r, q, j, 0.0);
+          for (int i = 1; i <= steps; ++i) {
+            const Pose cur = backbonePose(r, q, j, l * i / steps);
+            length += ((cur.position + cur.rotation * o) - (prev.position + prev.rotation * o)).norm();
+            prev = cur;
+          }
         }
-      }
-      return length;
-    };
-    const double length = (4.0 * polygon(2000) - polygon(1000)) / 3.0;
-    EXPECT_NEAR(L[c], length, 1e-12) << "cable " << cableName(c);
-  }
+        return length;
+      };
+      const double length = (4.0 * polygon(2000) - polygon(1000)) / 3.0;
+      EXPECT_NEAR(L[c], length, 1e-12) << "cable " << cableName(c);
+    }
   }
 }
 

@@ -18,8 +18,8 @@ TEST(Data, EveryFieldIsSizedForItsRobot) {
     const Data d(nr.robot);
     const int n = nr.robot.nq();
     EXPECT_EQ(d.nq, n);
-    for (const auto* v : {&d.base_position, &d.tip_position, &d.com, &d.axis, &d.tip_column, &d.tip_column_d, &d.com_column,
-                          &d.com_column_d})
+    for (const auto* v :
+         {&d.base_position, &d.tip_position, &d.com, &d.axis, &d.tip_column, &d.tip_column_d, &d.com_column, &d.com_column_d})
       EXPECT_EQ(static_cast<int>(v->size()), n) << nr.name;
     EXPECT_EQ(static_cast<int>(d.inertia_world.size()), n);
     ASSERT_EQ(static_cast<int>(d.com_jacobian.size()), n);

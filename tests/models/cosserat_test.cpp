@@ -43,7 +43,8 @@ TEST(Cosserat, APureTipMomentBendsOneArcToTheIntegratorsFourthOrder) {
     const double th = M * m.length / m.bending_stiffness;
     double previous = 0;
     for (int steps : {60, 120}) {
-      const CosseratStatics st = CosseratRod(r, strips(r), CosseratOptions{steps, 1e-12, 60}).solve(VectorXd::Zero(2), Vector3d::Zero(), Vector3d(0, M, 0));
+      const CosseratStatics st =
+          CosseratRod(r, strips(r), CosseratOptions{steps, 1e-12, 60}).solve(VectorXd::Zero(2), Vector3d::Zero(), Vector3d(0, M, 0));
       ASSERT_TRUE(st.converged) << M;
       const double err = std::max({std::abs(st.theta[0] - th), std::abs(st.tip.x() - m.length * (1 - std::cos(th)) / th) / m.length,
                                    std::abs(st.tip.z() - m.length * std::sin(th) / th) / m.length});
@@ -179,7 +180,6 @@ TEST(Cosserat, Module1sTwistWhenBothModulesBendVanishesWithItsTorsionalStiffness
   EXPECT_LT(std::abs(rigid.twist[0]), 1e-3 * std::abs(soft.twist[0]));
 }
 
-
 // --- Cable friction (capstan): exact cases, retracing without friction, the hysteresis loop ---
 
 // One module without gravity, cable (1, 1) pulled by T: the rod carries no moment, so
@@ -281,7 +281,8 @@ TEST(CosseratFriction, WithFrictionTheSweepIsAHysteresisLoopThatWidensWithTheCoe
       // the tension that friction keeps them from giving back. Slipping, the tension is at
       // least T on the way down and at most T e^-lambda on the way up, lambda about mu theta,
       // so the bending grows by a factor of at least about 1 + mu theta (here: half of that).
-      EXPECT_GT(std::abs(down.theta[0]), std::abs(up.theta[0]) * (1 + 0.5 * mu * std::abs(up.theta[0]))) << mu << " at " << up.tension << " N";
+      EXPECT_GT(std::abs(down.theta[0]), std::abs(up.theta[0]) * (1 + 0.5 * mu * std::abs(up.theta[0])))
+          << mu << " at " << up.tension << " N";
       width = std::max(width, std::abs(down.theta[0]) - std::abs(up.theta[0]));
     }
     // The loop closes at slack: no tension, no bending (the robot hangs straight).

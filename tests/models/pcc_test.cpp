@@ -221,9 +221,8 @@ TEST(PccModel, EnergyIsConservedWithoutDampingOrInputs) {
   opt.atol = 1e-13;
   double drift = 0;
   const std::vector<double> times = {0.0, 0.005, 0.01, 0.02};
-  const IntegrationResult res = integrate(sys, x0, times, opt, [&](std::size_t, double, const VectorXd& x) {
-    drift = std::max(drift, std::abs(energy(x) - E0));
-  });
+  const IntegrationResult res =
+      integrate(sys, x0, times, opt, [&](std::size_t, double, const VectorXd& x) { drift = std::max(drift, std::abs(energy(x) - E0)); });
   ASSERT_EQ(res.status, IntegrationStatus::Ok) << res.message;
   EXPECT_LT(drift, 1e-8 * std::abs(E0));
   // The motion is not trivial: the state moved.
@@ -276,14 +275,16 @@ TEST(PccModel, CableLengthsAreTheLengthsOfTheOffsetCurves) {
 
 TEST(PccModel, BadModelSettingsNameTheKey) {
   Robot r = pccRobot(0, MassDistribution::sheets);
-  EXPECT_THROW({
-    try {
-      PccModel m(r);
-    } catch (const InvalidParameter& e) {
-      EXPECT_NE(std::string(e.what()).find("model.segments"), std::string::npos) << e.what();
-      throw;
-    }
-  }, InvalidParameter);
+  EXPECT_THROW(
+      {
+        try {
+          PccModel m(r);
+        } catch (const InvalidParameter& e) {
+          EXPECT_NE(std::string(e.what()).find("model.segments"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      InvalidParameter);
   r = pccRobot(4, MassDistribution::sheets);
   r.modules[1].sheets.mass = 0.01;  // 15 x 10 g > 26 g
   EXPECT_THROW(PccModel{r}, InvalidParameter);

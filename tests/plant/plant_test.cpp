@@ -185,7 +185,7 @@ TEST(Plant, NaturalModesOfEveryModel) {
   Robot p = pccPaper(4);
   const std::vector<NaturalMode> pm = naturalModes(p);
   ASSERT_EQ(pm.size(), 8u);
-  EXPECT_EQ(pm[0].dominant_module, 0);  // module 1 carries module 2: the lowest mode
+  EXPECT_EQ(pm[0].dominant_module, 0);             // module 1 carries module 2: the lowest mode
   EXPECT_LT(pm[0].frequency, modes[0].frequency);  // distributed mass: lower than the lumped model
 }
 

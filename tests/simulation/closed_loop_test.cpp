@@ -43,7 +43,7 @@ TEST(ClosedLoop, PdWithFeedforwardSettlesExactlyOnTheSetpoint) {
   ASSERT_EQ(tr.plant.integration.status, IntegrationStatus::Ok) << tr.plant.integration.message;
   const Eigen::Index last = tr.plant.q.rows() - 1;
   EXPECT_LT((tr.plant.q.row(last).transpose() - target).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_GE(tr.plant.F.minCoeff(), 0.0);  // cables only pull
+  EXPECT_GE(tr.plant.F.minCoeff(), 0.0);         // cables only pull
   EXPECT_GT(tr.plant.F.col(3).maxCoeff(), 0.0);  // theta2 < 0 is pulled by cable 2_2
 }
 

@@ -42,8 +42,7 @@ TEST(Inputs, ProfilesHaveTheirValuesAndBreakpoints) {
 
   TensionProfile w = make(TensionProfile::Kind::Sine);
   w.offset = 2.0, w.amplitude = 1.5, w.frequency = 4.0, w.phase = 0.3;
-  for (double t : {0.0, 0.01, 0.37})
-    EXPECT_DOUBLE_EQ(w(t), 2.0 + 1.5 * std::sin(2 * std::numbers::pi * 4.0 * t + 0.3));
+  for (double t : {0.0, 0.01, 0.37}) EXPECT_DOUBLE_EQ(w(t), 2.0 + 1.5 * std::sin(2 * std::numbers::pi * 4.0 * t + 0.3));
   EXPECT_TRUE(w.breakpoints().empty());  // smooth
 
   TensionProfile tab = make(TensionProfile::Kind::Table);
@@ -52,7 +51,7 @@ TEST(Inputs, ProfilesHaveTheirValuesAndBreakpoints) {
   EXPECT_EQ(tab(-1.0), 0.0);  // held before the first knot
   EXPECT_DOUBLE_EQ(tab(0.5), 1.0);
   EXPECT_DOUBLE_EQ(tab(2.0), 1.5);
-  EXPECT_EQ(tab(9.0), 1.0);  // and after the last
+  EXPECT_EQ(tab(9.0), 1.0);                // and after the last
   EXPECT_TRUE(tab.breakpoints().empty());  // kinks only, no restart
 }
 

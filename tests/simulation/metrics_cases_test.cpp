@@ -18,8 +18,8 @@ namespace {
 using Shape = std::function<double(double)>;  // normalised response: 0 at t = 0, 1 at the end
 
 // theta_k(t) = start_k + step_k s_k(t) on a grid of spacing dt over [0, T]; u_k = u.
-ClosedLoopTrajectory recorded(const std::vector<Shape>& s, const Eigen::VectorXd& start, const Eigen::VectorXd& target, double T,
-                              double dt, double u = 0.0) {
+ClosedLoopTrajectory recorded(const std::vector<Shape>& s, const Eigen::VectorXd& start, const Eigen::VectorXd& target, double T, double dt,
+                              double u = 0.0) {
   const int n = static_cast<int>(s.size());
   const int rows = static_cast<int>(std::round(T / dt)) + 1;
   ClosedLoopTrajectory tr;
@@ -52,9 +52,7 @@ struct SecondOrder {
   double zeta, wn;
   double beta() const { return std::sqrt(1 - zeta * zeta); }
   double wd() const { return wn * beta(); }
-  double operator()(double t) const {
-    return 1.0 - std::exp(-zeta * wn * t) * (std::cos(wd() * t) + zeta / beta() * std::sin(wd() * t));
-  }
+  double operator()(double t) const { return 1.0 - std::exp(-zeta * wn * t) * (std::cos(wd() * t) + zeta / beta() * std::sin(wd() * t)); }
   double overshootPercent() const { return 100.0 * std::exp(-M_PI * zeta / beta()); }
   // Integral of the squared unit error over [0, inf).
   double ise() const { return (1 + 4 * zeta * zeta) / (4 * zeta * wn); }
@@ -70,7 +68,7 @@ struct SecondOrder {
   // s rises monotonically until the first peak at pi / wd.
   double riseTime() const {
     const double tp = M_PI / wd();
-    return root([&](double t) { return (*this)(t) - 0.9; }, 0, tp) - root([&](double t) { return (*this)(t) - 0.1; }, 0, tp);
+    return root([&](double t) { return (*this)(t)-0.9; }, 0, tp) - root([&](double t) { return (*this)(t)-0.1; }, 0, tp);
   }
   // |s - 1| peaks at t_n = n pi / wd with e^(-n pi zeta / beta) and falls monotonically to
   // the next zero at ((n + 1) pi - acos zeta) / wd: the last peak above 2 % brackets the
@@ -78,7 +76,7 @@ struct SecondOrder {
   double settlingTime() const {
     int last = 0;
     while (std::exp(-(last + 1) * M_PI * zeta / beta()) > 0.02) ++last;
-    return root([&](double t) { return std::abs((*this)(t) - 1.0) - 0.02; }, last * M_PI / wd(),
+    return root([&](double t) { return std::abs((*this)(t)-1.0) - 0.02; }, last * M_PI / wd(),
                 ((last + 1) * M_PI - std::acos(zeta)) / wd());
   }
 };
@@ -144,13 +142,10 @@ TEST_P(MetricsOfAnyStep, UnderdampedModuleSetsTheWorstOvershootRiseAndSettling) 
 
 INSTANTIATE_TEST_SUITE_P(Steps, MetricsOfAnyStep,
                          ::testing::Values(StepCase{"up_from_zero", 0.0, 0.02, 0.0, -0.01},
-                                           StepCase{"up_from_nonzero", 0.05, 0.08, 0.02, 0.03},
-                                           StepCase{"down", 0.08, 0.02, 0.03, -0.01},
+                                           StepCase{"up_from_nonzero", 0.05, 0.08, 0.02, 0.03}, StepCase{"down", 0.08, 0.02, 0.03, -0.01},
                                            StepCase{"down_negative", -0.01, -0.05, -0.02, -0.04},
-                                           StepCase{"crossing_zero", -0.03, 0.04, 0.04, -0.03},
-                                           StepCase{"large", 0.2, 1.7, -1.0, 0.25},
-                                           StepCase{"unit", 0.5, 1.5, -0.5, -1.5},
-                                           StepCase{"tiny", 1e-3, 1.1e-3, -2e-4, -2.5e-4}),
+                                           StepCase{"crossing_zero", -0.03, 0.04, 0.04, -0.03}, StepCase{"large", 0.2, 1.7, -1.0, 0.25},
+                                           StepCase{"unit", 0.5, 1.5, -0.5, -1.5}, StepCase{"tiny", 1e-3, 1.1e-3, -2e-4, -2.5e-4}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // A module whose set-point equals its start is not "active": it adds to the integrals and
@@ -185,8 +180,8 @@ TEST(MetricsCases, AResponseStuckHalfwayNeverRisesNorSettlesInEitherDirection) {
   for (int k = 0; k < 2; ++k) {
     const Eigen::Vector2d start(0.06, -0.02), target(k == 0 ? 0.02 : 0.06, k == 1 ? 0.03 : -0.02);
     const Shape half = [](double t) { return 0.5 * (1 - std::exp(-t / 0.05)); }, none = [](double) { return 0.0; };
-    const ControlMetrics m =
-        controlMetrics(holding(target), recorded(k == 0 ? std::vector<Shape>{half, none} : std::vector<Shape>{none, half}, start, target, 1.0, 1e-4));
+    const ControlMetrics m = controlMetrics(
+        holding(target), recorded(k == 0 ? std::vector<Shape>{half, none} : std::vector<Shape>{none, half}, start, target, 1.0, 1e-4));
     EXPECT_TRUE(std::isnan(m.rise_time)) << "module " << k + 1;
     EXPECT_TRUE(std::isnan(m.settling_time)) << "module " << k + 1;
     EXPECT_EQ(m.overshoot, 0.0);

@@ -134,9 +134,9 @@ TEST(Simulate, StepTimeAnywhereIsIntegratedCleanly) {
   for (const char* m : {"dopri5", "bulirsch_stoer", "rosenbrock4"}) {
     for (int i = 0; i < 40; ++i) {
       const std::string t0 = fmt::format("{:.17g}", u(rng));
-      const std::vector<std::string> o = {"inputs[0].t0=" + t0, "duration=0.1", "output.dt=1e-3",
-                                          std::string("integrator.method=") + m, "integrator.rtol=1e-8",
-                                          "integrator.atol=1e-10"};
+      const std::vector<std::string> o = {"inputs[0].t0=" + t0,   "duration=0.1",
+                                          "output.dt=1e-3",       std::string("integrator.method=") + m,
+                                          "integrator.rtol=1e-8", "integrator.atol=1e-10"};
       const Trajectory tr = simulate(paper("fig7a_step_cable11", o));
       ASSERT_EQ(tr.integration.status, IntegrationStatus::Ok) << m << " t0 = " << t0 << ": " << tr.integration.message;
       // Before the step nothing moves; after it, module 1 does.
@@ -157,9 +157,9 @@ TEST(Simulate, OutputGridAndColumns) {
   EXPECT_EQ(tr.t[10], 10 * 1e-4);
   EXPECT_EQ(tr.t.back(), 0.00105);
   const Table t = timeSeries(sc.robot, tr);
-  const std::vector<std::string> expected = {"t",     "theta1", "theta2", "dtheta1", "dtheta2", "F1_1",   "F1_2",   "F2_1",
-                                             "F2_2",  "L1_1",   "L1_2",   "L2_1",    "L2_2",    "tip_x",  "tip_y",  "tip_z",
-                                             "tip1_x", "tip1_y", "tip1_z", "tip2_x", "tip2_y", "tip2_z", "T", "U"};
+  const std::vector<std::string> expected = {"t",      "theta1", "theta2", "dtheta1", "dtheta2", "F1_1",   "F1_2",  "F2_1",
+                                             "F2_2",   "L1_1",   "L1_2",   "L2_1",    "L2_2",    "tip_x",  "tip_y", "tip_z",
+                                             "tip1_x", "tip1_y", "tip1_z", "tip2_x",  "tip2_y",  "tip2_z", "T",     "U"};
   EXPECT_EQ(t.names, expected);
   EXPECT_EQ(t.values(5, t.column("F1_1")), 2.0);
   EXPECT_EQ(t.values(5, t.column("tip_x")), t.values(5, t.column("tip2_x")));

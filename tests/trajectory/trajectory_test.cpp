@@ -15,8 +15,7 @@ namespace cdcr {
 namespace {
 
 // Central differences of theta and dtheta against dtheta and ddtheta at `times`.
-void expectConsistentRates(const JointTrajectory& tr, const std::vector<double>& times, double tol_rate, double tol_acc,
-                           double h = 1e-5) {
+void expectConsistentRates(const JointTrajectory& tr, const std::vector<double>& times, double tol_rate, double tol_acc, double h = 1e-5) {
   const int n = tr.nq();
   Eigen::VectorXd q(n), qd(n), qdd(n), qp(n), qdp(n), qddp(n), qm(n), qdm(n), qddm(n);
   for (double t : times) {

@@ -87,7 +87,8 @@ TEST(Tuning, UnstableAndInvalidCandidatesAreFiniteBadCosts) {
 }
 
 TEST(Tuning, PsoBeatsTableTwoAndIsBitIdenticalForOneAndTwoThreads) {
-  io::TuningFile f = io::loadTuningFile(writeTuningFile("pso", "algorithm: {name: pso, population: 8}\nbudget: {generations: 4}\nseed: 5\n"));
+  io::TuningFile f =
+      io::loadTuningFile(writeTuningFile("pso", "algorithm: {name: pso, population: 8}\nbudget: {generations: 4}\nseed: 5\n"));
   const ControllerSpec table2 = paperController("OPID");
   const CandidateOutcome paper = evaluateCandidate(f.spec, {table2.modules[0].kp, table2.modules[0].ki, table2.modules[0].kd});
   f.spec.threads = 1;
@@ -257,11 +258,11 @@ TEST(CliTune, InterruptWritesTheBestSoFar) {
   const std::string file = writeTuningFile("cliint", "algorithm: {name: pso, population: 4}\nbudget: {generations: 10000}\n");
   const std::string out = fs::path(file).parent_path().string() + "/out";
   const std::string err = out + ".err";
-  const int status = std::system(
-      fmt::format("{} tune {} --out {} --threads 1 >/dev/null 2>{} & pid=$!; "
-                  "for i in $(seq 600); do grep -q 'gen    1/' {} && break; sleep 0.1; done; kill -INT $pid; wait $pid",
-                  CDCR_CLI_PATH, file, out, err, err)
-          .c_str());
+  const int status =
+      std::system(fmt::format("{} tune {} --out {} --threads 1 >/dev/null 2>{} & pid=$!; "
+                              "for i in $(seq 600); do grep -q 'gen    1/' {} && break; sleep 0.1; done; kill -INT $pid; wait $pid",
+                              CDCR_CLI_PATH, file, out, err, err)
+                      .c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1) << slurp(err);
   const auto best = nlohmann::json::parse(slurp(out + "/best.json"));

@@ -77,8 +77,8 @@ TEST(Verification, EveryCheckPasses) {
   const std::vector<Check> checks = runAll(false);
   ASSERT_FALSE(checks.empty());
   for (const Check& c : checks)
-    EXPECT_TRUE(c.passed) << c.name << " " << c.model << " n=" << c.segments << ": " << c.computed << " vs "
-                          << c.reference << " error " << c.error << " > " << c.tolerance;
+    EXPECT_TRUE(c.passed) << c.name << " " << c.model << " n=" << c.segments << ": " << c.computed << " vs " << c.reference << " error "
+                          << c.error << " > " << c.tolerance;
 }
 
 TEST(Verification, CantileverFrequenciesConvergeAtSecondOrder) {

@@ -38,9 +38,9 @@ struct CalibrationResult {
   Eigen::VectorXd std_errors;      ///< 1-sigma uncertainty [SI]
   Eigen::MatrixXd covariance;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< fitted or fixed (zero) [m]
-  Robot robot;                     ///< the robot with the fitted parameters
-  Eigen::MatrixXd residuals;       ///< m x 3: predicted - measured tip [m]
-  double rms = 0.0;                ///< sqrt(mean of squared residual components) [m]
+  Robot robot;                                       ///< the robot with the fitted parameters
+  Eigen::MatrixXd residuals;                         ///< m x 3: predicted - measured tip [m]
+  double rms = 0.0;                                  ///< sqrt(mean of squared residual components) [m]
   int evaluations = 0;
   bool converged = false;
   std::string message;
@@ -48,7 +48,6 @@ struct CalibrationResult {
 
 /// Fits `parameters` (names as above) starting from `robot`'s values. Throws
 /// std::invalid_argument for an unknown name, too few measurements, or wrong sizes.
-CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement>& data,
-                            const std::vector<std::string>& parameters);
+CalibrationResult calibrate(const Robot& robot, const std::vector<TipMeasurement>& data, const std::vector<std::string>& parameters);
 
 }  // namespace cdcr

@@ -18,9 +18,9 @@
 namespace cdcr {
 
 struct AllocationOptions {
-  double pretension = 0.0;    ///< p: every cable carries at least this [N], >= 0
-  double max_tension = 1e9;   ///< F_max: upper limit of every cable [N], > pretension
-  void validate() const;      ///< throws std::invalid_argument naming the field
+  double pretension = 0.0;   ///< p: every cable carries at least this [N], >= 0
+  double max_tension = 1e9;  ///< F_max: upper limit of every cable [N], > pretension
+  void validate() const;     ///< throws std::invalid_argument naming the field
 };
 
 /// Precomputed matrices and scratch for one robot. When each module's cables load only that
@@ -43,9 +43,9 @@ class TensionAllocator {
 
  private:
   AllocationOptions opt_;
-  Eigen::MatrixXd B_;           // N x 2N
-  Eigen::VectorXd half_d_;      // d_k / 2
-  bool decoupled_ = false;      // each module's cables load only that module: closed form
+  Eigen::MatrixXd B_;                 // N x 2N
+  Eigen::VectorXd half_d_;            // d_k / 2
+  bool decoupled_ = false;            // each module's cables load only that module: closed form
   Eigen::VectorXd pretension_force_;  // B p: the generalized force of the pretension alone [N m]
   // NNLS workspace
   Eigen::VectorXd r_, tau_, g_, w_, z_;

@@ -48,23 +48,22 @@ struct LawOutput {
   LawOutput() = default;
   /// Sized for `modules` modules and `states` controller states.
   LawOutput(int modules, int states);
-  Eigen::VectorXd u;         ///< output after limits [N]
-  Eigen::VectorXd integral;  ///< the integral term D^-lambda e [rad s^lambda]
-  Eigen::VectorXd cdot;      ///< controller state rates
-  bool saturated = false;    ///< some module's output was clipped
+  Eigen::VectorXd u;                ///< output after limits [N]
+  Eigen::VectorXd integral;         ///< the integral term D^-lambda e [rad s^lambda]
+  Eigen::VectorXd cdot;             ///< controller state rates
+  bool saturated = false;           ///< some module's output was clipped
   std::vector<char> clipped, held;  ///< per module: output clipped; integral states held
 };
 
 /// Evaluates Eq. (17) for every module: e = theta_d - theta [rad], edot the signal the D term
 /// differentiates exactly [rad/s], cs the controller states. `out` must be sized (LawOutput's
 /// sizing constructor). Output limits and conditional integration from `controller`.
-void law(const ControllerSpec& controller, const std::vector<ModuleLaw>& laws, const Eigen::VectorXd& e,
-         const Eigen::VectorXd& edot, const Eigen::Ref<const Eigen::VectorXd>& cs, LawOutput& out);
+void law(const ControllerSpec& controller, const std::vector<ModuleLaw>& laws, const Eigen::VectorXd& e, const Eigen::VectorXd& edot,
+         const Eigen::Ref<const Eigen::VectorXd>& cs, LawOutput& out);
 
 /// The derivatives of law() at the point it was last evaluated (its clip and hold flags in
 /// `lo`): du, n x (2n + ns), and dc, ns x (2n + ns), over the inputs (e, edot, controller
 /// states).
-void lawJacobian(const std::vector<ModuleLaw>& laws, const LawOutput& lo, Eigen::Ref<Eigen::MatrixXd> du,
-                 Eigen::Ref<Eigen::MatrixXd> dc);
+void lawJacobian(const std::vector<ModuleLaw>& laws, const LawOutput& lo, Eigen::Ref<Eigen::MatrixXd> du, Eigen::Ref<Eigen::MatrixXd> dc);
 
 }  // namespace cdcr

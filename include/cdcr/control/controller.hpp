@@ -39,7 +39,7 @@ struct PidGains {
 
 struct ControllerSpec {
   std::string name = "PID";
-  std::vector<PidGains> modules;        ///< one per module
+  std::vector<PidGains> modules;  ///< one per module
   /// D term on the measurement (-K_D dtheta/dt; no kick at set-point steps) or on the
   /// error (K_D de/dt). For a constant set-point they agree.
   bool derivative_on_measurement = true;

@@ -65,10 +65,10 @@ class GrunwaldLetnikov {
   /// Throws InvalidParameter (a std::invalid_argument) naming the bad field and its value.
   GrunwaldLetnikov(double alpha, double h, int memory);
 
-  double alpha() const { return alpha_; }    ///< order alpha [-] (< 0: integral of order -alpha)
-  double h() const { return h_; }            ///< sampling step [s]
-  int memory() const { return memory_; }     ///< L: number of samples in the sum [samples]
-  double scale() const { return scale_; }    ///< h^-alpha [s^-alpha]
+  double alpha() const { return alpha_; }  ///< order alpha [-] (< 0: integral of order -alpha)
+  double h() const { return h_; }          ///< sampling step [s]
+  int memory() const { return memory_; }   ///< L: number of samples in the sum [samples]
+  double scale() const { return scale_; }  ///< h^-alpha [s^-alpha]
   /// w_j, j = 0..L-1 [-]. Exact for alpha = +-1: (1, -1, 0, ...) and (1, 1, 1, ...).
   const std::vector<double>& weights() const { return weights_; }
   /// Lags summed directly, min(L, kDirectLags) [samples].
@@ -151,8 +151,8 @@ struct OustaloupOptions {
   double omega_h = 1e6;   ///< upper band edge [rad/s]
   int order = 5;          ///< N: the fractional part uses 2N+1 zero/pole pairs [-]
   OustaloupVariant variant = OustaloupVariant::Classic;
-  double b = 10.0;        ///< refined variant's weight b (Xue et al. 2006 recommend 10) [-]
-  double d = 9.0;         ///< refined variant's weight d (Xue et al. 2006 recommend 9) [-]
+  double b = 10.0;  ///< refined variant's weight b (Xue et al. 2006 recommend 10) [-]
+  double d = 9.0;   ///< refined variant's weight d (Xue et al. 2006 recommend 9) [-]
   /// Throws InvalidParameter naming the bad option and its value.
   void validate() const;
 };
@@ -203,11 +203,11 @@ class Oustaloup {
   /// alpha in (-2, 2) without 0. Throws InvalidParameter naming the bad field and value.
   explicit Oustaloup(double alpha, const OustaloupOptions& options = {});
 
-  double alpha() const { return alpha_; }                  ///< order approximated [-]
+  double alpha() const { return alpha_; }  ///< order approximated [-]
   const OustaloupOptions& options() const { return options_; }
-  int integerPart() const { return integer_part_; }        ///< n in {-1, 0, 1} [-]
+  int integerPart() const { return integer_part_; }           ///< n in {-1, 0, 1} [-]
   double fractionalPart() const { return fractional_part_; }  ///< gamma = alpha - n [-]
-  double gain() const { return gain_; }                    ///< overall gain of the zero-pole form [s^alpha]
+  double gain() const { return gain_; }                       ///< overall gain of the zero-pole form [s^alpha]
   const std::vector<FirstOrderFactor>& factors() const { return factors_; }
   int states() const { return static_cast<int>(factors_.size()); }  ///< realisation order
 
@@ -287,7 +287,7 @@ struct DiscreteStateSpace {
   Eigen::VectorXd B;     ///< n [state units / input units]
   Eigen::RowVectorXd C;  ///< n
   double D = 0.0;
-  double Ts = 0.0;       ///< sample time [s]
+  double Ts = 0.0;  ///< sample time [s]
   /// A is lower triangular (set by discretize when the continuous A is, as the Oustaloup
   /// cascade's is: exp(A Ts) and the bilinear map keep the structure); step() then skips the
   /// upper part.
@@ -305,9 +305,9 @@ std::complex<double> frequencyResponse(const DiscreteStateSpace& system, double 
 /// One run's state of a discrete system: x (initially 0) and scratch for the update.
 struct DiscreteState {
   explicit DiscreteState(const DiscreteStateSpace& system);
-  void reset();            ///< x = 0
-  Eigen::VectorXd x;       ///< state x[k]
-  Eigen::VectorXd next;    ///< scratch: x[k+1] before the swap
+  void reset();          ///< x = 0
+  Eigen::VectorXd x;     ///< state x[k]
+  Eigen::VectorXd next;  ///< scratch: x[k+1] before the swap
 };
 
 /// Takes u[k], returns y[k] = C x[k] + D u[k] and advances x to x[k+1]. O(n^2), n(n+1)/2

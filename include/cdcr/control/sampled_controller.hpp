@@ -29,8 +29,7 @@ class SampledLaw {
   /// Ts > 0 [s]; gl_memory >= 1 the memory of the GL sums [samples] (glMemory() gives a run's);
   /// derivative_filter T_f >= 0 [s]; `fractional` the Oustaloup options when method == Oustaloup.
   SampledLaw(const PidGains& gains, double Ts, int gl_memory, double derivative_filter,
-             SampledFractionalMethod method = SampledFractionalMethod::GrunwaldLetnikov,
-             const OustaloupOptions& fractional = {});
+             SampledFractionalMethod method = SampledFractionalMethod::GrunwaldLetnikov, const OustaloupOptions& fractional = {});
   const PidGains& gains() const { return g_; }
   double sampleTime() const { return ts_; }
 

@@ -38,9 +38,9 @@ IntegrationMethod parseIntegrationMethod(const std::string& name);
 
 struct IntegratorOptions {
   IntegrationMethod method = IntegrationMethod::Dopri5;
-  double rtol = 1e-10;       ///< relative tolerance of the adaptive methods [-]
-  double atol = 1e-12;       ///< absolute tolerance of the adaptive methods, and of generalized_alpha's Newton iteration [state units]
-  double step = 1e-5;        ///< rk4, generalized_alpha: maximum fixed step; adaptive: initial step [s]
+  double rtol = 1e-10;  ///< relative tolerance of the adaptive methods [-]
+  double atol = 1e-12;  ///< absolute tolerance of the adaptive methods, and of generalized_alpha's Newton iteration [state units]
+  double step = 1e-5;   ///< rk4, generalized_alpha: maximum fixed step; adaptive: initial step [s]
   /// generalized_alpha: spectral radius at infinite step, in [0, 1]: 1 keeps every mode
   /// (no numerical damping, the trapezoidal rule), 0 annihilates unresolved modes in one step [-]
   double rho_inf = 0.5;
@@ -72,14 +72,14 @@ struct IntegrationStats {
   long steps = 0;            ///< accepted steps
   long rhs_evaluations = 0;  ///< calls of f (including those for finite-difference Jacobians)
   long jacobian_evaluations = 0;
-  double wall_time = 0.0;    ///< [s]
+  double wall_time = 0.0;  ///< [s]
 };
 
 struct IntegrationResult {
   IntegrationStatus status = IntegrationStatus::Ok;
-  double end_time = 0.0;     ///< time reached: the last grid time on Ok, the failure (or stop) time otherwise [s]
-  std::string message;       ///< why it diverged or stopped
-  std::size_t outputs = 0;   ///< grid points delivered to the observer
+  double end_time = 0.0;    ///< time reached: the last grid time on Ok, the failure (or stop) time otherwise [s]
+  std::string message;      ///< why it diverged or stopped
+  std::size_t outputs = 0;  ///< grid points delivered to the observer
   IntegrationStats stats;
 };
 

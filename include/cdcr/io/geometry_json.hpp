@@ -19,35 +19,35 @@ namespace cdcr::io {
 
 /// Something attached rigidly to a node: its position (or direction) in the node's frame.
 struct NodeAttachment {
-  int node = 0;                                       ///< index into DrawingLayout::nodes
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();   ///< [m] in the node frame
+  int node = 0;                                      ///< index into DrawingLayout::nodes
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< [m] in the node frame
 };
 
 struct SheetDrawing {
-  int node = 0;                        ///< the sheet's centre is this node
-  Eigen::Vector3d arm_a{1, 0, 0};      ///< unit direction of the first arm, node frame (the bending direction)
-  Eigen::Vector3d arm_b{0, 1, 0};      ///< unit direction of the second arm, node frame
-  double half_span = 0.0;              ///< centre to arm end [m]
-  double arm_width = 0.0;              ///< [m]
-  double thickness = 0.0;              ///< along the backbone [m]
+  int node = 0;                    ///< the sheet's centre is this node
+  Eigen::Vector3d arm_a{1, 0, 0};  ///< unit direction of the first arm, node frame (the bending direction)
+  Eigen::Vector3d arm_b{0, 1, 0};  ///< unit direction of the second arm, node frame
+  double half_span = 0.0;          ///< centre to arm end [m]
+  double arm_width = 0.0;          ///< [m]
+  double thickness = 0.0;          ///< along the backbone [m]
 };
 
 struct CableDrawing {
-  std::string name;                    ///< "<k>_<j>" as in the time series' F<k>_<j>
-  std::vector<NodeAttachment> holes;   ///< base to anchor: the holes it runs through
+  std::string name;                   ///< "<k>_<j>" as in the time series' F<k>_<j>
+  std::vector<NodeAttachment> holes;  ///< base to anchor: the holes it runs through
 };
 
 struct DrawingLayout {
-  std::string model;                   ///< the shape model the nodes belong to: "constant-curvature"
+  std::string model;  ///< the shape model the nodes belong to: "constant-curvature"
   struct Node {
-    int module = 0;                    ///< 0-based
-    double s = 0.0;                    ///< arc length within the module [m]
+    int module = 0;  ///< 0-based
+    double s = 0.0;  ///< arc length within the module [m]
   };
-  std::vector<Node> nodes;             ///< module by module, base to tip, s increasing
-  double backbone_radius = 0.0;        ///< of the tube drawn through the nodes [m]
+  std::vector<Node> nodes;       ///< module by module, base to tip, s increasing
+  double backbone_radius = 0.0;  ///< of the tube drawn through the nodes [m]
   std::vector<SheetDrawing> sheets;
   std::vector<CableDrawing> cables;
-  SheetDrawing base;                   ///< the base plate (at node 0)
+  SheetDrawing base;  ///< the base plate (at node 0)
 };
 
 /// Sheets per module when the robot description does not say: the paper's robot has fifteen,

@@ -42,7 +42,6 @@ void applyOverride(YAML::Node& root, const std::string& assignment);
 
 /// The robot given by a scenario's `robot` node: a preset name, {preset: NAME},
 /// {file: PATH} or an inline robot mapping.
-Robot robotFromScenarioNode(const YAML::Node& node, const std::string& source, const std::string& base_dir,
-                            const std::string& key_path);
+Robot robotFromScenarioNode(const YAML::Node& node, const std::string& source, const std::string& base_dir, const std::string& key_path);
 
 }  // namespace cdcr::io

@@ -14,12 +14,12 @@
 namespace cdcr::io {
 
 struct TrackFile {
-  TrackingScenario scenario;      ///< ready to run (reference built, validated)
-  std::string trajectory;         ///< what the reference is, for reports: "path circle", "waypoints joint", ...
-  IkOptions ik;                   ///< as used to build the reference
-  TrajectoryIkReport ik_report;   ///< how the IK went (zero points for joint waypoints)
-  int workspace_samples = 41;     ///< per module, for workspace.csv
-  double build_time = 0.0;        ///< IK and trajectory construction [s]
+  TrackingScenario scenario;     ///< ready to run (reference built, validated)
+  std::string trajectory;        ///< what the reference is, for reports: "path circle", "waypoints joint", ...
+  IkOptions ik;                  ///< as used to build the reference
+  TrajectoryIkReport ik_report;  ///< how the IK went (zero points for joint waypoints)
+  int workspace_samples = 41;    ///< per module, for workspace.csv
+  double build_time = 0.0;       ///< IK and trajectory construction [s]
 };
 
 /// Loads a tracking file after applying `overrides` ("key.path=value", as for scenarios).

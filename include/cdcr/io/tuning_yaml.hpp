@@ -10,7 +10,7 @@
 namespace cdcr::io {
 
 struct TuningFile {
-  std::string source;                      ///< the file's path
+  std::string source;  ///< the file's path
   tuning::TuningSpec spec;
   std::vector<std::string> scenario_files;  ///< resolved paths, in spec.scenarios order
   std::vector<std::string> scenario_texts;  ///< their text as read by loadTuningFile (each file is read once)

@@ -83,8 +83,10 @@ template <int P, int Offset, int Terms>
 inline Jet evalSeriesN(double x) {
   static constexpr SeriesCoefficients<P, Offset> c{};
   const double y = x * x;
-  if constexpr (P == 0) return {horner<0, Terms>(c.v, y), x * horner<1, Terms>(c.d1, y), horner<1, Terms>(c.d2, y)};
-  else return {x * horner<0, Terms>(c.v, y), horner<0, Terms>(c.d1, y), x * horner<1, Terms>(c.d2, y)};
+  if constexpr (P == 0)
+    return {horner<0, Terms>(c.v, y), x * horner<1, Terms>(c.d1, y), horner<1, Terms>(c.d2, y)};
+  else
+    return {x * horner<0, Terms>(c.v, y), horner<0, Terms>(c.d1, y), x * horner<1, Terms>(c.d2, y)};
 }
 
 // The first omitted term (with the derivative factor k^2) is below 1e-17 relative in each

@@ -51,12 +51,12 @@ struct IkOptions {
 };
 
 struct IkResult {
-  Eigen::VectorXd theta;                       ///< the answer [rad]
+  Eigen::VectorXd theta;                          ///< the answer [rad]
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();  ///< p(theta), the achieved tip [m]
-  double distance = 0.0;   ///< |W (p(theta) - p*)| [m]
-  double gradient = 0.0;   ///< |P J^T W^2 r| at the answer [m^2/rad]
-  int iterations = 0;      ///< over all starts
-  int starts = 0;          ///< starts tried
+  double distance = 0.0;                          ///< |W (p(theta) - p*)| [m]
+  double gradient = 0.0;                          ///< |P J^T W^2 r| at the answer [m^2/rad]
+  int iterations = 0;                             ///< over all starts
+  int starts = 0;                                 ///< starts tried
   IkStatus status = IkStatus::NotConverged;
 };
 

@@ -37,8 +37,7 @@ Pose backbonePose(const Robot& robot, Eigen::Ref<const Eigen::VectorXd> q, int k
 
 /// Jacobian of the frame at arc length s of module k: rows 0-2 d r_k(s)/dq [m/rad],
 /// rows 3-5 the angular-velocity Jacobian [-] (omega = J_w dq/dt, Eqs. 6-7); 6 x N.
-Eigen::Matrix<double, 6, Eigen::Dynamic> backboneJacobian(const Robot& robot, Eigen::Ref<const Eigen::VectorXd> q, int k,
-                                                          double s);
+Eigen::Matrix<double, 6, Eigen::Dynamic> backboneJacobian(const Robot& robot, Eigen::Ref<const Eigen::VectorXd> q, int k, double s);
 
 /// Pose of the robot's tip (module N at s = l_N).
 Pose tipPose(const Robot& robot, Eigen::Ref<const Eigen::VectorXd> q);

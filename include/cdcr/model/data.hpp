@@ -42,11 +42,11 @@ struct Data {
   std::vector<Eigen::Matrix3Xd> mid_angular_jacobian;  ///< J_w,k: omega_k,mid = J_w,k dq/dt, Eqs. (6)-(7), 3 x N [-]
 
   // --- dynamics ------------------------------------------------------------------------
-  Eigen::MatrixXd M;    ///< M(q), Eq. (14), N x N [kg m^2/rad^2]
-  Eigen::VectorXd c;    ///< c(q, qd) = C(q, qd) qd, Coriolis and centripetal terms [N m]
-  Eigen::VectorXd K;    ///< K(q) = dU/dq, gravity + elasticity [N m]
-  Eigen::VectorXd tau;  ///< scratch: Q - c - K - D qd [N m]
-  Eigen::VectorXd qdd;  ///< forwardDynamics result [rad/s^2]
+  Eigen::MatrixXd M;                ///< M(q), Eq. (14), N x N [kg m^2/rad^2]
+  Eigen::VectorXd c;                ///< c(q, qd) = C(q, qd) qd, Coriolis and centripetal terms [N m]
+  Eigen::VectorXd K;                ///< K(q) = dU/dq, gravity + elasticity [N m]
+  Eigen::VectorXd tau;              ///< scratch: Q - c - K - D qd [N m]
+  Eigen::VectorXd qdd;              ///< forwardDynamics result [rad/s^2]
   Eigen::LLT<Eigen::MatrixXd> llt;  ///< Cholesky factor of M (forwardDynamics)
 
   // --- computeMassMatrixDerivatives / computeCoriolisMatrix (analysis, O(N^4)) --------

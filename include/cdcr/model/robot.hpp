@@ -34,25 +34,26 @@ struct SheetSpec {
 /// One constant-curvature module: a bendable backbone with its movable mass and one
 /// antagonistic cable pair in its bending plane.
 struct Module {
-  double length = 0.0;             ///< l_k: backbone length (inextensible) [m]
-  double plane_angle = 0.0;        ///< phi_k: bending-plane angle about the local z axis [rad]
-  double mass = 0.0;               ///< m_k: movable mass (sheets + backbone) [kg]
-  Eigen::Vector3d inertia{0, 0, 0};///< (I_x, I_y, I_z): principal inertia of the movable part at
-                                   ///< its mid-point frame, Eq. (11) [kg m^2]
-  double bending_stiffness = 0.0;  ///< E I_b: flexural rigidity of the backbone [N m^2]
-  double damping = 0.0;            ///< c_k: viscous structural damping, torque -c_k dtheta_k [N m s/rad]
-  double cable_distance = 0.0;     ///< d_k: distance between the module's two cables; each runs at
-                                   ///< d_k/2 from the backbone in the bending plane [m]
-  SheetSpec sheets;                ///< the sheets on the backbone (pcc model, `sheets` distribution)
+  double length = 0.0;                 ///< l_k: backbone length (inextensible) [m]
+  double plane_angle = 0.0;            ///< phi_k: bending-plane angle about the local z axis [rad]
+  double mass = 0.0;                   ///< m_k: movable mass (sheets + backbone) [kg]
+  Eigen::Vector3d inertia{0, 0, 0};    ///< (I_x, I_y, I_z): principal inertia of the movable part at
+                                       ///< its mid-point frame, Eq. (11) [kg m^2]
+  double bending_stiffness = 0.0;      ///< E I_b: flexural rigidity of the backbone [N m^2]
+  double damping = 0.0;                ///< c_k: viscous structural damping, torque -c_k dtheta_k [N m s/rad]
+  double cable_distance = 0.0;         ///< d_k: distance between the module's two cables; each runs at
+                                       ///< d_k/2 from the backbone in the bending plane [m]
+  SheetSpec sheets;                    ///< the sheets on the backbone (pcc model, `sheets` distribution)
   double bending_stiffness_out = 0.0;  ///< cosserat: E I about the bending direction, out of the plane [N m^2]; 0: not given
   double torsional_stiffness = 0.0;    ///< cosserat: G J about the tangent [N m^2]; 0: not given
-  double friction_coefficient = 0.0;   ///< cosserat: Coulomb coefficient of every cable in the holes of this module's sheets (capstan friction) [-]; 0: none
+  double friction_coefficient =
+      0.0;  ///< cosserat: Coulomb coefficient of every cable in the holes of this module's sheets (capstan friction) [-]; 0: none
 };
 
 /// Which model of the robot's mechanics the simulation, statics and controllers use.
 enum class ModelType {
-  cc,   ///< one constant-curvature arc per module, the mass at the arc's centre of mass (the paper's model)
-  pcc,  ///< piecewise constant curvature: `segments` arcs per module, distributed mass (models/pcc.hpp)
+  cc,        ///< one constant-curvature arc per module, the mass at the arc's centre of mass (the paper's model)
+  pcc,       ///< piecewise constant curvature: `segments` arcs per module, distributed mass (models/pcc.hpp)
   cosserat,  ///< a Kirchhoff rod with tendons, statics only in this version (models/cosserat.hpp)
 };
 
@@ -68,15 +69,15 @@ struct ModelSpec {
   ModelType type = ModelType::cc;
   int segments = 1;  ///< pcc: sub-segments per module, >= 1 [-]
   MassDistribution mass_distribution = MassDistribution::automatic;
-  int nodes = 60;    ///< cosserat: Runge-Kutta steps per module, >= 1 [-]
+  int nodes = 60;  ///< cosserat: Runge-Kutta steps per module, >= 1 [-]
 };
 
 /// A serial robot of N >= 1 constant-curvature modules, plus gravity.
 struct Robot {
-  std::string name;                       ///< free text, for reports
-  std::vector<Module> modules;            ///< base to tip
-  Eigen::Vector3d gravity{0, 0, -9.81};   ///< gravitational acceleration in the base frame [m/s^2]
-  ModelSpec model;                        ///< the mechanics model (default: the paper's cc)
+  std::string name;                      ///< free text, for reports
+  std::vector<Module> modules;           ///< base to tip
+  Eigen::Vector3d gravity{0, 0, -9.81};  ///< gravitational acceleration in the base frame [m/s^2]
+  ModelSpec model;                       ///< the mechanics model (default: the paper's cc)
 
   /// Number of modules N = number of generalized coordinates (bending angles).
   int nq() const { return static_cast<int>(modules.size()); }

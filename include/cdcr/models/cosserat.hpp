@@ -40,13 +40,13 @@ struct CosseratOptions {
 struct CosseratStatics {
   bool converged = false;
   int iterations = 0;
-  double residual = 0.0;                 ///< |m(L) - M_tip| [N m]
-  std::vector<double> s;                 ///< arc length of every stored point, base to tip [m]
-  std::vector<int> module;               ///< the module (0-based) of every stored point
-  std::vector<Eigen::Vector3d> p;        ///< backbone points [m]
-  std::vector<Eigen::Matrix3d> R;        ///< material frames (z: the tangent) [-]
-  Eigen::VectorXd theta;                 ///< module bending angles in their planes (N) [rad]
-  Eigen::VectorXd twist;                 ///< module twists: the integral of the torsional curvature u_3 over each module (N) [rad]
+  double residual = 0.0;           ///< |m(L) - M_tip| [N m]
+  std::vector<double> s;           ///< arc length of every stored point, base to tip [m]
+  std::vector<int> module;         ///< the module (0-based) of every stored point
+  std::vector<Eigen::Vector3d> p;  ///< backbone points [m]
+  std::vector<Eigen::Matrix3d> R;  ///< material frames (z: the tangent) [-]
+  Eigen::VectorXd theta;           ///< module bending angles in their planes (N) [rad]
+  Eigen::VectorXd twist;           ///< module twists: the integral of the torsional curvature u_3 over each module (N) [rad]
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();
   Eigen::Vector3d base_moment = Eigen::Vector3d::Zero();  ///< m(0), the shooting's unknown [N m]
   /// The tension of every cable (columns, 2N) at every half step of the integration, base to
@@ -72,8 +72,8 @@ class CosseratRod {
   /// Where a cable can keep its previous tension within the friction band it sticks, elsewhere
   /// it slips (docs/models.md, "Cable friction").
   CosseratStatics solve(const Eigen::VectorXd& F, const Eigen::Vector3d& tip_force = Eigen::Vector3d::Zero(),
-                        const Eigen::Vector3d& tip_moment = Eigen::Vector3d::Zero(),
-                        const Eigen::Vector3d& guess = Eigen::Vector3d::Zero(), const Eigen::MatrixXd* previous = nullptr) const;
+                        const Eigen::Vector3d& tip_moment = Eigen::Vector3d::Zero(), const Eigen::Vector3d& guess = Eigen::Vector3d::Zero(),
+                        const Eigen::MatrixXd* previous = nullptr) const;
 
   /// Rows of CosseratStatics::tension (2 x steps + 1).
   int tensionPoints() const { return 2 * total_steps_ + 1; }
@@ -98,13 +98,13 @@ class CosseratRod {
   Robot robot_;
   std::vector<CosseratSection> sections_;
   CosseratOptions options_;
-  std::vector<Eigen::Matrix3d> K_, Kinv_;   // body-frame stiffness of every module
-  std::vector<double> mu_;                  // strip mass per length of every module [kg/m]
-  std::vector<Eigen::Vector3d> offsets_;    // body-frame offset of every cable [m]
+  std::vector<Eigen::Matrix3d> K_, Kinv_;  // body-frame stiffness of every module
+  std::vector<double> mu_;                 // strip mass per length of every module [kg/m]
+  std::vector<Eigen::Vector3d> offsets_;   // body-frame offset of every cable [m]
   std::vector<Interval> intervals_;
   double total_length_ = 0.0;
-  double tip_sheet_mass_ = 0.0;             // a sheet at the tip itself [kg]
-  std::vector<double> friction_;            // friction coefficient of every module [-]
+  double tip_sheet_mass_ = 0.0;   // a sheet at the tip itself [kg]
+  std::vector<double> friction_;  // friction coefficient of every module [-]
   bool has_friction_ = false;
   int total_steps_ = 0;
 };

@@ -44,12 +44,12 @@ struct PccSegment {
 
 /// A rigid body riding on a segment's arc.
 struct PccBody {
-  int segment = 0;                    ///< segment it is attached to
-  double sigma = 0.0;                 ///< arc fraction of its position in the segment, in [0, 1] [-]
-  double mass = 0.0;                  ///< [kg]
-  Eigen::Vector3d inertia{0, 0, 0};   ///< principal inertia (I_x, I_y, I_z) in the arc frame R(sigma)
-                                      ///< at its position [kg m^2]
-  bool sheet = false;                 ///< a sheet (true) or a quadrature point of the strip (false)
+  int segment = 0;                   ///< segment it is attached to
+  double sigma = 0.0;                ///< arc fraction of its position in the segment, in [0, 1] [-]
+  double mass = 0.0;                 ///< [kg]
+  Eigen::Vector3d inertia{0, 0, 0};  ///< principal inertia (I_x, I_y, I_z) in the arc frame R(sigma)
+                                     ///< at its position [kg m^2]
+  bool sheet = false;                ///< a sheet (true) or a quadrature point of the strip (false)
 };
 
 /// The pcc model built from a robot description: segments, bodies and cable map (immutable).
@@ -60,7 +60,7 @@ class PccModel {
   explicit PccModel(const Robot& robot);
 
   int nq() const { return static_cast<int>(segments_.size()); }  ///< S, the number of coordinates
-  int nmodules() const { return nmodules_; }                      ///< N
+  int nmodules() const { return nmodules_; }                     ///< N
   int ncables() const { return 2 * nmodules_; }
   const std::vector<PccSegment>& segments() const { return segments_; }
   const std::vector<PccBody>& bodies() const { return bodies_; }  ///< sorted by segment
@@ -94,30 +94,30 @@ struct PccData {
   explicit PccData(const PccModel& model);
 
   // --- pccKinematics ------------------------------------------------------------------
-  std::vector<Eigen::Vector3d> p;   ///< p_j: base point of segment j; p[S] is the robot tip [m]
-  std::vector<Eigen::Matrix3d> R;   ///< R_j: base frame of segment j; R[S] the tip frame [-]
+  std::vector<Eigen::Vector3d> p;        ///< p_j: base point of segment j; p[S] is the robot tip [m]
+  std::vector<Eigen::Matrix3d> R;        ///< R_j: base frame of segment j; R[S] the tip frame [-]
   std::vector<Eigen::Vector3d> e, z, w;  ///< bending direction, tangent and bending axis at segment j's base [-]
-  std::vector<Eigen::Vector3d> u;   ///< u_j = d p_{j+1} / d theta_j (base fixed) [m/rad]
-  std::vector<Eigen::Vector3d> ud;  ///< d u_j / d theta_j [m/rad^2]
-  std::vector<Eigen::Vector3d> x;   ///< body position [m]
-  std::vector<Eigen::Matrix3d> Rb;  ///< body frame R(sigma) [-]
-  std::vector<Eigen::Matrix3d> Ib;  ///< body inertia in the base frame [kg m^2]
-  std::vector<Eigen::Vector3d> a;   ///< d x_b / d theta_j of its own segment (base fixed) [m/rad]
-  std::vector<Eigen::Vector3d> ad;  ///< d^2 x_b / d theta_j^2 [m/rad^2]
+  std::vector<Eigen::Vector3d> u;        ///< u_j = d p_{j+1} / d theta_j (base fixed) [m/rad]
+  std::vector<Eigen::Vector3d> ud;       ///< d u_j / d theta_j [m/rad^2]
+  std::vector<Eigen::Vector3d> x;        ///< body position [m]
+  std::vector<Eigen::Matrix3d> Rb;       ///< body frame R(sigma) [-]
+  std::vector<Eigen::Matrix3d> Ib;       ///< body inertia in the base frame [kg m^2]
+  std::vector<Eigen::Vector3d> a;        ///< d x_b / d theta_j of its own segment (base fixed) [m/rad]
+  std::vector<Eigen::Vector3d> ad;       ///< d^2 x_b / d theta_j^2 [m/rad^2]
 
   // --- results --------------------------------------------------------------------------
-  Eigen::MatrixXd M;     ///< mass matrix, S x S [kg m^2/rad^2]
-  Eigen::VectorXd c;     ///< Coriolis and centripetal terms C(q, qd) qd [N m]
-  Eigen::VectorXd K;     ///< dU/dq, gravity + elasticity (+ a tip load's -J^T f) [N m]
-  Eigen::MatrixXd dK;    ///< d^2U/dq^2, the tangent stiffness, S x S [N m/rad]
-  Eigen::VectorXd tau;   ///< scratch [N m]
-  Eigen::VectorXd qdd;   ///< pccForwardDynamics result [rad/s^2]
+  Eigen::MatrixXd M;    ///< mass matrix, S x S [kg m^2/rad^2]
+  Eigen::VectorXd c;    ///< Coriolis and centripetal terms C(q, qd) qd [N m]
+  Eigen::VectorXd K;    ///< dU/dq, gravity + elasticity (+ a tip load's -J^T f) [N m]
+  Eigen::MatrixXd dK;   ///< d^2U/dq^2, the tangent stiffness, S x S [N m/rad]
+  Eigen::VectorXd tau;  ///< scratch [N m]
+  Eigen::VectorXd qdd;  ///< pccForwardDynamics result [rad/s^2]
   Eigen::LLT<Eigen::MatrixXd> llt;
 
   // --- scratch ----------------------------------------------------------------------------
-  std::vector<Eigen::Vector3d> F_lin, F_ang;  ///< per segment: momentum of the bodies moved by theta_j
+  std::vector<Eigen::Vector3d> F_lin, F_ang;                     ///< per segment: momentum of the bodies moved by theta_j
   std::vector<Eigen::Vector3d> v_seg, om_seg, acc_seg, alp_seg;  ///< segment base velocity / acceleration at qdd = 0
-  std::vector<Eigen::Vector3d> xd, om;  ///< body velocity and angular velocity
+  std::vector<Eigen::Vector3d> xd, om;                           ///< body velocity and angular velocity
 };
 
 /// Positions, frames and arc derivatives of every segment and body at q (S values).
@@ -128,8 +128,8 @@ const Eigen::MatrixXd& pccMassMatrix(const PccModel& model, PccData& data, Eigen
 
 /// The backbone frame at arc length s [m] from the base of module k (0-based), after
 /// pccKinematics at the same q: position p [m] and rotation R (its z axis the tangent).
-void pccBackbonePoint(const PccModel& model, const PccData& data, Eigen::Ref<const Eigen::VectorXd> q, int k, double s,
-                      Eigen::Vector3d& p, Eigen::Matrix3d& R);
+void pccBackbonePoint(const PccModel& model, const PccData& data, Eigen::Ref<const Eigen::VectorXd> q, int k, double s, Eigen::Vector3d& p,
+                      Eigen::Matrix3d& R);
 
 /// c(q, qd) into data.c; also fills data.xd, data.om (body velocities).
 const Eigen::VectorXd& pccCoriolis(const PccModel& model, PccData& data, Eigen::Ref<const Eigen::VectorXd> q,
@@ -149,8 +149,7 @@ const Eigen::VectorXd& pccForwardDynamics(const PccModel& model, PccData& data, 
                                           Eigen::Ref<const Eigen::VectorXd> qd, Eigen::Ref<const Eigen::VectorXd> Q);
 
 /// Kinetic energy [J], computed from the body velocities (not from M).
-double pccKineticEnergy(const PccModel& model, PccData& data, Eigen::Ref<const Eigen::VectorXd> q,
-                        Eigen::Ref<const Eigen::VectorXd> qd);
+double pccKineticEnergy(const PccModel& model, PccData& data, Eigen::Ref<const Eigen::VectorXd> q, Eigen::Ref<const Eigen::VectorXd> qd);
 /// Potential energy (gravity, zero at the base, + elasticity) [J].
 double pccPotentialEnergy(const PccModel& model, PccData& data, Eigen::Ref<const Eigen::VectorXd> q);
 

@@ -27,7 +27,7 @@ struct ReferenceSample {
 using ReferenceFunction = std::function<void(double t, Data& workspace, ReferenceSample& out)>;
 
 struct ClosedLoopScenario {
-  Scenario plant;            ///< robot, initial state, duration, output grid, integrator (no open-loop inputs)
+  Scenario plant;  ///< robot, initial state, duration, output grid, integrator (no open-loop inputs)
   ControllerSpec controller;
   Eigen::VectorXd setpoint;  ///< theta_d [rad], constant (with `reference`: its value at t = 0, for the record)
   /// Empty: hold `setpoint`, static feedforward K(setpoint). Set: track it (replaces both).

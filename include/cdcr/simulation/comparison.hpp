@@ -13,8 +13,8 @@ namespace cdcr {
 
 /// One run of a study: a controller's label and the closed-loop scenario it runs.
 struct ComparisonCase {
-  std::string controller;        ///< the row's `controller` value
-  ClosedLoopScenario scenario;   ///< the scenario with that controller's settings
+  std::string controller;       ///< the row's `controller` value
+  ClosedLoopScenario scenario;  ///< the scenario with that controller's settings
 };
 
 struct ComparisonStudy {
@@ -27,8 +27,8 @@ struct ComparisonRow {
   std::string controller, scenario;
   RunStatus status = RunStatus::Ok;  ///< Ok, Diverged or Interrupted
   ControlMetrics metrics;
-  double wall_time = 0.0;     ///< [s]
-  ClosedLoopScenario setup;   ///< the scenario as run
+  double wall_time = 0.0;    ///< [s]
+  ClosedLoopScenario setup;  ///< the scenario as run
   ClosedLoopTrajectory run;
 };
 

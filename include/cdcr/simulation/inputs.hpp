@@ -13,17 +13,17 @@ namespace cdcr {
 struct TensionProfile {
   enum class Kind { Constant, Step, Ramp, Sine, Table };
   Kind kind = Kind::Constant;
-  int cable = 0;            ///< 0-based cable index, 2(k-1) + (j-1) for cable (k, j)
-  double value = 0.0;       ///< Constant: the tension; Step: the tension from t0 on [N]
-  double before = 0.0;      ///< Step: the tension before t0 [N]
-  double t0 = 0.0;          ///< Step: switching time; Ramp: start [s]
-  double t1 = 0.0;          ///< Ramp: end [s]
-  double from = 0.0, to = 0.0;  ///< Ramp: tension before t0 and after t1 [N]
+  int cable = 0;                         ///< 0-based cable index, 2(k-1) + (j-1) for cable (k, j)
+  double value = 0.0;                    ///< Constant: the tension; Step: the tension from t0 on [N]
+  double before = 0.0;                   ///< Step: the tension before t0 [N]
+  double t0 = 0.0;                       ///< Step: switching time; Ramp: start [s]
+  double t1 = 0.0;                       ///< Ramp: end [s]
+  double from = 0.0, to = 0.0;           ///< Ramp: tension before t0 and after t1 [N]
   double offset = 0.0, amplitude = 0.0;  ///< Sine: offset + amplitude sin(2 pi f t + phase) [N]
-  double frequency = 0.0;   ///< Sine [Hz]
-  double phase = 0.0;       ///< Sine [rad]
-  std::vector<double> times, values;  ///< Table: knots [s] and tensions [N], linear in between,
-                                      ///< held constant outside
+  double frequency = 0.0;                ///< Sine [Hz]
+  double phase = 0.0;                    ///< Sine [rad]
+  std::vector<double> times, values;     ///< Table: knots [s] and tensions [N], linear in between,
+                                         ///< held constant outside
   double operator()(double t) const;
   /// Times where the profile jumps or kinks (the integrator restarts there).
   std::vector<double> breakpoints() const;

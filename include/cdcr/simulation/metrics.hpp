@@ -24,12 +24,12 @@ enum class RunStatus { Ok, Diverged, Failed, Interrupted };
 
 struct ControlMetrics {
   double iae = 0, ise = 0, itae = 0, itse = 0;
-  double overshoot = 0;       ///< [%]
-  double rise_time = 0;       ///< [s] (NaN if 90 % is never reached)
-  double settling_time = 0;   ///< [s] (NaN if it has not settled by the end)
+  double overshoot = 0;           ///< [%]
+  double rise_time = 0;           ///< [s] (NaN if 90 % is never reached)
+  double settling_time = 0;       ///< [s] (NaN if it has not settled by the end)
   double steady_state_error = 0;  ///< [rad]
-  double peak_tension = 0;    ///< [N]
-  double control_effort = 0;  ///< [N^2 s]
+  double peak_tension = 0;        ///< [N]
+  double control_effort = 0;      ///< [N^2 s]
 };
 
 ControlMetrics controlMetrics(const ClosedLoopScenario& scenario, const ClosedLoopTrajectory& trajectory);

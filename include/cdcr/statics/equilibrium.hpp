@@ -18,11 +18,11 @@ struct EquilibriumOptions {
 };
 
 struct Equilibrium {
-  Eigen::VectorXd q;          ///< equilibrium angles [rad]
-  double residual = 0.0;      ///< max_k |K_k(q) - Q_k| [N m]
+  Eigen::VectorXd q;      ///< equilibrium angles [rad]
+  double residual = 0.0;  ///< max_k |K_k(q) - Q_k| [N m]
   int iterations = 0;
   bool converged = false;
-  bool stable = false;        ///< the tangent stiffness dK/dq is positive definite there
+  bool stable = false;  ///< the tangent stiffness dK/dq is positive definite there
 };
 
 /// Newton's method with a backtracking line search on |K(q) - Q|^2, using the analytic
@@ -44,14 +44,14 @@ enum class SweepStatus {
 class Plant;
 /// The same Newton method on any model through the plant interface, with a dead tip load
 /// f [N, base frame]: K(q) - J_tip^T f = Q; tolerance relative to max(1, |Q|, |f| l).
-Equilibrium solveEquilibrium(Plant& plant, const Eigen::VectorXd& Q, const Eigen::Vector3d& tip_force,
-                             const Eigen::VectorXd& guess, const EquilibriumOptions& options = {});
+Equilibrium solveEquilibrium(Plant& plant, const Eigen::VectorXd& Q, const Eigen::Vector3d& tip_force, const Eigen::VectorXd& guess,
+                             const EquilibriumOptions& options = {});
 
 /// The module torques that hold a robot at rest with given module bending angles.
 struct HoldingTorques {
-  Eigen::VectorXd tau;      ///< module torques (N) [N m]: the generalized force A^T tau on the plant
-  Eigen::VectorXd q;        ///< the equilibrium in the model's coordinates [rad]
-  double residual = 0.0;    ///< max |K(q) - A^T tau|, |A q - theta| of the last iterate
+  Eigen::VectorXd tau;    ///< module torques (N) [N m]: the generalized force A^T tau on the plant
+  Eigen::VectorXd q;      ///< the equilibrium in the model's coordinates [rad]
+  double residual = 0.0;  ///< max |K(q) - A^T tau|, |A q - theta| of the last iterate
   int iterations = 0;
   bool converged = false;
 };
@@ -79,7 +79,6 @@ struct SweepPoint {
 /// For the cosserat model the solve is the rod's shooting (models/cosserat.hpp), continued along
 /// the sweep; equilibrium.q is then empty and `twist` holds the modules' twists.
 std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& cables, const std::vector<double>& tensions,
-                                    const EquilibriumOptions& options = {},
-                                    const Eigen::Vector3d& tip_force = Eigen::Vector3d::Zero());
+                                    const EquilibriumOptions& options = {}, const Eigen::Vector3d& tip_force = Eigen::Vector3d::Zero());
 
 }  // namespace cdcr

@@ -29,9 +29,9 @@ TrackingMode parseTrackingMode(const std::string& name);
 
 /// The required actuation along a reference on the times `t` (rows).
 struct RequiredActuation {
-  Eigen::MatrixXd tau;  ///< samples x N: inverse dynamics [N m]
-  Eigen::MatrixXd F;    ///< samples x 2N: allocated tensions [N], >= pretension >= 0
-  Eigen::MatrixXd L;    ///< samples x 2N: cable lengths [m]
+  Eigen::MatrixXd tau;     ///< samples x N: inverse dynamics [N m]
+  Eigen::MatrixXd F;       ///< samples x 2N: allocated tensions [N], >= pretension >= 0
+  Eigen::MatrixXd L;       ///< samples x 2N: cable lengths [m]
   bool saturated = false;  ///< the allocation clipped at max_tension somewhere
 };
 RequiredActuation requiredActuation(const Robot& robot, const JointTrajectory& reference, const std::vector<double>& t,
@@ -63,13 +63,13 @@ Table trackingSeries(const TrackingScenario& scenario, const TrackingRun& run);
 
 /// Reductions of a tracking series.
 struct TrackingSummary {
-  double tip_rms_error = 0;   ///< sqrt(mean_t |tip - tip_d|^2) over the samples [m]
-  double tip_max_error = 0;   ///< [m]
-  double tip_final_error = 0; ///< at the last sample [m]
-  std::vector<double> joint_rms_error, joint_max_error;  ///< per module [rad]
-  double peak_tension = 0;          ///< applied, max over cables and samples [N]
-  double peak_required_tension = 0; ///< inverse dynamics, max over cables and samples [N]
-  double min_tension = 0;           ///< applied, min over cables and samples [N] (never < 0)
+  double tip_rms_error = 0;                                ///< sqrt(mean_t |tip - tip_d|^2) over the samples [m]
+  double tip_max_error = 0;                                ///< [m]
+  double tip_final_error = 0;                              ///< at the last sample [m]
+  std::vector<double> joint_rms_error, joint_max_error;    ///< per module [rad]
+  double peak_tension = 0;                                 ///< applied, max over cables and samples [N]
+  double peak_required_tension = 0;                        ///< inverse dynamics, max over cables and samples [N]
+  double min_tension = 0;                                  ///< applied, min over cables and samples [N] (never < 0)
   std::vector<double> cable_length_min, cable_length_max;  ///< per cable, actual [m]
 };
 TrackingSummary summarizeTracking(const TrackingScenario& scenario, const Table& series);

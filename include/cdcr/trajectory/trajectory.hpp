@@ -52,8 +52,7 @@ class JointTrajectory {
 
   /// theta_d(t), dtheta_d(t), ddtheta_d(t). Before the first knot and after the last the
   /// end angles are held with zero rates. Allocates nothing.
-  void evaluate(double t, Eigen::Ref<Eigen::VectorXd> theta, Eigen::Ref<Eigen::VectorXd> dtheta,
-                Eigen::Ref<Eigen::VectorXd> ddtheta) const;
+  void evaluate(double t, Eigen::Ref<Eigen::VectorXd> theta, Eigen::Ref<Eigen::VectorXd> dtheta, Eigen::Ref<Eigen::VectorXd> ddtheta) const;
 
  private:
   std::vector<double> t_;
@@ -66,18 +65,18 @@ JointTrajectory pointToPoint(const std::vector<double>& times, const Eigen::Matr
 
 /// How the IK went along a trajectory.
 struct TrajectoryIkReport {
-  int points = 0;            ///< IK solves (waypoints or knots)
-  double max_distance = 0;   ///< max |W (p(theta) - p*)| over them [m]
-  int nearest_points = 0;    ///< targets that were not reachable (the nearest point was used)
-  int not_converged = 0;     ///< solves that failed (the trajectory is then not built)
-  long iterations = 0;       ///< LM iterations in total
+  int points = 0;           ///< IK solves (waypoints or knots)
+  double max_distance = 0;  ///< max |W (p(theta) - p*)| over them [m]
+  int nearest_points = 0;   ///< targets that were not reachable (the nearest point was used)
+  int not_converged = 0;    ///< solves that failed (the trajectory is then not built)
+  long iterations = 0;      ///< LM iterations in total
 };
 
 /// pointToPoint through the IK answers of tip waypoints `tips` (rows x 3) [m]; the first
 /// waypoint is solved from zero with multi-start, each next one warm-started from the last.
 /// Throws std::invalid_argument naming the waypoint if an IK solve does not converge.
-JointTrajectory pointToPointTask(const Robot& robot, const std::vector<double>& times, const Eigen::MatrixX3d& tips,
-                                 const IkOptions& ik, TrajectoryIkReport* report = nullptr);
+JointTrajectory pointToPointTask(const Robot& robot, const std::vector<double>& times, const Eigen::MatrixX3d& tips, const IkOptions& ik,
+                                 TrajectoryIkReport* report = nullptr);
 
 /// A tip path p*(t) with its first two time derivatives [m, m/s, m/s^2], for t in [0, duration].
 struct TaskPath {
@@ -93,15 +92,15 @@ struct TaskPath {
 /// sigma(t): minimum-jerk 10 tau^3 - 15 tau^4 + 6 tau^5 (starts and stops at rest) or linear
 /// tau, tau = t / duration.
 struct PathShape {
-  std::string shape = "circle";  ///< circle, figure_eight, spiral
+  std::string shape = "circle";      ///< circle, figure_eight, spiral
   Eigen::Vector2d center{0.0, 0.0};  ///< [m]
-  double height = 0.0;          ///< z of the curve [m] (ignored with IK weight w_z = 0)
-  double radius = 0.02;         ///< [m], > 0
-  double radius_start = 0.0;    ///< spiral: radius at the start [m], >= 0
-  double turns = 1.0;           ///< revolutions (figure_eight: loops), > 0
-  double phase = 0.0;           ///< [rad]
-  double duration = 4.0;        ///< time to traverse [s], > 0
-  std::string timing = "min_jerk";  ///< min_jerk or linear
+  double height = 0.0;               ///< z of the curve [m] (ignored with IK weight w_z = 0)
+  double radius = 0.02;              ///< [m], > 0
+  double radius_start = 0.0;         ///< spiral: radius at the start [m], >= 0
+  double turns = 1.0;                ///< revolutions (figure_eight: loops), > 0
+  double phase = 0.0;                ///< [rad]
+  double duration = 4.0;             ///< time to traverse [s], > 0
+  std::string timing = "min_jerk";   ///< min_jerk or linear
   /// Throws std::invalid_argument naming the field as "trajectory.<field>".
   void validate() const;
 };

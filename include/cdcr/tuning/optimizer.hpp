@@ -34,11 +34,11 @@ bool usesBatchEvaluator(Algorithm a);
 /// pagmo::pso_gen's settings (defaults: pagmo's, Clerc's constriction variant 5 on an
 /// lbest ring of 4 neighbours).
 struct PsoOptions {
-  double omega = 0.7298;   ///< constriction coefficient / inertia weight [-]
-  double eta1 = 2.05;      ///< cognitive (own best) acceleration [-]
-  double eta2 = 2.05;      ///< social (neighbourhood best) acceleration [-]
-  double max_vel = 0.5;    ///< maximum velocity as a fraction of each box width [-]
-  unsigned variant = 5;    ///< 1..6 (pagmo)
+  double omega = 0.7298;            ///< constriction coefficient / inertia weight [-]
+  double eta1 = 2.05;               ///< cognitive (own best) acceleration [-]
+  double eta2 = 2.05;               ///< social (neighbourhood best) acceleration [-]
+  double max_vel = 0.5;             ///< maximum velocity as a fraction of each box width [-]
+  unsigned variant = 5;             ///< 1..6 (pagmo)
   unsigned neighbourhood = 2;       ///< 1 gbest, 2 lbest, 3 von Neumann, 4 adaptive random
   unsigned neighbourhood_size = 4;  ///< lbest in/out-degree
 };
@@ -130,7 +130,7 @@ struct OptimizeResult {
   long evaluations = 0;  ///< cost evaluations made
   int generations = 0;   ///< completed generations after the initial population
   StopReason stopped_by = StopReason::Generations;
-  double wall_time = 0;    ///< [s]
+  double wall_time = 0;  ///< [s]
 };
 
 /// Runs the algorithm; throws std::invalid_argument naming a bad option.

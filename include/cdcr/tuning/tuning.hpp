@@ -67,19 +67,18 @@ struct ScenarioOutcome {
   RunStatus status = RunStatus::Ok;  ///< Failed: an exception (message kept) or a non-finite cost
   std::string message;
   ControlMetrics metrics;
-  double cost = 0;     ///< J_s
-  double end_time = 0; ///< [s]
+  double cost = 0;      ///< J_s
+  double end_time = 0;  ///< [s]
 };
 
 struct CandidateOutcome {
   std::vector<ScenarioOutcome> scenarios;
-  double cost = 0;                  ///< J
-  std::vector<double> objectives;   ///< NSGA-II: one per objective name; else {J}
+  double cost = 0;                 ///< J
+  std::vector<double> objectives;  ///< NSGA-II: one per objective name; else {J}
 };
 
 /// The controller of `base` with the named parameters set to `values`.
-ControllerSpec withParameters(const ControllerSpec& base, const std::vector<FreeParameter>& parameters,
-                              const std::vector<double>& values);
+ControllerSpec withParameters(const ControllerSpec& base, const std::vector<FreeParameter>& parameters, const std::vector<double>& values);
 
 /// The values of the named parameters in `base`, the inverse of withParameters (a name
 /// shared by every module reads module 1's gain).
@@ -104,7 +103,7 @@ CandidateOutcome evaluateCandidate(const TuningSpec& spec, const std::vector<dou
 struct TuningResult {
   OptimizeResult run;
   std::vector<std::string> parameter_names;
-  CandidateOutcome best;  ///< the best candidate re-evaluated, with every scenario's metrics
+  CandidateOutcome best;        ///< the best candidate re-evaluated, with every scenario's metrics
   std::vector<double> start_x;  ///< the parameters' values in the scenario files (parameterValues)
   CandidateOutcome start;       ///< those values evaluated: the cost the tuning started from
   /// NSGA-II: every front member's outcome (same order as run.front_x).
