@@ -3,6 +3,7 @@
 BUILD      ?= build
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
+MUTATE_BUILD ?= build-mutate
 # make fuzz: seconds per target (one after another); FUZZ_TARGETS: a subset.
 FUZZ_TIME    ?= 600
 FUZZ_TARGETS ?= robot scenario comparison tuning track csv set
@@ -10,7 +11,7 @@ JOBS       ?= $(shell nproc)
 # ccache (when installed) shares compiled objects between checkouts at different paths.
 export CCACHE_BASEDIR ?= $(CURDIR)
 
-.PHONY: all deps build test test-release test-sanitize test-fuzz fuzz fuzz-build demo bench bench-tune format format-check format-changed tidy clean
+.PHONY: all deps build test test-release test-sanitize test-fuzz fuzz fuzz-build demo bench bench-tune format format-check format-changed tidy mutate clean
 
 all: build
 
@@ -96,5 +97,16 @@ format-changed: deps
 tidy: build
 	@bash scripts/tidy.sh $(BUILD) $(JOBS)
 
+# Mutation testing (scripts/mutate.py, tests/mutants.txt, docs/testing.md): every mutant of the
+# list planted in turn, rebuilt and the C++ suite run; a table of killed and surviving mutants.
+# Its own build folder (no unity batches, shared libraries: a mutant recompiles one file and
+# relinks one library). It edits the sources while it runs and restores them: run it in a
+# checkout you are not editing. MUTANTS='pcc.*,cosserat.*' runs a subset.
+MUTANTS ?= *
+mutate: deps
+	@cmake -S . -B $(MUTATE_BUILD) -DCMAKE_BUILD_TYPE=Release -DCDCR_UNITY_BUILD=OFF -DBUILD_SHARED_LIBS=ON \
+	  -DCDCR_BUILD_TESTS=ON -DCDCR_BUILD_BENCHMARKS=OFF -DCDCR_BUILD_PYTHON=OFF >/dev/null
+	@/usr/bin/python3 scripts/mutate.py --build $(MUTATE_BUILD) --jobs $(JOBS) --only '$(MUTANTS)'
+
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD) $(MUTATE_BUILD)
