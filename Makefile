@@ -22,11 +22,12 @@ build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DCDCR_BUILD_TESTS=ON -DCDCR_BUILD_BENCHMARKS=ON >/dev/null
 	@cmake --build $(BUILD) -j$(JOBS)
 
-# All tests: the optimised build, then the same suite under AddressSanitizer + UBSan
+# All tests: the format check of every C++ file, the optimised build and its suite, clang-tidy
+# on the library and the command line, then the same suite under AddressSanitizer + UBSan
 # (-g1: line tables, so every report names file and line, at less compile time than -g); both
-# replay every fuzz seed and stored finding. The libFuzzer runs (`make test-fuzz`, clang) and
-# `make format-check` / `make tidy` are separate: docs/cli.md, "Fuzzing"; docs/testing.md.
-test: test-release test-sanitize
+# suites replay every fuzz seed and stored finding. The libFuzzer runs (`make test-fuzz`,
+# clang) are separate: docs/cli.md, "Fuzzing"; docs/testing.md.
+test: format-check test-release tidy test-sanitize
 
 test-release: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)

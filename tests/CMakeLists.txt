@@ -61,7 +61,8 @@ if(CDCR_UNITY_BUILD)
                               simulation/closed_loop_models_test.cpp io/hardening_test.cpp cli/cli_hardening_test.cpp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
-target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main nlohmann_json::nlohmann_json)
+# The tests read and write YAML and JSON themselves: linked directly, as a shared cdcr_io keeps them private.
+target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(cdcr_tests PRIVATE CDCR_CLI_PATH="$<TARGET_FILE:cdcr_cli>"
                                              CDCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cdcr_tests cdcr_cli)

@@ -42,7 +42,7 @@ int runEval(const EvalOptions& o) {
   // --q and --qd: the model's own coordinates, or (for a resolved model) the module angles of
   // the pose in which every module is one arc.
   const auto state = [&](const char* flag, const std::string& text, bool rates) -> Eigen::VectorXd {
-    const Eigen::VectorXd v = parseList(flag, text);
+    Eigen::VectorXd v = parseList(flag, text);
     if (v.size() == n) return v;
     if (v.size() == N) return rates ? plant->ratesOf(v) : plant->coordinatesOf(v);
     throw UsageError(n == N ? fmt::format("{}: expected {} values (one per module), got {}", flag, N, v.size())

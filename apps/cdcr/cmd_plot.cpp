@@ -33,6 +33,7 @@ int runPlot(const PlotOptions& o) {
   if (!o.robot.empty()) args.insert(args.end(), {"--robot", o.robot});
   if (!o.window.empty()) args.insert(args.end(), {"--window", o.window});
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   std::cout.flush();

@@ -28,6 +28,7 @@ Command addTuneLauncher(CLI::App& app) {
             std::vector<std::string> args = {app.get_name(), "tune"};
             for (const std::string& a : sub->remaining()) args.push_back(a);
             std::vector<char*> argv;
+            argv.reserve(args.size() + 1);
             for (std::string& a : args) argv.push_back(a.data());
             argv.push_back(nullptr);
             std::cout.flush();

@@ -29,6 +29,7 @@ int runView(const ViewOptions& o) {
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
   if (!o.max_frames.empty()) args.insert(args.end(), {"--max-frames", o.max_frames});
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   std::cout.flush();

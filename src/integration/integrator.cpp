@@ -525,7 +525,7 @@ Integrator::Integrator(const OdeSystem& system, const IntegratorOptions& options
 Integrator::~Integrator() = default;
 
 IntegrationResult integrate(const OdeSystem& system, const Eigen::VectorXd& x0, const std::vector<double>& times,
-                            const IntegratorOptions& options, const Observer& observer, std::vector<double> breakpoints) {
+                            const IntegratorOptions& options, const Observer& observer, const std::vector<double>& breakpoints) {
   Integrator integrator(system, options);
   return integrator.run(x0, times, observer, breakpoints);
 }

@@ -92,12 +92,10 @@ std::size_t invalidUtf8(std::string_view s) {
       len = 2;
     else if (c == 0xE0)
       len = 3, lo = 0xA0;
-    else if (c >= 0xE1 && c <= 0xEC)
+    else if ((c >= 0xE1 && c <= 0xEC) || (c >= 0xEE && c <= 0xEF))
       len = 3;
     else if (c == 0xED)
       len = 3, hi = 0x9F;  // no surrogates
-    else if (c >= 0xEE && c <= 0xEF)
-      len = 3;
     else if (c == 0xF0)
       len = 4, lo = 0x90;
     else if (c >= 0xF1 && c <= 0xF3)

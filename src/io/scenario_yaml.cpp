@@ -335,6 +335,7 @@ ClosedLoopScenario parseClosedLoop(const Ctx& ctx, const YAML::Node& root, const
     // The set-point of Fig. 15: the static equilibrium that constant tensions produce.
     rejectUnknownKeys(ctx, eqn, "reference.equilibrium_of", [&] {
       std::vector<std::string> names;
+      names.reserve(static_cast<std::size_t>(plant.robot.ncables()));
       for (int i = 0; i < plant.robot.ncables(); ++i) names.push_back(cableName(i));
       return names;
     }());

@@ -57,7 +57,7 @@ Eigen::Vector3d tipJacobian(const Robot& robot, Data& data, Eigen::Ref<const Eig
   forwardKinematics(robot, data, q);
   const int n = robot.nq();
   if (J.cols() != n) throw std::invalid_argument(fmt::format("tipJacobian: J has {} columns, expected {}", J.cols(), n));
-  const Eigen::Vector3d p = data.tip_position[n - 1];
+  Eigen::Vector3d p = data.tip_position[n - 1];
   // A point carried by the last module moves with module j as with a joint of twist
   // (w_j, u_j) at module j's tip (as the centre-of-mass Jacobians, kinematics.cpp).
   for (int j = 0; j + 1 < n; ++j) J.col(j) = data.tip_column[j] + data.axis[j].cross(p - data.tip_position[j]);

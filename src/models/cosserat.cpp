@@ -46,6 +46,38 @@ struct State {
   }
 };
 
+// One classical Runge-Kutta step of length h from y; the rates are evaluated at the grid
+// points row (the start), row + 1 (the half step) and row + 2 (the end).
+template <class Rates>
+void rk4Step(const Rates& rates, int module, State& y, double h, int row) {
+  const State k1 = rates(module, y, row);
+  State y2 = y;
+  y2 += k1.scaled(0.5 * h);
+  const State k2 = rates(module, y2, row + 1);
+  State y3 = y;
+  y3 += k2.scaled(0.5 * h);
+  const State k3 = rates(module, y3, row + 1);
+  State y4 = y;
+  y4 += k3.scaled(h);
+  const State k4 = rates(module, y4, row + 2);
+  State inc = k1;
+  inc += k2.scaled(2.0);
+  inc += k3.scaled(2.0);
+  inc += k4;
+  y += inc.scaled(h / 6.0);
+}
+
+// Keeps the frame orthonormal (RK4 drifts by O(h^5) per step): Gram-Schmidt from the
+// tangent, which the drift moves by as little as the other axes.
+void reorthonormalise(Matrix3d& R) {
+  const Vector3d z = R.col(2).normalized();
+  Vector3d x = R.col(0) - z.dot(R.col(0)) * z;
+  x.normalize();
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+}
+
 }  // namespace
 
 CosseratSection stripSection(const Module& m, double width, double thickness, double poisson) {
@@ -87,6 +119,7 @@ CosseratRod::CosseratRod(const Robot& robot, std::vector<CosseratSection> sectio
     const double sheets_mass = sh.count * sh.mass;
     mu_.push_back((mk.mass - sheets_mass) / mk.length);
     std::vector<double> at;
+    at.reserve(static_cast<std::size_t>(sh.count));
     for (int i = 0; i < sh.count; ++i)
       at.push_back(sh.positions.empty() ? mk.length * (i + 1) / sh.count : sh.positions[static_cast<std::size_t>(i)]);
     double s = 0.0;
@@ -205,22 +238,8 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
   for (const Interval& iv : intervals_) {
     const double h = (iv.s1 - iv.s0) / iv.steps;
     for (int i = 0; i < iv.steps; ++i) {
-      const State k1 = rates(iv.module, y, row);
-      State y2 = y;
-      y2 += k1.scaled(0.5 * h);
-      const State k2 = rates(iv.module, y2, row + 1);
-      State y3 = y;
-      y3 += k2.scaled(0.5 * h);
-      const State k3 = rates(iv.module, y3, row + 1);
-      State y4 = y;
-      y4 += k3.scaled(h);
-      const State k4 = rates(iv.module, y4, row + 2);
+      rk4Step(rates, iv.module, y, h, row);
       row += 2;
-      State inc = k1;
-      inc += k2.scaled(2.0);
-      inc += k3.scaled(2.0);
-      inc += k4;
-      y += inc.scaled(h / 6.0);
       if (out) {
         out->s.push_back(iv.s0 + (i + 1) * h);
         out->module.push_back(iv.module);
@@ -232,16 +251,7 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
     y.n -= iv.weight_at_end * g;
     if (out) out->twist[iv.module] += y.twist;
     y.twist = 0.0;
-    // Keep the frame orthonormal (RK4 drifts by O(h^5) per step): Gram-Schmidt from the
-    // tangent, which the drift moves by as little as the other axes.
-    {
-      Vector3d z = y.R.col(2).normalized();
-      Vector3d x = y.R.col(0) - z.dot(y.R.col(0)) * z;
-      x.normalize();
-      y.R.col(0) = x;
-      y.R.col(1) = z.cross(x);
-      y.R.col(2) = z;
-    }
+    reorthonormalise(y.R);
   }
   if (out && !intervals_.empty()) tensions(intervals_.back().module, y, row);  // the tip, from the accepted state
   return y.m;

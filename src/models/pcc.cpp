@@ -204,7 +204,7 @@ void pccBackbonePoint(const PccModel& model, const PccData& d, Eigen::Ref<const 
   // The segments of a module are equally long: s falls in segment first + floor(s / h).
   const double h = model.segments()[static_cast<std::size_t>(first)].length;
   const int i = std::clamp(static_cast<int>(std::floor(s / h)), 0, n - 1);
-  const auto js = static_cast<std::size_t>(first + i);
+  const auto js = static_cast<std::size_t>(first) + static_cast<std::size_t>(i);
   const double sigma = std::clamp((s - i * h) / h, 0.0, 1.0), al = sigma * q(first + i);
   const double sal = std::sin(al), cal = std::cos(al);
   const arc::ArcFunctions ab = arc::arcFunctions(al, sal, cal);

@@ -189,8 +189,10 @@ struct Shared {
         if (generation > 0) {
           left = (b.generations - generation) * mean_generation_time;
           if (b.wall_time > 0) left = std::min(left, std::max(0.0, b.wall_time - now));
-          if (b.evaluations > 0)
-            left = std::min(left, static_cast<double>((b.evaluations - evaluations) / population()) * mean_generation_time);
+          if (b.evaluations > 0) {
+            const auto generations_left = (b.evaluations - evaluations) / population();  // whole generations
+            left = std::min(left, static_cast<double>(generations_left) * mean_generation_time);
+          }
         }
         options->on_generation(r, left);
       }

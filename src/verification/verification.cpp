@@ -129,8 +129,10 @@ std::vector<double> restFrequencies(const Robot& robot) {
   return f;
 }
 
-std::vector<Check> runAll(bool quick) {
-  std::vector<Check> out;
+namespace {
+
+// The cases of runAll, in its order; each appends its checks to `out`.
+void cantileverChecks(std::vector<Check>& out, bool quick) {
   const Robot base = uniformModule(ModelType::cc, 1);
   const Module& mod = base.modules[0];
   const double l = mod.length, EI = mod.bending_stiffness, mu = mod.mass / mod.length;
@@ -157,6 +159,12 @@ std::vector<Check> runAll(bool quick) {
                               relativeError(f[static_cast<std::size_t>(r)], ref[static_cast<std::size_t>(r)]), tol, "Hz"));
     }
   }
+}
+
+void tipMomentChecks(std::vector<Check>& out) {
+  const Robot base = uniformModule(ModelType::cc, 1);
+  const Module& mod = base.modules[0];
+  const double l = mod.length, EI = mod.bending_stiffness;
 
   // 2. Pure tip moment without gravity: theta = M l / (E I) exactly, at every resolution. The
   // moment is the cable pair's: a tension F on cable (1, 1) is the moment (d/2) F.
@@ -175,6 +183,12 @@ std::vector<Check> runAll(bool quick) {
     out.push_back(makeCheck("tip_moment.theta", ModelType::pcc, n, theta, exact, relativeError(theta, exact), 1e-12, "rad"));
     if (!eq.converged) out.back().passed = false;
   }
+}
+
+void elasticaChecks(std::vector<Check>& out, bool quick) {
+  const Robot base = uniformModule(ModelType::cc, 1);
+  const Module& mod = base.modules[0];
+  const double l = mod.length, EI = mod.bending_stiffness;
 
   // 3. Elastica under a dead tip force perpendicular to the axis (no gravity).
   const std::vector<double> alphas = quick ? std::vector<double>{0.25, 2.5} : std::vector<double>{0.25, 1.0, 2.5, 5.0, 10.0};
@@ -201,6 +215,12 @@ std::vector<Check> runAll(bool quick) {
       out.push_back(c);
     }
   }
+}
+
+void greenhillChecks(std::vector<Check>& out, bool quick) {
+  const Robot base = uniformModule(ModelType::cc, 1);
+  const Module& mod = base.modules[0];
+  const double l = mod.length, EI = mod.bending_stiffness, mu = mod.mass / mod.length;
 
   // 4. Greenhill: the upright heavy column buckles at w l^3 / (E I) = 7.837.
   const double lambda = greenhillCriticalLoad();
@@ -221,6 +241,12 @@ std::vector<Check> runAll(bool quick) {
     out.push_back(
         makeCheck("greenhill.load", ModelType::pcc, n, load, lambda, relativeError(load, lambda), n == ng.back() ? 5e-3 : 0.0, "-"));
   }
+}
+
+void cosseratChecks(std::vector<Check>& out, bool quick) {
+  const Robot base = uniformModule(ModelType::cc, 1);
+  const Module& mod = base.modules[0];
+  const double l = mod.length, EI = mod.bending_stiffness;
 
   // 5. The Cosserat rod's statics (its resolution: Runge-Kutta steps per module), with the
   // paper's strip (26 x 0.6 mm, Poisson's ratio 0.3).
@@ -267,6 +293,17 @@ std::vector<Check> runAll(bool quick) {
     cosserat("friction.unloading.theta", std::abs(down.theta[0]), th_down, relativeError(std::abs(down.theta[0]), th_down),
              down.converged ? 1e-8 : 0.0, "rad");
   }
+}
+
+}  // namespace
+
+std::vector<Check> runAll(bool quick) {
+  std::vector<Check> out;
+  cantileverChecks(out, quick);
+  tipMomentChecks(out);
+  elasticaChecks(out, quick);
+  greenhillChecks(out, quick);
+  cosseratChecks(out, quick);
   return out;
 }
 

@@ -93,7 +93,7 @@ using Observer = std::function<void(std::size_t, double, const Eigen::VectorXd&)
 IntegrationResult integrate(const OdeSystem& system, const Eigen::VectorXd& x0, const std::vector<double>& times,
                             const IntegratorOptions& options,
                             const std::function<void(std::size_t, double, const Eigen::VectorXd&)>& observer,
-                            std::vector<double> breakpoints = {});
+                            const std::vector<double>& breakpoints = {});
 
 /// integrate() as an object that keeps its stepper and buffers from one run to the next, for
 /// callers that integrate one system over many short intervals (the sampled closed loop
