@@ -491,7 +491,13 @@ struct Integrator::Steppers {
   // The controller is held outside the dense-output stepper (odeint takes it by reference
   // wrapper) so that its step-size memory can be reset at the start of every segment.
   using RosenbrockController = ResettableRosenbrockController<odeint::rosenbrock4<double, RodasCoefficients>>;
-  using Rosenbrock = odeint::rosenbrock4_dense_output<std::reference_wrapper<RosenbrockController>>;
+  // odeint's dense Rosenbrock stepper over a reference to the controller. Derived, so that it
+  // has no default constructor: std::optional's traits (in clang's reading) would otherwise
+  // instantiate the base's default argument, a default-constructed std::reference_wrapper.
+  struct Rosenbrock : odeint::rosenbrock4_dense_output<std::reference_wrapper<RosenbrockController>> {
+    explicit Rosenbrock(std::reference_wrapper<RosenbrockController> c)
+        : odeint::rosenbrock4_dense_output<std::reference_wrapper<RosenbrockController>>(c) {}
+  };
   using BulirschStoer = odeint::bulirsch_stoer_dense_out<std::vector<double>>;
 
   Steppers(const OdeSystem& system, const IntegratorOptions& o)

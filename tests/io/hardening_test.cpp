@@ -224,7 +224,8 @@ TEST(OutputFolders, UnusableOnesAreRefusedBeforeAnything) {
                                                        {foreign, "holds files cdcr did not write"},
                                                        {file + "/sub", "is a file, not a folder"}};
   for (const auto& [path, why] : cases) {
-    const std::string msg = rejection([&] { io::OutputDir out("--out", path); });
+    const std::string& where = path;  // a structured binding is not captured by clang 14
+    const std::string msg = rejection([&] { io::OutputDir out("--out", where); });
     EXPECT_TRUE(contains(msg, why)) << "'" << path << "': " << msg;
   }
   EXPECT_EQ(io::readInputFile(foreign + "/notes.txt", "file"), "mine");  // untouched
@@ -335,7 +336,10 @@ TEST(Limits, EveryUnboundedLoopOrBufferHasAKeyedLimit) {
       {{"controller.sample_time=1e-12"},
        "controller.sample_time: 1e-12 s over 2 s: the number of controller samples is 2e+12, above the limit of 1e+08"},
       {{"integrator.max_steps=9000000000000"}, "integrator.max_steps: the step budget is 9e+12, above the limit of 1e+09"}};
-  for (const auto& [set, message] : cases) EXPECT_TRUE(contains(rejection([&] { io::loadScenario(f, set); }), message)) << set[0];
+  for (const auto& [set, message] : cases) {
+    const std::vector<std::string>& overrides = set;  // a structured binding is not captured by clang 14
+    EXPECT_TRUE(contains(rejection([&] { io::loadScenario(f, overrides); }), message)) << set[0];
+  }
   const std::string t = kPaper + "track_spatial.yaml";
   EXPECT_TRUE(contains(rejection([&] { io::loadTrackFile(t, {"trajectory.knot_spacing=1e-9"}); }),
                        "trajectory.knot_spacing: 1e-09 s over 4 s: the number of IK knots is 4e+09"));
