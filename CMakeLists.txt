@@ -124,8 +124,27 @@ add_library(cdcr_io
   src/io/input_file.cpp
   src/io/number.cpp
   src/io/output_dir.cpp
+  src/io/provenance.cpp
+  src/io/rerun.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp
 )
-target_link_libraries(cdcr_io PUBLIC cdcr_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(cdcr_io PUBLIC cdcr_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers)
+# provenance.json's build facts: the source revision (and whether the tree had changes) at
+# every build, into one generated file compiled alone, so that a new commit rebuilds only it.
+if(NOT CMAKE_BUILD_TYPE)
+  set(cdcr_build_type "none")
+else()
+  set(cdcr_build_type "${CMAKE_BUILD_TYPE}")
+endif()
+add_custom_target(cdcr_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp
+          -DVERSION=${PROJECT_VERSION} "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -DBUILD_TYPE=${cdcr_build_type} -DYAML_CPP_VERSION=${yaml-cpp_VERSION} -DPAGMO_VERSION=${Pagmo_VERSION}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp
+  COMMENT "cdcr: source revision for provenance.json" VERBATIM)
+add_dependencies(cdcr_io cdcr_build_info)
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp PROPERTIES GENERATED ON SKIP_UNITY_BUILD_INCLUSION ON)
 
 # cdcr::tuning: controller tuning on pagmo2 and TBB, with its files.
 add_library(cdcr_tuning
@@ -181,6 +200,7 @@ add_executable(cdcr_cli
   apps/cdcr/signals.cpp
   apps/cdcr/cmd_verify.cpp
   apps/cdcr/cmd_view.cpp
+  apps/cdcr/cmd_rerun.cpp
 )
 set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
 if(CDCR_UNITY_BUILD)

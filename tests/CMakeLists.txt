@@ -52,6 +52,8 @@ add_executable(cdcr_tests
   cli/cli_model_hardening_test.cpp
   io/geometry_json_test.cpp
   control/sampled_fopid_test.cpp
+  cli/cli_provenance_test.cpp
+  io/provenance_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(CDCR_UNITY_BUILD)

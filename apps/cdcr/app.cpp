@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "signals.hpp"
 #include "cdcr/errors.hpp"
+#include "cdcr/io/provenance.hpp"
 
 namespace cdcr::cli {
 
@@ -29,7 +30,8 @@ int runApp(CLI::App& app, const std::vector<Command>& commands, int argc, char**
     for (const Command& c : commands)
       if (c.app->parsed()) {
         rejectEmptyValues(*c.app);
-        armStop(c.app->get_name());  // tune, compare, track stop cleanly; the others end at a signal
+        io::beginRun(argc, argv, c.app->get_name());  // provenance.json of the folder it writes
+        armStop(c.app->get_name());                   // tune, compare, track stop cleanly; the others end at a signal
         return c.run();
       }
   } catch (const UsageError& e) {

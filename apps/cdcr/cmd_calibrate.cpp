@@ -8,6 +8,7 @@
 #include "cdcr/calibration/calibration.hpp"
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/output_dir.hpp"
+#include "cdcr/io/provenance.hpp"
 #include "cdcr/io/robot_yaml.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -65,6 +66,8 @@ std::vector<std::string> splitNames(const std::string& s) {
 int runCalibrate(const CalibrateOptions& o) {
   const Robot robot = o.robot.load();
   const std::vector<TipMeasurement> data = readBench(o.data, robot);
+  io::currentRun().inputs = io::resolvedRobotInputs(
+      robot, {{"data.csv", o.data}}, {"calibrate", "--robot", "inputs/robot.yaml", "--data", "inputs/data.csv", "--fit", o.fit});
   io::OutputDir out("--out", o.out);  // checked and prepared before the fit
   CalibrationResult r;
   try {

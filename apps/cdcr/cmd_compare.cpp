@@ -9,6 +9,7 @@
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/geometry_json.hpp"
 #include "cdcr/io/output_dir.hpp"
+#include "cdcr/io/provenance.hpp"
 #include "cdcr/io/results.hpp"
 #include "cli_util.hpp"
 #include "signals.hpp"
@@ -25,6 +26,7 @@ int runCompare(const CompareOptions& o) {
   ComparisonStudy study;
   try {
     study = io::loadComparisonFile(o.file);
+    io::currentRun().inputs = io::resolvedComparisonInputs(o.file);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }

@@ -8,6 +8,7 @@
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/geometry_json.hpp"
 #include "cdcr/io/output_dir.hpp"
+#include "cdcr/io/provenance.hpp"
 #include "cdcr/io/results.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "cli_util.hpp"
@@ -45,6 +46,7 @@ int runSimulate(const SimulateOptions& o) {
   io::ScenarioFile file;
   try {
     file = io::loadScenario(o.scenario, overrides);
+    io::currentRun().inputs = io::resolvedScenarioInputs("simulate", o.scenario, overrides, file.plant.robot);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }

@@ -9,6 +9,7 @@
 #include "cdcr/io/status.hpp"
 #include "cdcr/io/geometry_json.hpp"
 #include "cdcr/io/output_dir.hpp"
+#include "cdcr/io/provenance.hpp"
 #include "cdcr/statics/equilibrium.hpp"
 #include "cdcr/plant/plant.hpp"
 #include "cli_util.hpp"
@@ -72,6 +73,10 @@ int runStatic(const StaticOptions& o) {
     if (f.size() != 3) throw UsageError(fmt::format("--tip-force: expected FX,FY,FZ [N], got '{}'", o.tip_force));
     tip_force = f;
   }
+  std::vector<std::string> rerun = {"static", "--robot", "inputs/robot.yaml"};
+  if (!o.cables.empty()) rerun.insert(rerun.end(), {"--cables", o.cables, "--tension", o.tension});
+  if (!o.tip_force.empty()) rerun.insert(rerun.end(), {"--tip-force", o.tip_force});
+  io::currentRun().inputs = io::resolvedRobotInputs(robot, {}, rerun);
   io::OutputDir out("--out", o.out);  // checked and prepared before the sweep
   const std::vector<SweepPoint> sweep = staticSweep(robot, cables, tensions, {}, tip_force);
 

@@ -9,6 +9,7 @@
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/geometry_json.hpp"
 #include "cdcr/io/output_dir.hpp"
+#include "cdcr/io/provenance.hpp"
 #include "cdcr/io/track_file.hpp"
 #include "cli_util.hpp"
 #include "signals.hpp"
@@ -27,6 +28,9 @@ int runTrack(const TrackOptions& o) {
   io::TrackFile f;
   try {
     f = io::loadTrackFile(o.file, o.sets);
+    io::currentRun().inputs =
+        io::resolvedScenarioInputs("track", o.file, o.sets, f.scenario.plant.robot,
+                                   o.workspace ? std::vector<std::string>{"--workspace"} : std::vector<std::string>{});
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }

@@ -9,6 +9,7 @@
 
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/output_dir.hpp"
+#include "cdcr/io/provenance.hpp"
 #include "cdcr/io/status.hpp"
 #include "cdcr/io/tuning_yaml.hpp"
 #include "cli_util.hpp"
@@ -38,12 +39,15 @@ int runTune(const TuneOptions& o) {
   io::TuningFile file;
   try {
     file = io::loadTuningFile(o.file, overrides);
+    io::currentRun().inputs = io::resolvedTuningInputs(o.file, overrides);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
   io::OutputDir out("--out", o.out);  // checked and prepared before the optimisation
   const tuning::TuningSpec& spec = file.spec;
   const int threads = spec.threads > 0 ? spec.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  io::currentRun().threads = threads;
+  io::currentRun().seeds = {{"seed", spec.seed}};
   const bool tty = isatty(STDERR_FILENO) == 1;
   std::cerr << fmt::format("cdcr tune: {} ({}, population {}, {} generations, {} scenarios, {} parameters, seed {}, {} threads)\n",
                            spec.name, tuning::algorithmName(spec.algorithm.kind), spec.algorithm.population, spec.budget.generations,

@@ -1,4 +1,5 @@
 #include "cdcr/io/output_dir.hpp"
+#include "cdcr/io/provenance.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -209,8 +210,11 @@ OutputDir::~OutputDir() {
   for (auto c = created_.rbegin(); c != created_.rend(); ++c) fs::remove(*c, ec);  // only if still empty
 }
 
-void OutputDir::commit(const std::vector<std::pair<std::string, std::string>>& files) {
+void OutputDir::commit(const std::vector<std::pair<std::string, std::string>>& results) {
   if (committed_) throw std::logic_error("OutputDir::commit: called twice");
+  // The run's provenance (inputs/, provenance.json) goes into the same atomic swap.
+  std::vector<std::pair<std::string, std::string>> files = results;
+  for (auto& f : provenanceFiles()) files.push_back(std::move(f));
   std::set<std::string> seen;
   std::string listing;
   for (const auto& [rel, content] : files) {

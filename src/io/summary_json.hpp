@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "cdcr/control/controller.hpp"
+#include "cdcr/io/provenance.hpp"
 #include "cdcr/simulation/metrics.hpp"
 #include "cdcr/simulation/simulate.hpp"
 
@@ -19,7 +20,7 @@ using ojson = nlohmann::ordered_json;
 inline void putRunStatus(ojson& j, const Scenario& sc, const IntegrationResult& ig) {
   const bool diverged = ig.status == IntegrationStatus::Diverged;
   j["scenario"] = sc.name;
-  j["robot"] = sc.robot.name;
+  j["robot"] = robotLabel(sc.robot);  // "<preset> (modified)" for a changed preset
   j["status"] = ig.status == IntegrationStatus::Ok ? "ok" : diverged ? "diverged" : "interrupted";
   j["diverged_at"] = diverged ? ojson(ig.end_time) : ojson(nullptr);
   j["message"] = ig.message;

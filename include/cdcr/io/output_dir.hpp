@@ -45,8 +45,9 @@ class OutputDir {
 
   /// Writes every (relative path, content) pair into the staging folder, each file synced to
   /// disk, then the marker, then swaps the staging folder into place. Relative paths use '/'
-  /// and every component must pass checkPathName. Throws std::runtime_error on failure (DIR is
-  /// then unchanged).
+  /// and every component must pass checkPathName. When the process's run record is active
+  /// (io::beginRun, provenance.hpp), its inputs/ and provenance.json are written with them.
+  /// Throws std::runtime_error on failure (DIR is then unchanged).
   void commit(const std::vector<std::pair<std::string, std::string>>& files);
 
   /// The checks of the constructor that need nothing created (for a folder another program

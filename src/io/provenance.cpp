@@ -1,0 +1,226 @@
+// provenance.json and inputs/ of a run folder (docs/cli.md, "Provenance").
+#include "cdcr/io/provenance.hpp"
+
+#include <Eigen/Core>
+#include <boost/version.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "cdcr/io/robot_yaml.hpp"
+#include "cdcr/io/scenario_yaml.hpp"
+#include "cdcr/model/presets.hpp"
+#include "yaml_util.hpp"
+
+namespace cdcr::io {
+
+namespace fs = std::filesystem;
+using namespace detail;
+
+namespace {
+
+std::string isoUtc(std::chrono::system_clock::time_point t) {
+  const auto since = t.time_since_epoch();
+  const std::time_t secs = std::chrono::duration_cast<std::chrono::seconds>(since).count();
+  const long ms = static_cast<long>(std::chrono::duration_cast<std::chrono::milliseconds>(since).count() % 1000);
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  return fmt::format("{}.{:03d}Z", buf, ms);
+}
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon == std::string::npos) break;
+      const auto first = line.find_first_not_of(" \t", colon + 1);
+      return first == std::string::npos ? "" : line.substr(first);
+    }
+  return "unknown";
+}
+
+std::string emit(const YAML::Node& root, const std::string& header) {
+  YAML::Emitter em;
+  em.SetDoublePrecision(17);
+  em << root;
+  return header + em.c_str() + "\n";
+}
+
+// The scenario or tracking file at `path` as run: `overrides` applied, the robot as the file
+// `robot_file` (beside it), CSV files copied beside it as <stem>.<what>.csv, the name explicit.
+// Adds the files to `out` under `folder` and returns the file's text.
+std::string resolveScenario(const std::string& path, const std::vector<std::string>& overrides, const Robot& robot,
+                            const std::string& folder, const std::string& stem, const std::string& robot_file, ResolvedInputs& out) {
+  YAML::Node root = loadDocument(readTextFile(path, "scenario file"), path, "scenario file");
+  for (const std::string& o : overrides) applyOverride(root, o);
+  const std::string base = fs::path(path).parent_path().string();
+  if (!root["name"]) root["name"] = fs::path(path).stem().string();  // the default, written out
+  YAML::Node r(YAML::NodeType::Map);
+  r["file"] = robot_file;
+  root["robot"] = r;
+  out.files.push_back({folder + robot_file, robotToYaml(robot)});
+  if (YAML::Node in = root["inputs"]; in && in.IsSequence())
+    for (std::size_t i = 0; i < in.size(); ++i)
+      if (in[i].IsMap() && in[i]["file"] && in[i]["file"].IsScalar()) {
+        const std::string copy = fmt::format("{}.input{}.csv", stem, i);
+        out.files.push_back({folder + copy, readInputFile(resolvePath(base, in[i]["file"].Scalar()), "CSV file")});
+        in[i]["file"] = copy;
+      }
+  if (YAML::Node tr = root["trajectory"]; tr && tr.IsMap() && tr["file"] && tr["file"].IsScalar()) {
+    const std::string copy = stem + ".trajectory.csv";
+    out.files.push_back({folder + copy, readInputFile(resolvePath(base, tr["file"].Scalar()), "CSV file")});
+    tr["file"] = copy;
+  }
+  return emit(root, "# As run by cdcr: overrides applied, the name written out, the robot and CSV files copied beside it.\n");
+}
+
+// The scenario files of a comparison or tuning, each resolved under scenarios/: returns
+// their names relative to the top file.
+std::string nestedScenario(const std::string& file, std::size_t k, ResolvedInputs& out) {
+  const ScenarioFile loaded = loadScenario(file);
+  // <k>-<stem>; a file already so named (inputs/ being resolved again) keeps its name.
+  const std::string prefix = fmt::format("{}-", k + 1), own = fs::path(file).stem().string();
+  const std::string stem = own.rfind(prefix, 0) == 0 ? own : prefix + own;
+  const std::string text = resolveScenario(file, {}, loaded.plant.robot, "scenarios/", stem, stem + ".robot.yaml", out);
+  out.files.push_back({"scenarios/" + stem + ".yaml", text});
+  return "scenarios/" + stem + ".yaml";
+}
+
+}  // namespace
+
+RunRecord& currentRun() {
+  static RunRecord record;
+  return record;
+}
+
+void beginRun(int argc, const char* const* argv, const std::string& command) {
+  RunRecord& r = currentRun();
+  r = RunRecord{};
+  r.active = true;
+  r.command = command;
+  for (int i = 0; i < argc; ++i) r.argv.emplace_back(argv[i]);
+  std::error_code ec;
+  r.working_directory = fs::current_path(ec).string();
+  r.start = std::chrono::system_clock::now();
+  r.start_steady = std::chrono::steady_clock::now();
+}
+
+std::string provenanceJson(const RunRecord& r) {
+  const auto end = std::chrono::system_clock::now();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start_steady).count();
+  const BuildInfo b = buildInfo();
+  nlohmann::ordered_json j;
+  j["cdcr"] = {{"version", b.version}, {"revision", b.revision}, {"dirty", b.dirty}};
+  j["command"] = r.command;
+  j["argv"] = r.argv;
+  j["working_directory"] = r.working_directory;
+  j["start_time"] = isoUtc(r.start);
+  j["end_time"] = isoUtc(end);
+  j["wall_time"] = wall;
+  j["threads"] = r.threads;
+  nlohmann::ordered_json seeds = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : r.seeds) seeds[name] = value;
+  j["seeds"] = seeds;
+  j["host"] = {{"cpu_model", cpuModel()}, {"cores", std::max(1u, std::thread::hardware_concurrency())}};
+  char host[256] = {0};
+  if (::gethostname(host, sizeof host - 1) == 0) j["host"]["name"] = std::string(host);
+  j["build"] = {{"compiler", b.compiler}, {"build_type", b.build_type}};
+  nlohmann::ordered_json libs = {
+      {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+      {"boost", fmt::format("{}.{}.{}", BOOST_VERSION / 100000, BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100)},
+      {"yaml-cpp", b.yaml_cpp},
+      {"fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100)},
+      {"nlohmann-json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR, NLOHMANN_JSON_VERSION_PATCH)}};
+  if (r.command == "tune") libs["pagmo"] = b.pagmo;
+  j["libraries"] = libs;
+  nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
+  for (const auto& f : r.inputs.files) inputs.push_back("inputs/" + f.first);
+  j["inputs"] = inputs;
+  j["rerun"] = r.inputs.rerun;
+  return j.dump(2) + "\n";
+}
+
+std::vector<std::pair<std::string, std::string>> provenanceFiles() {
+  const RunRecord& r = currentRun();
+  if (!r.active) return {};
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const auto& [name, content] : r.inputs.files) files.push_back({"inputs/" + name, content});
+  files.push_back({"provenance.json", provenanceJson(r)});
+  return files;
+}
+
+ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::string& path, const std::vector<std::string>& overrides,
+                                      const Robot& robot, const std::vector<std::string>& extra) {
+  ResolvedInputs out;
+  const std::string stem = command == "track" ? "track" : "scenario";
+  const std::string text = resolveScenario(path, overrides, robot, "", stem, "robot.yaml", out);
+  out.files.insert(out.files.begin(), {stem + ".yaml", text});
+  out.rerun = {command, "inputs/" + stem + ".yaml"};
+  out.rerun.insert(out.rerun.end(), extra.begin(), extra.end());
+  return out;
+}
+
+ResolvedInputs resolvedComparisonInputs(const std::string& path) {
+  ResolvedInputs out;
+  YAML::Node root = loadDocument(readTextFile(path, "comparison file"), path, "comparison file");
+  if (!root["name"]) root["name"] = fs::path(path).stem().string();
+  const std::string base = fs::path(path).parent_path().string();
+  YAML::Node sc = root["scenarios"];
+  for (std::size_t k = 0; sc && sc.IsSequence() && k < sc.size(); ++k) sc[k] = nestedScenario(resolvePath(base, sc[k].Scalar()), k, out);
+  out.files.insert(out.files.begin(),
+                   {"comparison.yaml", emit(root, "# As run by cdcr compare: every scenario resolved under scenarios/.\n")});
+  out.rerun = {"compare", "inputs/comparison.yaml"};
+  return out;
+}
+
+ResolvedInputs resolvedTuningInputs(const std::string& path, const std::vector<std::string>& overrides) {
+  ResolvedInputs out;
+  YAML::Node root = loadDocument(readTextFile(path, "tuning file"), path, "tuning file");
+  for (const std::string& o : overrides) applyOverride(root, o);
+  if (!root["name"]) root["name"] = fs::path(path).stem().string();
+  const std::string base = fs::path(path).parent_path().string();
+  YAML::Node sc = root["scenarios"];
+  for (std::size_t k = 0; sc && sc.IsSequence() && k < sc.size(); ++k) {
+    if (sc[k].IsMap())
+      sc[k]["file"] = nestedScenario(resolvePath(base, sc[k]["file"].Scalar()), k, out);
+    else
+      sc[k] = nestedScenario(resolvePath(base, sc[k].Scalar()), k, out);
+  }
+  out.files.insert(out.files.begin(),
+                   {"tuning.yaml", emit(root, "# As run by cdcr tune: overrides applied, every scenario resolved under scenarios/.\n")});
+  out.rerun = {"tune", "inputs/tuning.yaml"};
+  return out;
+}
+
+ResolvedInputs resolvedRobotInputs(const Robot& robot, const std::vector<std::pair<std::string, std::string>>& copies,
+                                   std::vector<std::string> args) {
+  ResolvedInputs out;
+  out.files.push_back({"robot.yaml", robotToYaml(robot)});
+  for (const auto& [name, source] : copies) out.files.push_back({name, readInputFile(source, "CSV file")});
+  out.rerun = std::move(args);
+  return out;
+}
+
+std::string robotLabel(const Robot& robot) {
+  for (const std::string& name : presets::names())
+    if (robot.name == name) {
+      // The model (cc, pcc, cosserat and its resolution) is how the robot is computed, not
+      // which robot it is: a preset run on another model keeps its name.
+      const Robot preset = presets::byName(name);
+      Robot same_model = robot;
+      same_model.model = preset.model;
+      return robotToYaml(same_model) == robotToYaml(preset) ? name : name + " (modified)";
+    }
+  return robot.name;
+}
+
+}  // namespace cdcr::io
