@@ -46,7 +46,7 @@ int runSimulate(const SimulateOptions& o) {
   io::ScenarioFile file;
   try {
     file = io::loadScenario(o.scenario, overrides);
-    io::currentRun().inputs = io::resolvedScenarioInputs("simulate", o.scenario, overrides, file.plant.robot);
+    io::currentRun().inputs = io::resolvedScenarioInputs("simulate", o.scenario, overrides, file.plant);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }

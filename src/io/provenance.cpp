@@ -48,6 +48,29 @@ std::string cpuModel() {
   return "unknown";
 }
 
+std::string exact(double v) { return fmt::format("{}", v); }  // the shortest text that reads back as v
+
+// The defaults of the run settings, written out where the file leaves them (the values the
+// loader used, the shortest text of each that reads back as the same double).
+void writeDefaults(YAML::Node& root, const Scenario& sc) {
+  if (!root["output"] || !root["output"]["dt"]) root["output"]["dt"] = exact(sc.dt_out);
+  YAML::Node ig = root["integrator"];
+  if (!ig["method"]) ig["method"] = toString(sc.integrator.method);
+  if (!ig["rtol"]) ig["rtol"] = exact(sc.integrator.rtol);
+  if (!ig["atol"]) ig["atol"] = exact(sc.integrator.atol);
+  if (!ig["step"]) ig["step"] = exact(sc.integrator.step);
+  if (!ig["rho_inf"]) ig["rho_inf"] = exact(sc.integrator.rho_inf);
+  if (!ig["max_steps"]) ig["max_steps"] = std::to_string(sc.integrator.max_steps);
+  root["integrator"] = ig;
+  for (const auto& [key, v] : {std::pair<const char*, const Eigen::VectorXd*>{"q", &sc.q0}, {"qd", &sc.qd0}})
+    if (!root["initial"] || !root["initial"][key]) {
+      YAML::Node seq(YAML::NodeType::Sequence);
+      seq.SetStyle(YAML::EmitterStyle::Flow);
+      for (Eigen::Index i = 0; i < v->size(); ++i) seq.push_back(exact((*v)[i]));
+      root["initial"][key] = seq;
+    }
+}
+
 std::string emit(const YAML::Node& root, const std::string& header) {
   YAML::Emitter em;
   em.SetDoublePrecision(17);
@@ -58,12 +81,14 @@ std::string emit(const YAML::Node& root, const std::string& header) {
 // The scenario or tracking file at `path` as run: `overrides` applied, the robot as the file
 // `robot_file` (beside it), CSV files copied beside it as <stem>.<what>.csv, the name explicit.
 // Adds the files to `out` under `folder` and returns the file's text.
-std::string resolveScenario(const std::string& path, const std::vector<std::string>& overrides, const Robot& robot,
+std::string resolveScenario(const std::string& path, const std::vector<std::string>& overrides, const Scenario& plant,
                             const std::string& folder, const std::string& stem, const std::string& robot_file, ResolvedInputs& out) {
+  const Robot& robot = plant.robot;
   YAML::Node root = loadDocument(readTextFile(path, "scenario file"), path, "scenario file");
   for (const std::string& o : overrides) applyOverride(root, o);
   const std::string base = fs::path(path).parent_path().string();
   if (!root["name"]) root["name"] = fs::path(path).stem().string();  // the default, written out
+  writeDefaults(root, plant);
   YAML::Node r(YAML::NodeType::Map);
   r["file"] = robot_file;
   root["robot"] = r;
@@ -90,7 +115,7 @@ std::string nestedScenario(const std::string& file, std::size_t k, ResolvedInput
   // <k>-<stem>; a file already so named (inputs/ being resolved again) keeps its name.
   const std::string prefix = fmt::format("{}-", k + 1), own = fs::path(file).stem().string();
   const std::string stem = own.rfind(prefix, 0) == 0 ? own : prefix + own;
-  const std::string text = resolveScenario(file, {}, loaded.plant.robot, "scenarios/", stem, stem + ".robot.yaml", out);
+  const std::string text = resolveScenario(file, {}, loaded.plant, "scenarios/", stem, stem + ".robot.yaml", out);
   out.files.push_back({"scenarios/" + stem + ".yaml", text});
   return "scenarios/" + stem + ".yaml";
 }
@@ -159,10 +184,10 @@ std::vector<std::pair<std::string, std::string>> provenanceFiles() {
 }
 
 ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::string& path, const std::vector<std::string>& overrides,
-                                      const Robot& robot, const std::vector<std::string>& extra) {
+                                      const Scenario& plant, const std::vector<std::string>& extra) {
   ResolvedInputs out;
   const std::string stem = command == "track" ? "track" : "scenario";
-  const std::string text = resolveScenario(path, overrides, robot, "", stem, "robot.yaml", out);
+  const std::string text = resolveScenario(path, overrides, plant, "", stem, "robot.yaml", out);
   out.files.insert(out.files.begin(), {stem + ".yaml", text});
   out.rerun = {command, "inputs/" + stem + ".yaml"};
   out.rerun.insert(out.rerun.end(), extra.begin(), extra.end());

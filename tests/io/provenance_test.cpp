@@ -62,17 +62,21 @@ TEST(ProvenanceInputs, ScenarioRoundTripWithOverridesRobotFileAndCsv) {
                                       "  - {cable: 2_1, type: step, value: 1}\n";
   const std::vector<std::string> overrides = {"integrator.rtol=1e-9", "initial.q=[0.01, -0.02]", "output.dt=0.005"};
   const io::ScenarioFile original = io::loadScenario(src + "/run.yaml", overrides);
-  const io::ResolvedInputs in = io::resolvedScenarioInputs("simulate", src + "/run.yaml", overrides, original.plant.robot);
+  const io::ResolvedInputs in = io::resolvedScenarioInputs("simulate", src + "/run.yaml", overrides, original.plant);
   EXPECT_EQ(in.rerun, (std::vector<std::string>{"simulate", "inputs/scenario.yaml"}));
   const std::string dst = tempDir("dst");
   writeFiles(dst, in);
   ASSERT_TRUE(fs::exists(dst + "/robot.yaml"));
+  // The defaults the file leaves out, written out as the loader used them.
+  const std::string& text = in.files.front().second;
+  for (const char* key : {"name: run", "method: dopri5", "atol: 1e-12", "max_steps: 20000000", "rho_inf: 0.5", "qd: [0, 0]", "dt: 0.005"})
+    EXPECT_NE(text.find(key), std::string::npos) << key << " in\n" << text;
   ASSERT_TRUE(fs::exists(dst + "/scenario.input0.csv"));
   const io::ScenarioFile again = io::loadScenario(dst + "/scenario.yaml");  // no overrides: they are in the file
   EXPECT_EQ(again.plant.name, "run");                                       // the original's default name
   expectSameScenario(original, again);
   // Resolving the resolved inputs gives the same files (but the first comment line).
-  const io::ResolvedInputs twice = io::resolvedScenarioInputs("simulate", dst + "/scenario.yaml", {}, again.plant.robot);
+  const io::ResolvedInputs twice = io::resolvedScenarioInputs("simulate", dst + "/scenario.yaml", {}, again.plant);
   ASSERT_EQ(twice.files.size(), in.files.size());
   for (std::size_t k = 0; k < in.files.size(); ++k) {
     EXPECT_EQ(twice.files[k].first, in.files[k].first);
@@ -86,7 +90,7 @@ TEST(ProvenanceInputs, ClosedLoopScenarioRoundTrip) {
   const std::string paper = std::string(CDCR_SOURCE_DIR) + "/examples/paper/fig15c_both.yaml";
   const std::vector<std::string> overrides = {"controller.preset=OPID", "duration=0.02", "model.type=pcc", "model.segments=2"};
   const io::ScenarioFile original = io::loadScenario(paper, overrides);
-  const io::ResolvedInputs in = io::resolvedScenarioInputs("simulate", paper, overrides, original.plant.robot);
+  const io::ResolvedInputs in = io::resolvedScenarioInputs("simulate", paper, overrides, original.plant);
   const std::string dst = tempDir("closed");
   writeFiles(dst, in);
   const io::ScenarioFile again = io::loadScenario(dst + "/scenario.yaml");

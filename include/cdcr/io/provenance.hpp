@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cdcr/model/robot.hpp"
+#include "cdcr/simulation/simulate.hpp"
 
 namespace cdcr::io {
 
@@ -60,11 +61,12 @@ std::vector<std::pair<std::string, std::string>> provenanceFiles();
 
 /// inputs/ of `cdcr simulate` (`command` "simulate", file scenario.yaml) or `cdcr track`
 /// ("track", track.yaml): the file at `path` with `overrides` applied, the robot actually run
-/// (`robot`, after the file's `model` key) as robot.yaml, CSV files it names copied beside
-/// it, and its name written out (it defaults to the file's stem). `extra` is appended to the
-/// rerun arguments (--workspace).
+/// (`plant.robot`, after the file's `model` key) as robot.yaml, CSV files it names copied
+/// beside it, and the defaults it leaves out written out from `plant` (the loaded file):
+/// name, output.dt, every integrator setting, initial.q and initial.qd. `extra` is appended
+/// to the rerun arguments (--workspace).
 ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::string& path, const std::vector<std::string>& overrides,
-                                      const Robot& robot, const std::vector<std::string>& extra = {});
+                                      const Scenario& plant, const std::vector<std::string>& extra = {});
 
 /// inputs/ of `cdcr compare`: comparison.yaml naming scenarios/<k>-<stem>.yaml, each resolved
 /// as above (with its robot as scenarios/<k>-<stem>.robot.yaml).
