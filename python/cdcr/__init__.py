@@ -26,19 +26,23 @@ from ._cdcr import *  # noqa: F401,F403  (the bound library: Robot, preset, forw
 from ._cdcr import InvalidParameter, ScenarioFile, Scenario, ClosedLoopScenario
 from ._cdcr import __version__  # the project's version (CMakeLists.txt), as `cdcr --version`
 
-__all__ = [n for n in dir(_cdcr) if not n.startswith("_")] + ["Run", "simulate", "simulate_closed_loop", "compare", "view"]
+__all__ = [n for n in dir(_cdcr) if not n.startswith("_")] + ["Run", "load_run", "simulate", "simulate_closed_loop", "compare", "view"]
 
 
 class Run:
     """One simulated run: ``columns`` (dict name -> 1-D array, the columns of the CLI's
-    timeseries.csv in the same order and units) and ``summary`` (the dict of its summary.json).
+    timeseries.csv in the same order and units), ``summary`` (the dict of its summary.json)
+    and ``provenance`` (a dict: for a run folder (:func:`load_run`) its provenance.json, keys
+    in docs/cli.md "Provenance"; for a run made here, cdcr's version and revision, the
+    scenario and its overrides).
 
     ``run[name]`` is ``run.columns[name]``; ``run.status`` is "ok" or "diverged".
     """
 
-    def __init__(self, columns, summary_json):
+    def __init__(self, columns, summary_json, provenance=None):
         self.columns = columns
         self.summary = _json.loads(summary_json)
+        self.provenance = provenance if provenance is not None else _here()
 
     @property
     def status(self):
@@ -59,6 +63,35 @@ class Run:
         return f"Run({self.summary.get('scenario', '')!r}, {self.status}, {n} samples, columns={self.names})"
 
 
+def _here(**what):
+    """The provenance of a run made in this process."""
+    b = _cdcr.build_info()
+    return {"cdcr": {"version": b["version"], "revision": b["revision"], "dirty": b["dirty"]}, "command": "python",
+            "build": {"compiler": b["compiler"], "build_type": b["build_type"]}, **what}
+
+
+def load_run(run_dir):
+    """A run folder of ``cdcr simulate`` or ``cdcr track`` (or one run of a comparison,
+    RUN_DIR/runs/<label>/<scenario>) as a :class:`Run`: timeseries.csv, summary.json and
+    provenance.json (that of the enclosing comparison for its runs; None when the folder was
+    written by a cdcr without provenance)."""
+    run_dir = _os.fspath(run_dir)
+    with open(_os.path.join(run_dir, "timeseries.csv")) as f:
+        columns = _csv_columns(f.read())
+    with open(_os.path.join(run_dir, "summary.json")) as f:
+        summary = f.read()
+    provenance = None
+    for d in (run_dir, _os.path.join(run_dir, "..", "..")):
+        p = _os.path.join(d, "provenance.json")
+        if _os.path.isfile(p):
+            with open(p) as f:
+                provenance = _json.load(f)
+            break
+    run = Run(columns, summary)
+    run.provenance = provenance
+    return run
+
+
 def simulate(scenario, overrides=()):
     """Simulates a scenario like ``cdcr simulate`` and returns a :class:`Run`.
 
@@ -67,16 +100,18 @@ def simulate(scenario, overrides=()):
     :class:`Scenario` (open loop) or a :class:`ClosedLoopScenario`. Releases the GIL while
     integrating.
     """
+    what = {}
     if isinstance(scenario, (str, _os.PathLike)):
+        what = {"scenario": _os.path.abspath(_os.fspath(scenario)), "overrides": list(overrides)}
         scenario = _cdcr.load_scenario(_os.fspath(scenario), list(overrides))
     elif overrides:
         raise ValueError("overrides: only with a scenario file path")
     if isinstance(scenario, ScenarioFile):
         scenario = scenario.closed_loop if scenario.is_closed_loop else scenario.plant
     if isinstance(scenario, ClosedLoopScenario):
-        return Run(*_cdcr._simulate_closed_loop(scenario))
+        return Run(*_cdcr._simulate_closed_loop(scenario), provenance=_here(**what))
     if isinstance(scenario, Scenario):
-        return Run(*_cdcr._simulate(scenario))
+        return Run(*_cdcr._simulate(scenario), provenance=_here(**what))
     raise TypeError(f"simulate: expected a path, ScenarioFile, Scenario or ClosedLoopScenario, got {type(scenario).__name__}")
 
 

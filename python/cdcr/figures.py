@@ -86,7 +86,8 @@ def main(argv=None):
     p.add_argument("root")
     p.add_argument("--out", help="default ROOT/figures")
     p.add_argument("--format", default="png,pdf", help="comma-separated: png, pdf, svg (default png,pdf)")
-    p.add_argument("--robot", help="robot file for the 3D drawings (default: the preset named in summary.json)")
+    p.add_argument("--robot", help="robot file for the 3D drawings (default: the run's inputs/robot.yaml, "
+                                   "else the preset named in summary.json)")
     p.add_argument("--animate", default="auto", help="run folder to animate (GIF), 'auto' or 'none'")
     a = p.parse_args(argv)
     try:

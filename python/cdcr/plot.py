@@ -505,16 +505,22 @@ def detect_kinds(run_dir):
 
 def _robot_for(run_dir, robot):
     """The robot of a run for the 3D drawing: `robot` (a Robot or a robot file), else the
-    preset named in summary.json, else None."""
+    robot the run used (RUN_DIR/inputs/robot.yaml, written with provenance.json), else the
+    preset named in summary.json (folders of older versions), else None with a note on
+    stderr saying why the panel is missing."""
     import cdcr
 
     if robot is not None:
         return robot if isinstance(robot, cdcr.Robot) else cdcr.load_robot(os.fspath(robot))
+    used = os.path.join(run_dir, "inputs", "robot.yaml")
+    if os.path.isfile(used):
+        return cdcr.load_robot(used)
     summary = os.path.join(run_dir, "summary.json")
-    if os.path.isfile(summary):
-        name = read_json(summary).get("robot")
-        if name in cdcr.preset_names():
-            return cdcr.preset(name)
+    name = read_json(summary).get("robot") if os.path.isfile(summary) else None
+    if name in cdcr.preset_names():
+        return cdcr.preset(name)
+    print(f"cdcr.plot: {run_dir}: no robot_3d figure: the folder has no inputs/robot.yaml and its robot "
+          f"{name!r} is not a preset (give --robot FILE)", file=sys.stderr)
     return None
 
 
@@ -598,13 +604,33 @@ def figures_for(run_dir, robot=None, draw_robot=True, window=None):
     return out
 
 
-def save(fig, path_stem, formats=("png", "pdf")):
-    """Writes fig as path_stem.<format> for every format; returns the paths."""
+def figure_metadata(run_dir, fmt):
+    """What a figure file records of the run folder it was drawn from: its absolute path, and
+    from its provenance.json the command and cdcr's version and revision (PNG text chunks,
+    the SVG's and PDF's metadata). Empty without a run folder."""
+    if run_dir is None:
+        return {"Date": None} if fmt == "pdf" else {}
+    source = os.path.abspath(run_dir)
+    prov = os.path.join(run_dir, "provenance.json")
+    made = ""
+    if os.path.isfile(prov):
+        p = read_json(prov)
+        made = f"cdcr {p.get('command', '')}, cdcr {p.get('cdcr', {}).get('version', '')} ({p.get('cdcr', {}).get('revision', '')})"
+    if fmt == "png":
+        return {"Source": source, "Comment": made} if made else {"Source": source}
+    if fmt == "svg":
+        return {"Source": source, "Description": made} if made else {"Source": source}
+    return {"Date": None, "Subject": f"drawn from {source}" + (f"; {made}" if made else "")}
+
+
+def save(fig, path_stem, formats=("png", "pdf"), run_dir=None):
+    """Writes fig as path_stem.<format> for every format; returns the paths. ``run_dir``:
+    the run folder the figure was drawn from, recorded in each file (figure_metadata)."""
     os.makedirs(os.path.dirname(path_stem) or ".", exist_ok=True)
     paths = []
     for fmt in formats:
         p = f"{path_stem}.{fmt}"
-        fig.savefig(p, dpi=110, metadata={"Date": None} if fmt == "pdf" else None)
+        fig.savefig(p, dpi=110, metadata=figure_metadata(run_dir, fmt) or None)
         paths.append(p)
     return paths
 
@@ -622,7 +648,7 @@ def plot_run(run_dir, out=None, formats=("png", "pdf"), robot=None, draw_robot=T
     out = out or os.path.join(run_dir, "figures")
     result = []
     for name, fig, caption in figs:
-        files = save(fig, os.path.join(out, name), formats)
+        files = save(fig, os.path.join(out, name), formats, run_dir=run_dir)
         result.append({"name": name, "figure": fig, "caption": caption, "files": files})
         if close:
             plt.close(fig)
@@ -642,7 +668,8 @@ def main(argv=None):
     p.add_argument("run_dir")
     p.add_argument("--out", help="folder for the figures (default RUN_DIR/figures)")
     p.add_argument("--format", default="png,pdf", help="comma-separated: png, pdf, svg (default png,pdf)")
-    p.add_argument("--robot", help="robot file for the 3D drawings (default: the preset named in summary.json)")
+    p.add_argument("--robot", help="robot file for the 3D drawings (default: the run's inputs/robot.yaml, "
+                                   "else the preset named in summary.json)")
     p.add_argument("--window", help="comparison panels: the time shown [s] (default: 3 x the longest settling time)")
     a = p.parse_args(argv)
     try:

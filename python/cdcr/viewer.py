@@ -475,7 +475,7 @@ PAGE = """<!DOCTYPE html>
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <meta name="generator" content="cdcr view">
-<title>{title} - cdcr view</title>
+{source}<title>{title} - cdcr view</title>
 </head>
 <body>
 <div id="cdcr-viewer"></div>
@@ -486,8 +486,28 @@ PAGE = """<!DOCTYPE html>
 """
 
 
-def render_html(data):
-    """The page: the data as JSON and the bundled script, both inline."""
+def source_meta(run_dir):
+    """The page's record of the run folder it shows: <meta name="cdcr-source"> (its absolute
+    path) and, from its provenance.json, <meta name="cdcr-provenance"> (command, cdcr's
+    version and revision). Empty without a run folder."""
+    if run_dir is None:
+        return ""
+    out = f'<meta name="cdcr-source" content="{html.escape(os.path.abspath(run_dir))}">\n'
+    prov = os.path.join(run_dir, "provenance.json")
+    if os.path.isfile(prov):
+        try:
+            p = _read_json(prov)
+            made = f"cdcr {p['command']}, cdcr {p['cdcr']['version']} ({p['cdcr']['revision']})"
+        except (ViewError, KeyError, TypeError):
+            made = None
+        if made:
+            out += f'<meta name="cdcr-provenance" content="{html.escape(made)}">\n'
+    return out
+
+
+def render_html(data, run_dir=None):
+    """The page: the data as JSON and the bundled script, both inline; ``run_dir``, the
+    folder it shows, is recorded in the head (source_meta)."""
     if not os.path.isfile(BUNDLE):
         raise RuntimeError(f"{BUNDLE}: the viewer's script is not built (scripts/install-deps.sh installs its npm "
                            "packages into viewer/; then rebuild)")
@@ -497,7 +517,7 @@ def render_html(data):
     # Inside <script>, "</" would end the element early.
     text = text.replace("</", "<\\/")
     script = script.replace("</script", "<\\/script")
-    return PAGE.format(title=html.escape(data["title"]), data=text, script=script)
+    return PAGE.format(title=html.escape(data["title"]), data=text, script=script, source=source_meta(run_dir))
 
 
 def _write_atomically(path, text):
@@ -548,7 +568,7 @@ def view(run_dir, out=None, max_frames=DEFAULT_MAX_FRAMES):
         raise ViewError("run_dir: an empty folder name")
     out = os.fspath(out) if out is not None else os.path.join(run_dir, "view.html")
     check_out(out)
-    page = render_html(page_data(run_dir, max_frames))
+    page = render_html(page_data(run_dir, max_frames), run_dir)
     _write_atomically(out, page)
     return out
 

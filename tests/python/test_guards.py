@@ -111,7 +111,7 @@ def test_view_refuses_unusable_out_before_reading_the_run(view_run, tmp_path):
             cdcr.view(view_run, out)
     assert (tmp_path / "a_file").read_text() == "x"
     assert os.path.exists("/dev/null") and not os.path.isfile("/dev/null")
-    assert sorted(os.listdir(view_run)) == sorted(["timeseries.csv", "geometry.json", "summary.json", ".cdcr-run"])
+    assert sorted(os.listdir(view_run)) == sorted(["timeseries.csv", "geometry.json", "summary.json", ".cdcr-run", "provenance.json", "inputs"])
 
 
 def test_view_refuses_special_and_malformed_run_files(view_run, tmp_path):
