@@ -64,17 +64,21 @@ class Run:
 
 
 def _here(**what):
-    """The provenance of a run made in this process."""
+    """The provenance of a run made in this process: cdcr's version and build, "command"
+    (the function: simulate, compare, track) and what it ran."""
     b = _cdcr.build_info()
-    return {"cdcr": {"version": b["version"], "revision": b["revision"], "dirty": b["dirty"]}, "command": "python",
-            "build": {"compiler": b["compiler"], "build_type": b["build_type"]}, **what}
+    out = {"cdcr": {"version": b["version"], "revision": b["revision"], "dirty": b["dirty"]}, "command": "simulate",
+           "build": {"compiler": b["compiler"], "build_type": b["build_type"]}}
+    out.update(what)
+    return out
 
 
 def load_run(run_dir):
     """A run folder of ``cdcr simulate`` or ``cdcr track`` (or one run of a comparison,
     RUN_DIR/runs/<label>/<scenario>) as a :class:`Run`: timeseries.csv, summary.json and
     provenance.json (that of the enclosing comparison for its runs; None when the folder was
-    written by a cdcr without provenance)."""
+    written by a cdcr without provenance), and ``robot``: the robot the run used
+    (RUN_DIR/inputs/robot.yaml, None when the folder has none)."""
     run_dir = _os.fspath(run_dir)
     with open(_os.path.join(run_dir, "timeseries.csv")) as f:
         columns = _csv_columns(f.read())
@@ -89,6 +93,8 @@ def load_run(run_dir):
             break
     run = Run(columns, summary)
     run.provenance = provenance
+    used = _os.path.join(run_dir, "inputs", "robot.yaml")
+    run.robot = _cdcr.load_robot(used) if _os.path.isfile(used) else None
     return run
 
 
@@ -127,8 +133,10 @@ def compare(path):
     ``run`` (a :class:`Run`: the columns and summary the CLI writes under runs/)), and ``csv``
     and ``markdown``, the texts of comparison.csv and comparison.md. Releases the GIL."""
     d = _cdcr._compare(_os.fspath(path))
+    what = {"command": "compare", "comparison": _os.path.abspath(_os.fspath(path))}
     for row in d["rows"]:
-        row["run"] = Run(row.pop("columns"), row.pop("summary_json"))
+        row["run"] = Run(row.pop("columns"), row.pop("summary_json"),
+                         provenance=_here(**what, controller=row["controller"], scenario=row["scenario"]))
     return d
 
 
@@ -168,7 +176,8 @@ def track(path, overrides=()):
     """Runs a tracking file (docs/scenario-file.md, "Tracking files") like ``cdcr track``.
     Returns a :class:`Run`: the columns of timeseries.csv (theta<k>_d, theta<k>, tip_x_d...,
     tip_x..., F<k>_<j>, L<k>_<j>, tip_error, ...) and the parsed summary.json. Releases the GIL."""
-    return Run(*_cdcr._track(_os.fspath(path), list(overrides)))
+    what = {"command": "track", "tracking_file": _os.path.abspath(_os.fspath(path)), "overrides": list(overrides)}
+    return Run(*_cdcr._track(_os.fspath(path), list(overrides)), provenance=_here(**what))
 
 
 def view(run_dir, out=None, max_frames=12000):

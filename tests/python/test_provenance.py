@@ -26,6 +26,7 @@ def test_load_run_exposes_the_folders_provenance(run_folder):
     assert run.provenance["rerun"] == ["simulate", "inputs/scenario.yaml"]
     assert run.provenance["cdcr"]["version"] == cdcr.__version__
     assert run["theta1"].shape == (201,)
+    assert repr(run.robot) == repr(cdcr.preset("dcm-cdcr"))  # the robot it ran
 
 
 def test_in_process_run_has_its_own_provenance(source_dir):
@@ -36,6 +37,16 @@ def test_in_process_run_has_its_own_provenance(source_dir):
     assert p["cdcr"]["revision"] == cdcr.build_info()["revision"]
     assert p["scenario"] == os.path.abspath(path)
     assert p["overrides"] == ["duration=0.01"]
+    assert p["command"] == "simulate"
+
+
+def test_in_process_comparison_rows_name_what_they_ran(source_dir, tmp_path):
+    cmp = tmp_path / "c.yaml"
+    scen = os.path.join(source_dir, "examples", "paper", "fig15a_module1.yaml")
+    cmp.write_text(f"scenarios: [{scen}]\ncontrollers:\n  - {{label: PID, set: [controller.preset=PID, duration=0.01]}}\n")
+    row = cdcr.compare(cmp)["rows"][0]
+    p = row["run"].provenance
+    assert (p["command"], p["comparison"], p["controller"], p["scenario"]) == ("compare", str(cmp), "PID", "fig15a_module1")
 
 
 def test_robot_3d_draws_the_robot_actually_run(cli, tmp_path):
