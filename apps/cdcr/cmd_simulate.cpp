@@ -46,7 +46,8 @@ int runSimulate(const SimulateOptions& o) {
   io::ScenarioFile file;
   try {
     file = io::loadScenario(o.scenario, overrides);
-    io::currentRun().inputs = io::resolvedScenarioInputs("simulate", o.scenario, overrides, file.plant);
+    io::currentRun().inputs = io::resolvedScenarioInputs("simulate", o.scenario, overrides, file.plant, {},
+                                                         file.closed_loop ? &file.closed_loop->controller : nullptr);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }

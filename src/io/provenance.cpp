@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -71,6 +72,32 @@ void writeDefaults(YAML::Node& root, const Scenario& sc) {
     }
 }
 
+// The controller block as loaded: every module's gains (after its preset) and every setting
+// the file leaves out; the output limits only when finite (a file cannot spell infinity).
+void writeControllerDefaults(YAML::Node& root, const ControllerSpec& c) {
+  YAML::Node n = root["controller"];
+  YAML::Node gains(YAML::NodeType::Sequence);
+  gains.SetStyle(YAML::EmitterStyle::Flow);
+  for (const PidGains& g : c.modules) {
+    YAML::Node m(YAML::NodeType::Map);
+    m.SetStyle(YAML::EmitterStyle::Flow);
+    m["kp"] = exact(g.kp), m["ki"] = exact(g.ki), m["kd"] = exact(g.kd), m["lambda"] = exact(g.lambda), m["mu"] = exact(g.mu);
+    gains.push_back(m);
+  }
+  n["gains"] = gains;
+  if (!n["derivative_on"]) n["derivative_on"] = c.derivative_on_measurement ? "measurement" : "error";
+  if (!n["feedforward"]) n["feedforward"] = c.feedforward ? "true" : "false";
+  if (!n["derivative_filter"]) n["derivative_filter"] = exact(c.derivative_filter);
+  if (!n["sample_time"]) n["sample_time"] = exact(c.sample_time);
+  if (!n["gl_memory"]) n["gl_memory"] = std::to_string(c.gl_memory);
+  if (!n["sampled_fractional"]) n["sampled_fractional"] = c.sampled_oustaloup ? "oustaloup" : "grunwald_letnikov";
+  if (!n["pretension"]) n["pretension"] = exact(c.allocation.pretension);
+  if (!n["max_tension"]) n["max_tension"] = exact(c.allocation.max_tension);
+  if (!n["u_min"] && std::isfinite(c.u_min)) n["u_min"] = exact(c.u_min);
+  if (!n["u_max"] && std::isfinite(c.u_max)) n["u_max"] = exact(c.u_max);
+  root["controller"] = n;
+}
+
 std::string emit(const YAML::Node& root, const std::string& header) {
   YAML::Emitter em;
   em.SetDoublePrecision(17);
@@ -82,13 +109,15 @@ std::string emit(const YAML::Node& root, const std::string& header) {
 // `robot_file` (beside it), CSV files copied beside it as <stem>.<what>.csv, the name explicit.
 // Adds the files to `out` under `folder` and returns the file's text.
 std::string resolveScenario(const std::string& path, const std::vector<std::string>& overrides, const Scenario& plant,
-                            const std::string& folder, const std::string& stem, const std::string& robot_file, ResolvedInputs& out) {
+                            const std::string& folder, const std::string& stem, const std::string& robot_file, ResolvedInputs& out,
+                            const ControllerSpec* controller = nullptr) {
   const Robot& robot = plant.robot;
   YAML::Node root = loadDocument(readTextFile(path, "scenario file"), path, "scenario file");
   for (const std::string& o : overrides) applyOverride(root, o);
   const std::string base = fs::path(path).parent_path().string();
   if (!root["name"]) root["name"] = fs::path(path).stem().string();  // the default, written out
   writeDefaults(root, plant);
+  if (controller && root["controller"] && root["controller"].IsMap()) writeControllerDefaults(root, *controller);
   YAML::Node r(YAML::NodeType::Map);
   r["file"] = robot_file;
   root["robot"] = r;
@@ -184,10 +213,10 @@ std::vector<std::pair<std::string, std::string>> provenanceFiles() {
 }
 
 ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::string& path, const std::vector<std::string>& overrides,
-                                      const Scenario& plant, const std::vector<std::string>& extra) {
+                                      const Scenario& plant, const std::vector<std::string>& extra, const ControllerSpec* controller) {
   ResolvedInputs out;
   const std::string stem = command == "track" ? "track" : "scenario";
-  const std::string text = resolveScenario(path, overrides, plant, "", stem, "robot.yaml", out);
+  const std::string text = resolveScenario(path, overrides, plant, "", stem, "robot.yaml", out, controller);
   out.files.insert(out.files.begin(), {stem + ".yaml", text});
   out.rerun = {command, "inputs/" + stem + ".yaml"};
   out.rerun.insert(out.rerun.end(), extra.begin(), extra.end());

@@ -90,12 +90,24 @@ TEST(ProvenanceInputs, ClosedLoopScenarioRoundTrip) {
   const std::string paper = std::string(CDCR_SOURCE_DIR) + "/examples/paper/fig15c_both.yaml";
   const std::vector<std::string> overrides = {"controller.preset=OPID", "duration=0.02", "model.type=pcc", "model.segments=2"};
   const io::ScenarioFile original = io::loadScenario(paper, overrides);
-  const io::ResolvedInputs in = io::resolvedScenarioInputs("simulate", paper, overrides, original.plant);
+  const io::ResolvedInputs in =
+      io::resolvedScenarioInputs("simulate", paper, overrides, original.plant, {}, &original.closed_loop->controller);
+  // The preset's gains and the controller's defaults, written out.
+  const std::string& text = in.files.front().second;
+  for (const char* key :
+       {"preset: OPID", "derivative_on: measurement", "sampled_fractional: grunwald_letnikov", "max_tension: ", "lambda: 1"})
+    EXPECT_NE(text.find(key), std::string::npos) << key << " in\n" << text;
+  EXPECT_EQ(text.find("u_max"), std::string::npos);  // infinite: left to its default
   const std::string dst = tempDir("closed");
   writeFiles(dst, in);
   const io::ScenarioFile again = io::loadScenario(dst + "/scenario.yaml");
   ASSERT_TRUE(again.closed_loop.has_value());
   EXPECT_EQ(again.closed_loop->controller.name, original.closed_loop->controller.name);
+  ASSERT_EQ(again.closed_loop->controller.modules.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(again.closed_loop->controller.modules[k].kp, original.closed_loop->controller.modules[k].kp);
+    EXPECT_EQ(again.closed_loop->controller.modules[k].lambda, original.closed_loop->controller.modules[k].lambda);
+  }
   EXPECT_EQ(again.plant.robot.model.segments, 2);
   const ClosedLoopTrajectory a = simulateClosedLoop(*original.closed_loop), b = simulateClosedLoop(*again.closed_loop);
   EXPECT_EQ(a.plant.t, b.plant.t);
