@@ -30,9 +30,9 @@ int runRerun(const RerunOptions& o) {
     throw UsageError(e.what());
   }
   std::error_code ec;
-  const fs::path dir = fs::absolute(fs::path(o.dir).lexically_normal(), ec);
-  const fs::path old_dir = dir.filename().empty() ? dir.parent_path() : dir;  // "out/x/" -> out/x
-  const fs::path fresh = o.out.empty() ? fs::path(old_dir.string() + ".rerun") : fs::absolute(fs::path(o.out).lexically_normal(), ec);
+  const fs::path dir = fs::absolute(fs::path(o.dir), ec).lexically_normal();
+  const fs::path old_dir = dir.filename().empty() ? dir.parent_path() : dir;  // "out/x/" or "out/x/." -> out/x
+  const fs::path fresh = o.out.empty() ? fs::path(old_dir.string() + ".rerun") : fs::absolute(fs::path(o.out), ec).lexically_normal();
   const fs::path fresh_dir = fresh.filename().empty() ? fresh.parent_path() : fresh;
   if (fs::weakly_canonical(fresh_dir, ec) == fs::weakly_canonical(old_dir, ec))
     throw UsageError(fmt::format("--out {}: the folder being run again; give another (rerun never overwrites it)", fresh_dir.string()));

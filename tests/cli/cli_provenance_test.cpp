@@ -180,6 +180,10 @@ TEST(CliProvenance, RefusedInputWritesNothingAndRerunNeedsProvenance) {
   ASSERT_EQ(runCli("static --cables 1_1 --tension 0:1:1 --out " + ok).code, 0);
   EXPECT_EQ(runCli("rerun " + ok + " --out " + ok).code, 2);
   EXPECT_EQ(runCli("rerun " + ok + " --out " + ok + "/inner").code, 2);
+  // "DIR/." and "DIR/" are DIR: the new run goes beside it.
+  const CliRun dot = runCli("rerun " + ok + "/.");
+  EXPECT_EQ(dot.code, 0) << dot.out << dot.err;
+  EXPECT_TRUE(fs::exists(ok + ".rerun/static.csv"));
 }
 
 TEST(CliProvenance, ModifiedPresetIsNotReportedUnderItsName) {
