@@ -3,12 +3,12 @@
 #
 # Two ways of building them:
 # - CDCR_BUILD_FUZZERS=ON (clang, with CDCR_SANITIZE=ON): libFuzzer executables fuzz_<target>,
-#   what `make fuzz` (long runs) and `make test-fuzz` (the time-bounded smoke run of make test)
-#   configure in build-fuzz:
-#     cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCDCR_SANITIZE=ON -DCDCR_BUILD_FUZZERS=ON
-#   ctest there: fuzz.smoke.<target> fuzzes each target CDCR_FUZZ_SMOKE_SECONDS seconds.
-# - otherwise, in every build with tests (any compiler, the sanitizer build included): the same
-#   harnesses linked with replay_main.cpp as fuzz_replay_<target>.
+#   in the sanitizer build of `make test` (build-asan, which also builds the tests) and of
+#   `make fuzz` (long runs):
+#     cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++-14 -DCDCR_SANITIZE=ON -DCDCR_BUILD_FUZZERS=ON
+#   ctest there: fuzz.smoke.<target> fuzzes each target for CDCR_FUZZ_SMOKE_RUNS inputs (seed 1).
+# - otherwise, in every build with tests (any compiler): the same harnesses linked with
+#   replay_main.cpp as fuzz_replay_<target>.
 # In both, fuzz.replay.<target> gives every seed and every stored finding
 # (tests/fuzz_regressions/<target>/) to the harness once. Seeds: the examples, copied at
 # configure time into <build>/fuzz/seeds/<target>; dictionary: yaml.dict.
@@ -29,7 +29,10 @@ if(CDCR_BUILD_FUZZERS)
   # Coverage feedback from the library itself, not only from the harnesses.
   target_compile_options(cdcr_core PRIVATE -fsanitize=fuzzer-no-link)
   target_compile_options(cdcr_io PRIVATE -fsanitize=fuzzer-no-link)
-  set(CDCR_FUZZ_SMOKE_SECONDS 10 CACHE STRING "Seconds per fuzz target in the smoke test")
+  # The smoke run of make test is deterministic: a fixed seed and a fixed number of inputs
+  # per target (from the seeds; the corpus folder starts empty in a fresh build), so that a
+  # run passes or fails the same way every time; `make fuzz` runs are the open-ended ones.
+  set(CDCR_FUZZ_SMOKE_RUNS 4000 CACHE STRING "Inputs per fuzz target in the smoke test (seed 1)")
   set(prefix fuzz_)
 else()
   set(prefix fuzz_replay_)
@@ -59,12 +62,15 @@ foreach(t IN LISTS CDCR_FUZZ_TARGETS)
   if(CDCR_BUILD_FUZZERS)
     # -runs=0: every input of the folders once, no mutation.
     add_test(NAME fuzz.replay.${t} COMMAND ${exe} -runs=0 -timeout=20 -rss_limit_mb=2048 ${stored})
-    # New inputs go to corpus/<t> (kept between runs); crashes to artifacts/ (once fixed, the
-    # input becomes a stored finding: tests/fuzz_regressions/<t>/).
+    # From the seeds and the stored findings alone, into an emptied smoke/<t> (so that it is the
+    # same run every time); crashes go to artifacts/ (once fixed, the input becomes a stored
+    # finding: tests/fuzz_regressions/<t>/). make fuzz grows corpus/<t> instead.
+    set(smoke ${CMAKE_CURRENT_BINARY_DIR}/smoke/${t})
     add_test(NAME fuzz.smoke.${t}
-             COMMAND ${exe} -max_total_time=${CDCR_FUZZ_SMOKE_SECONDS} -timeout=20 -rss_limit_mb=2048 -max_len=8192
+             COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && shift && exec \"$@\"" sh ${smoke}
+                     $<TARGET_FILE:${exe}> -seed=1 -runs=${CDCR_FUZZ_SMOKE_RUNS} -max_total_time=120 -timeout=20 -rss_limit_mb=2048 -max_len=8192
                      -dict=${CMAKE_CURRENT_SOURCE_DIR}/yaml.dict -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/
-                     ${CMAKE_CURRENT_BINARY_DIR}/corpus/${t} ${CMAKE_CURRENT_BINARY_DIR}/seeds/${t})
+                     ${smoke} ${stored})
     set_tests_properties(fuzz.smoke.${t} PROPERTIES TIMEOUT 120 ENVIRONMENT "${fuzz_env}")
   else()
     add_test(NAME fuzz.replay.${t} COMMAND ${exe} ${stored})

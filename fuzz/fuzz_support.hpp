@@ -47,8 +47,33 @@ inline std::string writeInput(const uint8_t* data, size_t size, const char* name
 /// The properties of a rejection: a message that names something and is valid UTF-8 text
 /// (it is printed, and the Python module turns it into a str). Anything else is a finding.
 inline void checkMessage(const std::exception& e) {
-  const std::string_view m = e.what();
-  if (m.empty() || cdcr::io::invalidUtf8(m) != std::string_view::npos || m.find('\0') != std::string_view::npos) __builtin_trap();
+  const std::string_view what = e.what();
+  if (what.empty() || cdcr::io::invalidUtf8(what) != std::string_view::npos || what.find('\0') != std::string_view::npos) __builtin_trap();
+  // A name quoted from the input (io::quotedName: "...", with \" and \\ escaped) or a value
+  // quoted as '...' (after a space, up to the quote before a space, ',', ':', ')' or the end)
+  // is the input's own text, which may spell anything, a location too: blanked before
+  // counting the message's own locations.
+  std::string blanked(what);
+  for (std::size_t i = 0; i < blanked.size(); ++i) {
+    if (blanked[i] == '"') {
+      std::size_t j = i + 1;
+      while (j < blanked.size() && blanked[j] != '"') j += blanked[j] == '\\' ? 2 : 1;
+      if (j >= blanked.size()) break;
+      for (std::size_t k = i + 1; k < j; ++k) blanked[k] = '_';
+      i = j;
+    } else if (blanked[i] == '\'' && (i == 0 || blanked[i - 1] == ' ' || blanked[i - 1] == '(')) {
+      std::size_t j = blanked.size();
+      for (std::size_t k = blanked.size(); k-- > i + 1;)  // the last quote that can close it
+        if (blanked[k] == '\'' && (k + 1 == blanked.size() || std::string_view(" ,:)").find(blanked[k + 1]) != std::string_view::npos)) {
+          j = k;
+          break;
+        }
+      if (j == blanked.size()) continue;
+      for (std::size_t k = i + 1; k < j; ++k) blanked[k] = '_';
+      i = j;
+    }
+  }
+  const std::string_view m = blanked;
   // No location twice: "<file>:<line>: " occurs at most once for each file and line.
   for (std::size_t colon = m.find(": "); colon != std::string_view::npos; colon = m.find(": ", colon + 2)) {
     std::size_t start = m.rfind(' ', colon);

@@ -50,12 +50,14 @@ int runRerun(const RerunOptions& o) {
   std::cerr << std::flush;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw std::runtime_error("rerun: cannot find this executable (/proc/self/exe)");
+  // The child's argument vector, built before the fork (the child only calls chdir and execv).
+  std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("rerun: cannot start the run (fork failed)");
   if (pid == 0) {
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
     if (::chdir(old_dir.c_str()) == 0) ::execv(self.c_str(), argv.data());
     ::_exit(127);
   }

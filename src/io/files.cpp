@@ -41,6 +41,7 @@ std::vector<std::string> splitCells(const std::string& line) {
 }  // namespace
 
 CsvData parseCsv(const std::string& text, const std::string& path) {
+  requireText(text, path);  // files are checked when read; text from elsewhere here
   CsvData data;
   std::size_t pos = 0;
   int lineno = 0;
@@ -55,7 +56,9 @@ CsvData parseCsv(const std::string& text, const std::string& path) {
       for (std::size_t j = 0; j < cells.size(); ++j) {
         if (cells[j].empty()) throw InvalidParameter(fmt::format("{}:{}: column {} of the header has no name", path, lineno, j + 1));
         for (std::size_t i = 0; i < j; ++i)
-          if (cells[i] == cells[j]) throw InvalidParameter(fmt::format("{}: column '{}' appears twice", path, cells[j]));
+          if (cells[i] == cells[j])
+            throw InvalidParameter(fmt::format("{}: column {} appears twice", path,
+                                               quotedName(cells[j]) == cells[j] ? "'" + cells[j] + "'" : quotedName(cells[j])));
       }
       data.header = cells;
       data.columns.assign(cells.size(), {});
@@ -67,7 +70,7 @@ CsvData parseCsv(const std::string& text, const std::string& path) {
     for (std::size_t j = 0; j < cells.size(); ++j) {
       double v = 0;
       if (parseNumber(cells[j], v) != NumberStatus::Ok)
-        throw InvalidParameter(fmt::format("{}:{}: column {}: {} is not a finite number", path, lineno, data.header[j],
+        throw InvalidParameter(fmt::format("{}:{}: column {}: {} is not a finite number", path, lineno, quotedName(data.header[j]),
                                            fmt::format("'{}'", shortText(cells[j], 80))));
       data.columns[j].push_back(v);
     }

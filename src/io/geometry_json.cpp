@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "cdcr/io/provenance.hpp"
 #include "cdcr/plant/plant.hpp"
 
 namespace cdcr::io {
@@ -91,7 +92,8 @@ std::string geometryJson(const Robot& robot, const std::vector<int>& swept_cable
                     {"bending_stiffness", m.bending_stiffness},
                     {"damping", m.damping},
                     {"cable_distance", m.cable_distance}});
-  j["robot"] = {{"name", robot.name}, {"gravity", vec3(robot.gravity)}, {"modules", mods}};
+  // A robot that carries a preset's name but differs from it is "<name> (modified)", as in summary.json.
+  j["robot"] = {{"name", robotLabel(robot)}, {"gravity", vec3(robot.gravity)}, {"modules", mods}};
   if (robot.model.type == ModelType::pcc)  // the shape's resolution (the mass distribution does not move the nodes)
     j["robot"]["model"] = {{"type", "pcc"}, {"segments", robot.model.segments}};
   json state = json::array();

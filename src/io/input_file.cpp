@@ -120,6 +120,39 @@ std::string shortText(std::string_view text, std::size_t max) {
   return fmt::format("{}... ({} bytes)", text.substr(0, cut), text.size());
 }
 
+std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  while (!text.empty()) {
+    const std::size_t bad = invalidUtf8(text);
+    const std::string_view good = text.substr(0, bad);
+    for (const char c : good) {
+      const auto u = static_cast<unsigned char>(c);
+      if ((u < 0x20 && c != '\t' && c != '\n') || u == 0x7F)
+        out += fmt::format("\\x{:02X}", u);
+      else
+        out += c;
+    }
+    if (bad == std::string_view::npos) break;
+    out += fmt::format("\\x{:02X}", static_cast<unsigned char>(text[bad]));
+    text.remove_prefix(bad + 1);
+  }
+  return out;
+}
+
+std::string quotedName(std::string_view name) {
+  const bool plain = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+  if (plain) return std::string(name);
+  std::string escaped;  // the name's own '"' and '\\' first, then the bytes that are not text
+  for (const char c : shortText(name, 60)) {
+    if (c == '"' || c == '\\') escaped += '\\';
+    escaped += c;
+  }
+  return "\"" + printable(escaped) + "\"";
+}
+
 void requireText(std::string_view text, const std::string& where) {
   const std::size_t bad = invalidUtf8(text);
   const std::size_t nul = text.find('\0');

@@ -191,8 +191,14 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
   // "duration.=1" or "a..b=1" are typos, not other keys.
   if (path.back() == '.') throw InvalidParameter(fmt::format("--set {}: empty key in the path", path));
   for (const char c : path)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '[' || c == ']'))
-      throw InvalidParameter(fmt::format("--set {}: '{}' cannot be part of a key path (names, '.' and [index] only)", path, c));
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '[' || c == ']')) {
+      // Named whole: a byte of a multi-byte character quoted alone would not be text.
+      const auto u = static_cast<unsigned char>(c);
+      const std::string what = u >= 0x80               ? "a non-ASCII character"
+                               : u < 0x20 || u == 0x7F ? fmt::format("byte 0x{:02X}", u)
+                                                       : fmt::format("'{}'", c);
+      throw InvalidParameter(printable(fmt::format("--set {}: {} cannot be part of a key path (names, '.' and [index] only)", path, what)));
+    }
   YAML::Node parsed;
   try {
     parsed = YAML::Load(value);

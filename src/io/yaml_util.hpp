@@ -28,16 +28,18 @@ struct Ctx {
   [[noreturn]] void fail(const YAML::Node& at, const std::string& path, const std::string& what) const {
     for (const std::string& o : overridden)
       if (path == o || path.rfind(o + ".", 0) == 0 || path.rfind(o + "[", 0) == 0)
-        throw InvalidParameter(fmt::format("--set {}: {}", path, what));
+        throw InvalidParameter(printable(fmt::format("--set {}: {}", path, what)));
     failAt(at, path + ": " + what);
   }
   /// `message` already names its key path. A message already located in this source (it
-  /// starts with "<source>:") is passed on unchanged, so no location is ever repeated.
+  /// starts with "<source>:") is passed on unchanged, so no location is ever repeated. Keys
+  /// and values quoted in it are the input's own bytes (a YAML escape can make a key of any
+  /// bytes): the message is made printable() here, for every loader.
   [[noreturn]] void failAt(const YAML::Node& at, const std::string& message) const {
-    if (message.rfind(source + ":", 0) == 0) throw InvalidParameter(message);
+    if (message.rfind(source + ":", 0) == 0) throw InvalidParameter(printable(message));
     const YAML::Mark mark = at.Mark();
-    if (mark.line >= 0) throw InvalidParameter(fmt::format("{}:{}: {}", source, mark.line + 1, message));
-    throw InvalidParameter(fmt::format("{}: {}", source, message));
+    if (mark.line >= 0) throw InvalidParameter(printable(fmt::format("{}:{}: {}", source, mark.line + 1, message)));
+    throw InvalidParameter(printable(fmt::format("{}: {}", source, message)));
   }
 };
 
@@ -113,8 +115,8 @@ inline void rejectUnknownKeys(const Ctx& ctx, const YAML::Node& map, const std::
     if (!kv.first.IsScalar()) ctx.fail(kv.first, path.empty() ? "(top level)" : path, "keys must be plain names");
     const std::string key = kv.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-      ctx.fail(kv.first, join(path, key), fmt::format("unknown key (expected one of: {})", fmt::join(allowed, ", ")));
-    if (std::find(seen.begin(), seen.end(), key) != seen.end()) ctx.fail(kv.first, join(path, key), "given twice");
+      ctx.fail(kv.first, join(path, quotedName(key)), fmt::format("unknown key (expected one of: {})", fmt::join(allowed, ", ")));
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) ctx.fail(kv.first, join(path, quotedName(key)), "given twice");
     seen.push_back(key);
   }
 }
@@ -131,11 +133,12 @@ inline std::string resolvePath(const std::string& base_dir, const std::string& f
 
 /// Parses YAML text into a non-empty document; syntax errors are located InvalidParameters.
 inline YAML::Node loadDocument(const std::string& text, const std::string& source, const char* what) {
+  requireText(text, source);  // files are checked when read; text from elsewhere here
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InvalidParameter(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
+    throw InvalidParameter(printable(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg)));
   }
   if (!root || root.IsNull()) throw InvalidParameter(fmt::format("{}: empty {}", source, what));
   return root;

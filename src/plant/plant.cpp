@@ -1,12 +1,16 @@
 // The plants of the cc and pcc models (include/cdcr/plant/plant.hpp).
 #include "cdcr/plant/plant.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
+#include "cdcr/kinematics/model_range.hpp"
 #include "cdcr/model/data.hpp"
 #include "cdcr/models/pcc.hpp"
 
@@ -104,6 +108,7 @@ class CcPlant final : public Plant {
     return data_.dK;
   }
   void cableLengths(Vec q, VecOut L) const override { L = cdcr::cableLengths(robot_, q); }
+  std::string outsideRange(Vec q, std::string_view verb) const override { return outsideModelRange(robot_, q, verb); }
   double kineticEnergy(Vec q, Vec qd) override { return cdcr::kineticEnergy(robot_, data_, q, qd); }
   double potentialEnergy(Vec q) override { return cdcr::potentialEnergy(robot_, data_, q); }
 
@@ -117,6 +122,14 @@ class PccPlant final : public Plant {
   explicit PccPlant(const Robot& robot) : Plant(robot), model_(robot_), data_(model_) {
     input_matrix_ = -model_.cableJacobian().transpose();
     angle_matrix_ = model_.moduleMap();
+    // Segment j bends every cable through it by its angle: the cable's piece there is
+    // h_j - delta_cj q_j long (delta_cj = dL_c/dq_j, the offset along the segment's bending
+    // direction), positive for |q_j| < h_j / max_c |delta_cj|.
+    range_.resize(model_.nq());
+    for (int j = 0; j < model_.nq(); ++j) {
+      const double delta = model_.cableJacobian().col(j).cwiseAbs().maxCoeff();
+      range_(j) = delta > 0 ? model_.segments()[static_cast<std::size_t>(j)].length / delta : std::numeric_limits<double>::infinity();
+    }
   }
   std::unique_ptr<Plant> clone() const override { return std::make_unique<PccPlant>(robot_); }
   int nq() const override { return model_.nq(); }
@@ -158,12 +171,24 @@ class PccPlant final : public Plant {
   const Eigen::VectorXd& potentialForces(Vec q, const Eigen::Vector3d& f) override { return pccPotentialForces(model_, data_, q, f); }
   const Eigen::MatrixXd& stiffnessMatrix(Vec q, const Eigen::Vector3d& f) override { return pccStiffnessMatrix(model_, data_, q, f); }
   void cableLengths(Vec q, VecOut L) const override { L = pccCableLengths(model_, q); }
+  std::string outsideRange(Vec q, std::string_view verb) const override {
+    for (int j = 0; j < model_.nq() && j < q.size(); ++j) {
+      if (std::abs(q(j)) < range_(j)) continue;
+      const int k = model_.segments()[static_cast<std::size_t>(j)].module, i = j - model_.firstSegment(k) + 1;
+      return fmt::format(
+          "q{}_{} = {:.4g} rad {} the model's range (|q| < h/|delta| = {:.4g} rad in segment {} of module {}, where a cable's length would "
+          "turn negative)",
+          k + 1, i, q(j), verb, range_(j), i, k + 1);
+    }
+    return {};
+  }
   double kineticEnergy(Vec q, Vec qd) override { return pccKineticEnergy(model_, data_, q, qd); }
   double potentialEnergy(Vec q) override { return pccPotentialEnergy(model_, data_, q); }
 
  private:
   PccModel model_;
   PccData data_;
+  Eigen::VectorXd range_;  // the range of each segment angle [rad]
 };
 
 }  // namespace

@@ -71,18 +71,13 @@ struct Actuation {
 };
 
 // An unstable loop can drive the angles to absurd values without any number becoming
-// non-finite: leaving the model's range |theta_k| < 2 l_k / d_k (where the inner cable's
-// length would turn negative) ends the run as diverged. Empty when in range.
-std::string outOfRange(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, double t) {
-  for (int k = 0; k < robot.nq(); ++k) {
-    const double range = 2.0 * robot.modules[k].length / robot.modules[k].cable_distance;
-    if (std::abs(q[k]) > range)
-      return fmt::format(
-          "theta{} = {:.4g} rad left the model's range (|theta| < 2 l/d = {:.4g} rad) at t = {} s: "
-          "the closed loop is unstable",
-          k + 1, q[k], range, t);
-  }
-  return {};
+// non-finite: leaving the model's range (where a cable's length would turn negative: cc
+// |theta_k| < 2 l_k / d_k, pcc in every segment, Plant::outsideRange) ends the run as
+// diverged. Empty when in range.
+std::string outOfRange(const Plant& plant, Plant::Vec q, double t) {
+  std::string why = plant.outsideRange(q, "left");
+  if (!why.empty()) why += fmt::format(" at t = {} s: the closed loop is unstable", t);
+  return why;
 }
 
 // Keeps the first m samples of every recorded series.
@@ -229,7 +224,7 @@ class SampledLoop {
       }
       x = x1;
       lp.plant->moduleAngles(x.head(nx), lp.theta);
-      if (std::string why = outOfRange(robot, lp.theta, t1); !why.empty()) {
+      if (std::string why = outOfRange(*lp.plant, x.head(nx), t1); !why.empty()) {
         total.status = IntegrationStatus::Diverged;
         total.end_time = t1;
         total.message = why;
@@ -454,11 +449,7 @@ OdeSystem odeOf(const std::shared_ptr<ContinuousLoop>& loop, Eigen::VectorXd& x0
   sys.dim = loop->dim();
   sys.rhs = [loop](double t, OdeSystem::Vec x, OdeSystem::VecOut dx) { loop->rhs(t, x, dx); };
   sys.jacobian = [loop](double t, OdeSystem::Vec x, Eigen::Ref<Eigen::MatrixXd> J) { loop->jacobian(t, x, J); };
-  sys.check = [loop](double t, OdeSystem::Vec x) {
-    if (!loop->lp.resolved) return outOfRange(loop->robot, x.head(loop->n), t);
-    loop->lp.plant->moduleAngles(x.head(loop->nx), loop->lp.theta);
-    return outOfRange(loop->robot, loop->lp.theta, t);
-  };
+  sys.check = [loop](double t, OdeSystem::Vec x) { return outOfRange(*loop->lp.plant, x.head(loop->nx), t); };
   x0 = Eigen::VectorXd::Zero(loop->dim());
   x0.head(2 * loop->nx) = loop->lp.initial(loop->sc.plant);
   return sys;

@@ -78,12 +78,11 @@ Trajectory simulate(const Scenario& sc) {
     dx.head(n) = x.tail(n);
     dx.tail(n) = qdd;
   };
-  // Beyond |theta_k| = 2 l_k / d_k a cable length turns negative: the run ends there (as a
-  // closed loop's does) instead of reporting a state of no robot as ok.
-  Eigen::VectorXd range_theta(N);
+  // Beyond the model's range a cable length turns negative (cc: |theta_k| = 2 l_k / d_k; pcc:
+  // in any one segment): the run ends there (as a closed loop's does) instead of reporting a
+  // state of no robot as ok.
   sys.check = [&](double t, OdeSystem::Vec x) {
-    plant->moduleAngles(x.head(n), range_theta);  // the range is one of the module angles
-    std::string why = outsideModelRange(robot, range_theta);
+    std::string why = plant->outsideRange(x.head(n));
     if (!why.empty()) why += fmt::format(" at t = {} s", t);
     return why;
   };

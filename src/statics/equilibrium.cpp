@@ -190,9 +190,7 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
     } else {
       guess = p.equilibrium.q;
       const Equilibrium cold = solveEquilibrium(*plant, Q, tip_force, Eigen::VectorXd::Zero(n), opt);
-      Eigen::VectorXd theta(plant->nmodules());
-      plant->moduleAngles(p.equilibrium.q, theta);  // the model's range is one of the module angles
-      if (!outsideModelRange(robot, theta).empty())
+      if (!plant->outsideRange(p.equilibrium.q).empty())
         p.status = SweepStatus::OutOfRange;  // a cable length would be negative: no equilibrium of the robot
       else if (!p.equilibrium.stable)
         p.status = SweepStatus::Unstable;

@@ -156,4 +156,12 @@ TEST(GeometryJson, EveryRunWriterPutsItBesideItsTable) {
   EXPECT_DOUBLE_EQ(j["nodes"][31]["s"].get<double>(), 0.07);
 }
 
+// A robot that keeps a preset's name but not its parameters is not drawn under that name.
+TEST(GeometryJson, AModifiedPresetIsNamedAsModified) {
+  Robot robot = presets::byName("dcm-cdcr");
+  EXPECT_EQ(nlohmann::json::parse(io::geometryJson(robot, {2}))["robot"]["name"], "dcm-cdcr");
+  robot.modules[0].mass *= 1.01;
+  EXPECT_EQ(nlohmann::json::parse(io::geometryJson(robot, {2}))["robot"]["name"], "dcm-cdcr (modified)");
+}
+
 }  // namespace

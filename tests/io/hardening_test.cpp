@@ -122,6 +122,39 @@ TEST(Text, InvalidUtf8IsFoundWhereverItIs) {
             "r.yaml:1: YAML syntax error: invalid unicode: 55296");  // yaml-cpp refuses a lone surrogate itself
 }
 
+// Every message is text, whatever bytes the input held: the loaders refuse text that is not
+// UTF-8 at entry (also when it does not come from a file), and a key made of any bytes by a
+// YAML escape is quoted with its odd bytes written as \xNN.
+TEST(Text, EveryMessageIsPrintableWhateverTheInputBytes) {
+  EXPECT_EQ(io::printable("plain Größe ∂θ/∂t\ttab\nline"), "plain Größe ∂θ/∂t\ttab\nline");
+  EXPECT_EQ(io::printable(std::string("a\xff"
+                                      "b\x01\0c\x7f\xe2\x82",
+                                      9)),
+            "a\\xFFb\\x01\\x00c\\x7F\\xE2\\x82");
+  const auto isText = [](const std::string& m) { return io::invalidUtf8(m) == std::string::npos && m.find('\0') == std::string::npos; };
+  const std::string raw_key = "name: r\nmodules:\n  - {length: 0.1, inertia_y\xbc\xdf: 1}\n";
+  const std::string m1 = rejection([&] { io::parseRobotYaml(raw_key, "r.yaml"); });
+  EXPECT_EQ(m1, "r.yaml: byte 0xBC at offset 44 is not valid UTF-8");
+  const std::string m2 = rejection([&] { io::parseRobotYaml("name: r\n\"mo\\0dules\\x01\": []\n", "r.yaml"); });
+  EXPECT_TRUE(isText(m2)) << io::printable(m2);
+  EXPECT_TRUE(contains(m2, "r.yaml:2: \"mo\\x00dules\\x01\": unknown key")) << m2;
+  const std::string m3 = rejection([&] { io::parseScenarioFileYaml("name: s\nrobot: dcm-cdcr\nduration: \"\\a\\x02\"\n", "s.yaml", ""); });
+  EXPECT_TRUE(isText(m3)) << io::printable(m3);
+  const std::string m4 = rejection([&] { io::parseCsv("t,F\n0,1\xfe\n", "in.csv"); });
+  EXPECT_EQ(m4, "in.csv: byte 0xFE at offset 7 is not valid UTF-8");
+  const std::string m5 = rejection([&] { io::loadScenario(kPaper + "fig7a_step_cable11.yaml", {"dura\xd6\x9btion=1"}); });
+  EXPECT_EQ(m5, "--set dura\xd6\x9btion: a non-ASCII character cannot be part of a key path (names, '.' and [index] only)");
+  const std::string m6 = rejection([&] { io::loadScenario(kPaper + "fig7a_step_cable11.yaml", {"dura\x01tion=1"}); });
+  EXPECT_EQ(m6, "--set dura\\x01tion: byte 0x01 cannot be part of a key path (names, '.' and [index] only)");
+  for (const std::string& m : {m1, m2, m3, m4, m5, m6}) EXPECT_TRUE(isText(m));
+  // A name that is not a plain name is quoted, so that it cannot read as part of the message.
+  EXPECT_EQ(io::quotedName("bending_stiffness"), "bending_stiffness");
+  EXPECT_EQ(io::quotedName("r.yaml:3: x"), "\"r.yaml:3: x\"");
+  EXPECT_EQ(io::quotedName("a\"b\\c"), "\"a\\\"b\\\\c\"");
+  EXPECT_EQ(rejection([&] { io::parseCsv("t,in.csv:2: x\n0,y\n", "in.csv"); }),
+            "in.csv:2: column \"in.csv:2: x\": 'y' is not a finite number");
+}
+
 TEST(Numbers, OneParserForEverySpelling) {
   const std::pair<const char*, double> good[] = {{"2", 2},  {"-0.5", -0.5}, {"+1e-3", 1e-3}, {".5", 0.5},
                                                  {"5.", 5}, {"1E2", 100},   {"1e-400", 0.0}, {"-0", -0.0}};

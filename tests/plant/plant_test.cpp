@@ -9,6 +9,7 @@
 
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/dynamics/modes.hpp"
+#include "cdcr/kinematics/model_range.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
 #include "cdcr/model/presets.hpp"
 #include "cdcr/simulation/simulate.hpp"
@@ -190,4 +191,76 @@ TEST(Plant, NaturalModesOfEveryModel) {
 }
 
 }  // namespace
+
+// The model's range: every cable keeps a positive length in every piece the model bends as
+// one arc. For cc that is |theta_k| < 2 l_k / d_k; for pcc every segment j of module k must keep
+// |q_j| < h / max |delta| over the cables through it, which a module angle well inside the cc
+// range can break when the bending is not uniform.
+TEST(Plant, TheModelsRangeIsCheckedInEverySegment) {
+  const Robot cc = presets::dcmCdcr();
+  const std::unique_ptr<Plant> ccp = makePlant(cc);
+  const Module& m1 = cc.modules[0];
+  const double range = 2 * m1.length / m1.cable_distance;
+  EXPECT_EQ(ccp->outsideRange((VectorXd(2) << 0.99 * range, 0).finished()), "");
+  EXPECT_EQ(ccp->outsideRange((VectorXd(2) << 1.01 * range, 0).finished()),
+            outsideModelRange(cc, (VectorXd(2) << 1.01 * range, 0).finished()));
+  EXPECT_NE(ccp->outsideRange((VectorXd(2) << 0, -1.01 * 2 * cc.modules[1].length / cc.modules[1].cable_distance).finished(), "left")
+                .find("theta2 = "),
+            std::string::npos);
+
+  const int n = 8;
+  const std::unique_ptr<Plant> pcc = makePlant(pccPaper(n));
+  // A uniform bend: each segment carries theta h / l, so the range is the cc range exactly.
+  EXPECT_EQ(pcc->outsideRange(pcc->coordinatesOf((VectorXd(2) << 0.99 * range, -0.99 * range).finished())), "");
+  const std::string uniform = pcc->outsideRange(pcc->coordinatesOf((VectorXd(2) << 1.01 * range, 0).finished()));
+  EXPECT_NE(uniform.find("q1_1 = "), std::string::npos) << uniform;
+  // One segment bent past 2 h / d: the module angle is an eighth of the cc range, yet a cable
+  // would have a negative length in segment 3.
+  VectorXd q = VectorXd::Zero(pcc->nq());
+  const double h = m1.length / n, seg = 2 * h / m1.cable_distance;
+  q(2) = 1.01 * seg;
+  VectorXd theta(2);
+  pcc->moduleAngles(q, theta);
+  EXPECT_EQ(outsideModelRange(cc, theta), "");
+  const std::string one = pcc->outsideRange(q, "left");
+  EXPECT_NE(one.find("q1_3 = "), std::string::npos) << one;
+  EXPECT_NE(one.find("left the model's range"), std::string::npos) << one;
+  EXPECT_NE(one.find("segment 3 of module 1"), std::string::npos) << one;
+  q(2) = 0.99 * seg;
+  EXPECT_EQ(pcc->outsideRange(q), "");
+  q(n + 4) = -1.01 * 2 * (cc.modules[1].length / n) / cc.modules[1].cable_distance;  // module 2, segment 5
+  const std::string two = pcc->outsideRange(q);
+  EXPECT_NE(two.find("q2_5 = "), std::string::npos) << two;
+
+  // A cable that passes through a segment counts as well: module 2 bending in module 1's
+  // plane with twice its cable distance limits module 1's segments to 2 h / d_2.
+  Robot wide = pccPaper(n);
+  wide.modules[1].plane_angle = wide.modules[0].plane_angle;
+  wide.modules[1].cable_distance = 2 * m1.cable_distance;
+  const std::unique_ptr<Plant> wp = makePlant(wide);
+  VectorXd w = VectorXd::Zero(wp->nq());
+  w(0) = 0.75 * seg;  // inside 2 h / d_1, outside 2 h / d_2 = seg / 2
+  EXPECT_NE(wp->outsideRange(w).find("q1_1 = "), std::string::npos);
+  w(0) = 0.45 * seg;
+  EXPECT_EQ(wp->outsideRange(w), "");
+}
+
+// An open-loop pcc run that bends one segment past its range ends there, named, while the
+// module angle is still well inside the cc model's range.
+TEST(Plant, AnOpenLoopPccRunEndsWhereASegmentLeavesItsRange) {
+  Scenario sc;
+  sc.robot = pccPaper(4);
+  sc.robot.gravity = Eigen::Vector3d(-9.81 * 400, 0, 0);  // a heavy sideways load bends the base segments most
+  sc.q0 = VectorXd::Zero(2);
+  sc.qd0 = VectorXd::Zero(2);
+  sc.duration = 0.5;
+  sc.dt_out = 1e-3;
+  sc.inputs.ncables = sc.robot.ncables();
+  const Trajectory tr = simulate(sc);
+  ASSERT_NE(tr.integration.status, IntegrationStatus::Ok) << "the load must bend a segment out of range";
+  EXPECT_NE(tr.integration.message.find("segment"), std::string::npos) << tr.integration.message;
+  const double range = 2 * sc.robot.modules[0].length / sc.robot.modules[0].cable_distance;
+  for (Eigen::Index i = 0; i < tr.q.rows(); ++i) EXPECT_LT(std::abs(tr.q(i, 0)), range);
+}
+
 }  // namespace cdcr

@@ -23,6 +23,17 @@ std::size_t invalidUtf8(std::string_view text);
 /// character boundary and "... (N bytes)" (so that a message stays valid UTF-8 and short).
 std::string shortText(std::string_view text, std::size_t max = 60);
 
+/// `text` safe to print and to put in a message (which Python turns into a str): every byte
+/// that is not part of well-formed UTF-8, NUL and every other control character except tab
+/// and newline written as "\xNN"; well-formed text comes back unchanged.
+std::string printable(std::string_view text);
+
+/// A name from the input (a YAML key, a CSV column) for a message: as it is when it is a plain
+/// name (letters, digits, '_' and '-'), else in double quotes (a '"' or '\' in it escaped by a
+/// '\'), printable() and shortened, so that no name can read as part of the message (a key
+/// "a: b" or "x.yaml:3: ").
+std::string quotedName(std::string_view name);
+
 /// Throws InvalidParameter "<where>: <why>" if `text` is not valid UTF-8 or holds a NUL
 /// character; `where` locates it (e.g. "robot.yaml:3: name"), the message quotes the
 /// offending byte by its hexadecimal value.

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <string_view>
 
 #include "cdcr/model/robot.hpp"
 
@@ -15,6 +16,7 @@ double modelRange(const Robot& robot, int k);
 
 /// Empty if every |theta_k| < 2 l_k / d_k (and finite); else a message naming the first
 /// module outside: "theta1 = 12.65 rad is outside the model's range (|theta| < 2 l/d = 8.4 rad)".
-std::string outsideModelRange(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
+/// `verb` replaces "is outside" (the closed loops say "left").
+std::string outsideModelRange(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, std::string_view verb = "is outside");
 
 }  // namespace cdcr

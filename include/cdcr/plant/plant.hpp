@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cdcr/model/robot.hpp"
@@ -88,6 +89,11 @@ class Plant {
   virtual double potentialEnergy(Vec q) = 0;
   /// Whether the model dissipates (a damping coefficient > 0).
   bool damped() const;
+  /// Empty if q lies in the model's range, where every cable keeps a positive length in every
+  /// piece of the backbone the model bends as one arc (cc: |theta_k| < 2 l_k / d_k, module k's
+  /// cables in module k; pcc: every segment, every cable through it, docs/models.md); else a
+  /// message naming the first coordinate outside, "<name> = <value> rad <verb> the model's range (...)".
+  virtual std::string outsideRange(Vec q, std::string_view verb = "is outside") const = 0;
 
  protected:
   explicit Plant(Robot robot) : robot_(std::move(robot)) {}

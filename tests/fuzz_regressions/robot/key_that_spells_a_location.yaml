@@ -1,0 +1,2 @@
+name: pcc-iform
+model: {type: pcc, segments:robot.yaml:2: le0.5}
