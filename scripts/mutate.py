@@ -161,9 +161,11 @@ def run(cmd, timeout, log):
     return rc, time.monotonic() - start
 
 
-def build(args, log):
+def build(args, log, timeout=None):
+    """Builds cdcr_tests; `timeout` [s] bounds a mutant's rebuild (--build-timeout), the first
+    (a whole build of the folder) and the last are not bounded."""
     cmd = ["cmake", "--build", args.build, f"-j{args.jobs}", "--target", "cdcr_tests"]
-    rc, _ = run(cmd, args.build_timeout, log)
+    rc, _ = run(cmd, timeout, log)
     return rc == 0
 
 
@@ -287,7 +289,7 @@ def apply_and_test(args, m, baseline_seconds):
         with open(path, "w", encoding="utf-8") as f:
             f.write(original.replace(m.original_text, m.mutated_text, 1))
         log = os.path.join(args.work, f"{m.id}.build.log")
-        if not build(args, log):
+        if not build(args, log, args.build_timeout):
             m.status, m.detail = "no build", f"see {os.path.relpath(log, ROOT)}"
             return
         timeout = max(60.0, 3.0 * baseline_seconds + 30.0)
