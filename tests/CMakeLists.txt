@@ -88,6 +88,13 @@ if(CDCR_WITH_PYTHON)
     TIMEOUT 300)
 endif()
 
+# The mutation list (tests/mutants.txt) stays honest as the code moves: every mutant's original
+# text is in its file exactly once (scripts/mutate.py --check; no build, a second).
+if(CDCR_WITH_PYTHON)
+  add_test(NAME mutants.list_matches_the_sources COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutate.py --check
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
 # The 3D viewer in headless Chromium (node's test runner, playwright-core from
 # viewer/node_modules, Debian's chromium): pages made by `cdcr view` from runs of every kind.
 if(CDCR_WITH_PYTHON AND CDCR_WITH_VIEWER)

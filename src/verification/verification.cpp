@@ -49,12 +49,18 @@ double bisect(const G& g, double a, double b) {
 
 double relativeError(double computed, double reference) { return std::abs(computed - reference) / std::abs(reference); }
 
-Check makeCheck(std::string name, ModelType type, int n, double computed, double reference, double error, double tolerance,
+Check check(std::string name, ModelType type, int n, double computed, double reference, double error, double tolerance, std::string unit) {
+  return makeCheck(std::move(name), type == ModelType::cc ? "cc" : "pcc", n, computed, reference, error, tolerance, std::move(unit));
+}
+
+}  // namespace
+
+Check makeCheck(std::string name, std::string model, int segments, double computed, double reference, double error, double tolerance,
                 std::string unit) {
   Check c;
   c.name = std::move(name);
-  c.model = type == ModelType::cc ? "cc" : "pcc";
-  c.segments = n;
+  c.model = std::move(model);
+  c.segments = segments;
   c.computed = computed;
   c.reference = reference;
   c.error = error;
@@ -63,8 +69,6 @@ Check makeCheck(std::string name, ModelType type, int n, double computed, double
   c.passed = tolerance <= 0.0 || error <= tolerance;
   return c;
 }
-
-}  // namespace
 
 double cantileverBeta(int r) {
   if (r < 1) throw std::invalid_argument(fmt::format("cantileverBeta: r must be >= 1, got {}", r));
@@ -145,7 +149,7 @@ void cantileverChecks(std::vector<Check>& out, bool quick) {
   }
   {
     const double f1 = restFrequencies(uniformModule(ModelType::cc, 1))[0];
-    out.push_back(makeCheck("cantilever.f1", ModelType::cc, 1, f1, ref[0], relativeError(f1, ref[0]), 0.0, "Hz"));
+    out.push_back(check("cantilever.f1", ModelType::cc, 1, f1, ref[0], relativeError(f1, ref[0]), 0.0, "Hz"));
   }
   const std::vector<int> ns = quick ? std::vector<int>{8, 16, 32} : std::vector<int>{4, 8, 16, 32, 64};
   for (int n : ns) {
@@ -154,9 +158,9 @@ void cantileverChecks(std::vector<Check>& out, bool quick) {
       // f1 within 0.1 % at the finest resolution; the others are reported with their order.
       const bool finest = n == ns.back();
       const double tol = (r == 0 && finest) ? 1e-3 : 0.0;
-      out.push_back(makeCheck(fmt::format("cantilever.f{}", r + 1), ModelType::pcc, n, f[static_cast<std::size_t>(r)],
-                              ref[static_cast<std::size_t>(r)],
-                              relativeError(f[static_cast<std::size_t>(r)], ref[static_cast<std::size_t>(r)]), tol, "Hz"));
+      out.push_back(check(fmt::format("cantilever.f{}", r + 1), ModelType::pcc, n, f[static_cast<std::size_t>(r)],
+                          ref[static_cast<std::size_t>(r)], relativeError(f[static_cast<std::size_t>(r)], ref[static_cast<std::size_t>(r)]),
+                          tol, "Hz"));
     }
   }
 }
@@ -180,7 +184,7 @@ void tipMomentChecks(std::vector<Check>& out) {
     plant->moduleAngles(eq.q, th);
     const double theta = th(0);
     const double exact = 0.5 * mod.cable_distance * F * l / EI;
-    out.push_back(makeCheck("tip_moment.theta", ModelType::pcc, n, theta, exact, relativeError(theta, exact), 1e-12, "rad"));
+    out.push_back(check("tip_moment.theta", ModelType::pcc, n, theta, exact, relativeError(theta, exact), 1e-12, "rad"));
     if (!eq.converged) out.back().passed = false;
   }
 }
@@ -209,8 +213,7 @@ void elasticaChecks(std::vector<Check>& out, bool quick) {
       const Eigen::Vector3d tip = plant->tipPosition(eq.q);
       const double err = std::hypot(tip.x() - exact.x(), tip.z() - exact.y()) / l;
       const bool finest = n == ne.back();
-      Check c =
-          makeCheck(fmt::format("elastica.alpha={}.tip_x", alpha), ModelType::pcc, n, tip.x(), exact.x(), err, finest ? 1e-4 : 0.0, "m");
+      Check c = check(fmt::format("elastica.alpha={}.tip_x", alpha), ModelType::pcc, n, tip.x(), exact.x(), err, finest ? 1e-4 : 0.0, "m");
       if (!eq.converged) c.passed = false;
       out.push_back(c);
     }
@@ -238,8 +241,7 @@ void greenhillChecks(std::vector<Check>& out, bool quick) {
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kel - dK1, Kel);
     const double g_crit = 1.0 / es.eigenvalues().maxCoeff();
     const double load = mu * g_crit * l * l * l / EI;
-    out.push_back(
-        makeCheck("greenhill.load", ModelType::pcc, n, load, lambda, relativeError(load, lambda), n == ng.back() ? 5e-3 : 0.0, "-"));
+    out.push_back(check("greenhill.load", ModelType::pcc, n, load, lambda, relativeError(load, lambda), n == ng.back() ? 5e-3 : 0.0, "-"));
   }
 }
 
@@ -256,9 +258,7 @@ void cosseratChecks(std::vector<Check>& out, bool quick) {
     const int steps = quick ? 60 : 200;
     const CosseratRod rod(r, sec, CosseratOptions{steps, 1e-12, 80});
     const auto cosserat = [&](std::string name, double computed, double reference, double error, double tol, std::string unit) {
-      Check c = makeCheck(std::move(name), ModelType::cc, steps, computed, reference, error, tol, std::move(unit));
-      c.model = "cosserat";
-      out.push_back(c);
+      out.push_back(makeCheck(std::move(name), "cosserat", steps, computed, reference, error, tol, std::move(unit)));
     };
     const Eigen::VectorXd none = Eigen::VectorXd::Zero(2);
     const double M = 0.1, th = M * l / EI;

@@ -86,11 +86,12 @@ TEST(CliModels, ScenarioModelKeyAndOverrideRunThePccModel) {
 }
 
 TEST(CliModels, BadModelSettingsExitTwoNamingTheKeyAndWriteNothing) {
-  for (const std::string& set : {"model.segments=0", "model.type=rod", "model.mass_distribution=lumpy", "model.segments=1.5"}) {
+  for (const char* set : {"model.segments=0", "model.type=rod", "model.mass_distribution=lumpy", "model.segments=1.5"}) {
     const std::string out = tempDir("bad_model");
     const auto r = runCli("simulate " + kPaper + "fig7a_step_cable11.yaml --set model.type=pcc --set " + set + " --out " + out);
     EXPECT_EQ(r.code, 2) << set << ": " << r.err;
-    EXPECT_NE(r.err.find(set.substr(0, set.find('='))), std::string::npos) << set << ": " << r.err;
+    const std::string key(set);
+    EXPECT_NE(r.err.find(key.substr(0, key.find('='))), std::string::npos) << set << ": " << r.err;
     EXPECT_FALSE(fs::exists(out)) << set;
   }
   // Sheets that do not fit in the module's mass.

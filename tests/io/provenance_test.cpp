@@ -161,6 +161,16 @@ TEST(ProvenanceCompare, FirstDifferingColumnAndSampleTimingSkipped) {
   EXPECT_FALSE(d.equal);
   EXPECT_EQ(d.file, "s.json");
   EXPECT_EQ(d.new_value, "missing");
+  // A file the new run wrote that the old one did not: the folders differ too.
+  writeRun(b, {{"t.csv", "t,x,wall_time\n0,1,0.5\n1,2,0.25\n2,3,0.1\n"},
+               {"s.json", R"({"status":"ok","wall_time":0.3,"n":[1,2]})"},
+               {"extra.csv", "t,y\n0,1\n"}});
+  d = io::compareRunFolders(a, b);
+  EXPECT_FALSE(d.equal);
+  EXPECT_EQ(d.file, "extra.csv");
+  EXPECT_EQ(d.old_value, "missing");
+  EXPECT_EQ(d.new_value, "present");
+  EXPECT_EQ(d.differing, (std::vector<std::string>{"extra.csv"}));
 }
 
 TEST(ProvenanceCompare, RerunPlanNeedsProvenance) {

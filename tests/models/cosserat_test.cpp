@@ -50,7 +50,9 @@ TEST(Cosserat, APureTipMomentBendsOneArcToTheIntegratorsFourthOrder) {
                                    std::abs(st.tip.z() - m.length * std::sin(th) / th) / m.length});
       EXPECT_LT(err, 2e-9) << M << " " << steps;
       EXPECT_NEAR(st.twist[0], 0.0, 1e-12);
-      if (steps == 120 && previous > 1e-13) EXPECT_GT(previous / err, 12.0) << M;  // 16 for fourth order
+      if (steps == 120 && previous > 1e-13) {
+        EXPECT_GT(previous / err, 12.0) << M;  // 16 for fourth order
+      }
       previous = err;
     }
   }
@@ -66,6 +68,23 @@ TEST(Cosserat, ATipTorqueTwistsByTlOverGJ) {
   EXPECT_NEAR(st.twist[0], T * r.modules[0].length / sec[0].torsional_stiffness, 1e-12);
   EXPECT_NEAR(st.theta[0], 0.0, 1e-14);
   EXPECT_NEAR(st.tip.z(), r.modules[0].length, 1e-14);
+}
+
+TEST(Cosserat, ATipTorqueTwistsEveryModuleByItsOwnTlOverGJ) {
+  // The paper's two modules, weightless: the tip torque is carried whole by both strips, and
+  // each module's twist is its own integral, not the sum over the modules below it.
+  Robot r = presets::dcmCdcr();
+  r.gravity = Vector3d::Zero();
+  r.modules[1].length *= 0.7;
+  auto sec = strips(r);
+  sec[1].torsional_stiffness *= 2.5;
+  const CosseratRod rod(r, sec);
+  const double T = 0.2;
+  const CosseratStatics st = rod.solve(VectorXd::Zero(r.ncables()), Vector3d::Zero(), Vector3d(0, 0, T));
+  ASSERT_TRUE(st.converged);
+  ASSERT_EQ(st.twist.size(), 2);
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(st.twist[k], T * r.modules[k].length / sec[k].torsional_stiffness, 1e-12) << "module " << k + 1;
+  EXPECT_NEAR(st.tip.z(), r.modules[0].length + r.modules[1].length, 1e-14);
 }
 
 TEST(Cosserat, AnOutOfPlaneForceMeetsTheStrongAxis) {
@@ -213,7 +232,9 @@ TEST(CosseratFriction, PulledFromSlackTheCableMeetsTheCapstanClosedFormToFourthO
         // The tension reaching the anchor: T exp(-mu phi(l)).
         EXPECT_NEAR(st.tension(st.tension.rows() - 1, 0), T * std::exp(-mu * exact), 1e-6 * T);
         EXPECT_NEAR(st.tension(0, 0), T, 1e-12 * T);
-        if (steps == 60 && previous > 1e-13) EXPECT_GT(previous / err, 12.0) << mu << " " << T;  // 16 for fourth order
+        if (steps == 60 && previous > 1e-13) {
+          EXPECT_GT(previous / err, 12.0) << mu << " " << T;  // 16 for fourth order
+        }
         previous = err;
       }
     }

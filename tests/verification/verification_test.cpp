@@ -73,6 +73,19 @@ TEST(VerificationReferences, GreenhillLoadIsTheBesselRoot) {
   EXPECT_NEAR(greenhillCriticalLoad(), std::pow(1.5 * 1.866350858873, 2), 1e-7);
 }
 
+TEST(Verification, ACheckAboveItsToleranceFails) {
+  const auto passed = [](double error, double tolerance) { return makeCheck("x", "pcc", 4, 1, 1, error, tolerance, "-").passed; };
+  EXPECT_TRUE(passed(0.05, 0.1));
+  EXPECT_TRUE(passed(0.1, 0.1));
+  EXPECT_FALSE(passed(0.1000001, 0.1));
+  EXPECT_FALSE(passed(std::nan(""), 0.1));
+  EXPECT_TRUE(passed(5.0, 0.0));  // reported only
+  const Check c = makeCheck("cantilever.f1", "cosserat", 8, 50.0, 51.8, 0.035, 0.01, "Hz");
+  EXPECT_EQ(c.model, "cosserat");
+  EXPECT_EQ(c.segments, 8);
+  EXPECT_FALSE(c.passed);
+}
+
 TEST(Verification, EveryCheckPasses) {
   const std::vector<Check> checks = runAll(false);
   ASSERT_FALSE(checks.empty());

@@ -28,6 +28,11 @@ struct Check {
   bool passed = true;
 };
 
+/// A check of `model` at `segments` with its error: it passes when error <= tolerance, and
+/// whatever the error when the tolerance is 0 (a value reported only; a NaN error fails).
+Check makeCheck(std::string name, std::string model, int segments, double computed, double reference, double error, double tolerance,
+                std::string unit);
+
 /// The r-th root (r = 1, 2, ...) of cos x cosh x = -1, the clamped-free Euler-Bernoulli beam's
 /// beta_r l (1.8751, 4.6941, 7.8548, ...), by Newton's method from the asymptotic guess.
 double cantileverBeta(int r);
