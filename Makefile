@@ -40,9 +40,15 @@ sanitize-build: deps
 	@cmake --build $(ASAN_BUILD) -j$(JOBS)
 
 # The suite under the sanitizers, the fuzz replays and the smoke run of every fuzz target.
+# SANITIZE_EXCLUDE: the long simulations that cost 40-230 s each under the sanitizers (a
+# 50-fold slowdown: -O1, Eigen's assertions, ASan, UBSan, coverage instrumentation) and
+# whose code every shorter test of the sanitizer suite runs as well (the pcc model's closed
+# loops, its dynamics, tune): they run in the optimised suite (docs/testing.md). Empty it
+# to run everything: make test-sanitize SANITIZE_EXCLUDE=
+SANITIZE_EXCLUDE ?= ^(ClosedLoopPcc\.(PdWithFeedforwardSettlesExactlyOnTheSetpoint|ProportionalControlLeavesTheErrorTheModelsStaticsPredict|IntegralActionRemovesTheError|SampledLoopApproachesTheContinuousLoopAsTheSamplePeriodShrinks)|Plant\.PccUnderTensionWithoutGravityBendsIntoOneExactArc|PccModel\.EnergyIsConservedWithoutDampingOrInputs|CliTune\.(WritesResultsThatSimulateReproduces|PrintsTheStartingCostAndFlagsParametersAtABound))$$
 test-sanitize: sanitize-build
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS)
+	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS) $(if $(SANITIZE_EXCLUDE),-E '$(SANITIZE_EXCLUDE)')
 
 # The fuzz targets alone: every seed and stored finding once, then the smoke run.
 test-fuzz: sanitize-build
