@@ -43,7 +43,9 @@ const std::vector<std::string> kModuleKeys = {"length",
                                               "sheets",
                                               "bending_stiffness_out",
                                               "torsional_stiffness",
+                                              "backbone",
                                               "friction_coefficient"};
+const std::vector<std::string> kBackboneKeys = {"width", "thickness", "youngs_modulus", "poisson_ratio", "shear_modulus"};
 const std::vector<std::string> kSheetKeys = {"count", "mass", "inertia_x", "inertia_y", "inertia_z", "positions"};
 
 // A module's keys: its own mapping first, then module_defaults.
@@ -58,19 +60,21 @@ struct ModuleView {
     std::string path;
   };
   // Alternative spellings of one quantity form a group: a module that gives any key of a
-  // group takes none of that group from module_defaults.
-  static const std::vector<std::string>& groupOf(const std::string& key) {
-    static const std::vector<std::vector<std::string>> groups = {{"plane_angle", "plane_angle_deg"},
-                                                                 {"bending_stiffness", "youngs_modulus", "area_moment"}};
-    static const std::vector<std::string> none;
-    for (const auto& g : groups)
-      if (std::find(g.begin(), g.end(), key) != g.end()) return g;
-    return none;
+  // group takes none of that group from module_defaults. `backbone` (the strip's geometry)
+  // is an alternative to each of the three stiffnesses it gives.
+  static const std::vector<std::vector<std::string>>& groups() {
+    static const std::vector<std::vector<std::string>> g = {{"plane_angle", "plane_angle_deg"},
+                                                            {"bending_stiffness", "youngs_modulus", "area_moment", "backbone"},
+                                                            {"bending_stiffness_out", "backbone"},
+                                                            {"torsional_stiffness", "backbone"}};
+    return g;
   }
   std::optional<Found> find(const std::string& key) const {
     if (own[key]) return Found{own[key], own_path + "." + key};
-    for (const std::string& other : groupOf(key))
-      if (own[other]) return std::nullopt;
+    for (const auto& g : groups())
+      if (std::find(g.begin(), g.end(), key) != g.end())
+        for (const std::string& other : g)
+          if (own[other]) return std::nullopt;
     if (defaults && defaults[key]) return Found{defaults[key], defaults_path + "." + key};
     return std::nullopt;
   }
@@ -86,6 +90,41 @@ struct ModuleView {
   }
 };
 
+// The three stiffnesses of a thin rectangular strip, `width` across its bending direction and
+// `thickness` along it (docs/robot-file.md, "The backbone's geometry"): in the bending plane
+// E w t^3 / 12, out of it E t w^3 / 12, in torsion G w t^3 (1 - 0.630 t / w) / 3 (Saint-Venant's
+// thin rectangle), G = E / (2 (1 + nu)) unless given.
+struct StripStiffness {
+  double in_plane, out_of_plane, torsion;  // [N m^2]
+};
+
+StripStiffness parseBackbone(const Ctx& ctx, const YAML::Node& node, const std::string& path) {
+  if (!node.IsMap())
+    ctx.fail(node, path,
+             fmt::format("expected a mapping (width, thickness, youngs_modulus, poisson_ratio or shear_modulus), got {}", describe(node)));
+  rejectUnknownKeys(ctx, node, path, kBackboneKeys);
+  const auto positive = [&](const char* key, const char* unit) {
+    if (!node[key]) ctx.fail(node, path + "." + key, fmt::format("missing (a number in {})", unit));
+    const double v = number(ctx, node[key], path + "." + key);
+    if (!(v > 0)) ctx.fail(node[key], path + "." + key, fmt::format("must be > 0 {}, got {}", unit, v));
+    return v;
+  };
+  const double w = positive("width", "m"), t = positive("thickness", "m"), E = positive("youngs_modulus", "Pa");
+  if (t > w) ctx.fail(node["thickness"], path + ".thickness", fmt::format("must be <= width ({} m) for a strip, got {} m", w, t));
+  if (node["poisson_ratio"] && node["shear_modulus"]) ctx.fail(node, path, "give poisson_ratio [-] or shear_modulus [Pa], not both");
+  double G = 0.0;
+  if (node["shear_modulus"]) {
+    G = positive("shear_modulus", "Pa");
+  } else {
+    if (!node["poisson_ratio"]) ctx.fail(node, path + ".poisson_ratio", "missing (poisson_ratio [-] or shear_modulus [Pa])");
+    const double nu = number(ctx, node["poisson_ratio"], path + ".poisson_ratio");
+    if (!(nu > -1.0 && nu < 0.5)) ctx.fail(node["poisson_ratio"], path + ".poisson_ratio", fmt::format("must be in (-1, 0.5), got {}", nu));
+    G = E / (2.0 * (1.0 + nu));
+  }
+  const double t3 = t * t * t;
+  return {E * w * t3 / 12.0, E * t * w * w * w / 12.0, G * w * t3 * (1.0 - 0.630 * t / w) / 3.0};
+}
+
 Module parseModule(const ModuleView& view) {
   Module m;
   m.length = view.required("length", "m");
@@ -100,7 +139,18 @@ Module parseModule(const ModuleView& view) {
   const auto ei = view.optional("bending_stiffness"), e = view.optional("youngs_modulus"), ib = view.optional("area_moment");
   if (ei && (e || ib))
     view.ctx.fail(view.own, view.own_path, "give bending_stiffness [N m^2] or youngs_modulus [Pa] with area_moment [m^4], not both");
-  if (ei) {
+  const auto backbone = view.find("backbone");
+  std::optional<StripStiffness> strip;
+  if (backbone) {
+    for (const char* other : {"bending_stiffness", "youngs_modulus", "area_moment", "bending_stiffness_out", "torsional_stiffness"})
+      if (const auto f = view.find(other))
+        view.ctx.fail(f->node, f->path,
+                      fmt::format("give backbone (the strip's geometry, which sets every stiffness) or {}, not both", other));
+    strip = parseBackbone(view.ctx, backbone->node, backbone->path);
+  }
+  if (strip) {
+    m.bending_stiffness = strip->in_plane;
+  } else if (ei) {
     m.bending_stiffness = *ei;
   } else if (e && ib) {
     m.bending_stiffness = *e * *ib;
@@ -110,8 +160,8 @@ Module parseModule(const ModuleView& view) {
   }
   m.damping = view.optional("damping").value_or(0.0);
   m.cable_distance = view.required("cable_distance", "m");
-  m.bending_stiffness_out = view.optional("bending_stiffness_out").value_or(0.0);
-  m.torsional_stiffness = view.optional("torsional_stiffness").value_or(0.0);
+  m.bending_stiffness_out = strip ? strip->out_of_plane : view.optional("bending_stiffness_out").value_or(0.0);
+  m.torsional_stiffness = strip ? strip->torsion : view.optional("torsional_stiffness").value_or(0.0);
   m.friction_coefficient = view.optional("friction_coefficient").value_or(0.0);
   if (const auto sh = view.find("sheets")) {
     const Ctx& ctx = view.ctx;

@@ -25,6 +25,9 @@ void expectSameRobot(const Robot& a, const Robot& b) {
     EXPECT_EQ(x.sheets.mass, y.sheets.mass);
     EXPECT_EQ(x.sheets.inertia, y.sheets.inertia);
     EXPECT_EQ(x.sheets.positions, y.sheets.positions);
+    EXPECT_EQ(x.bending_stiffness_out, y.bending_stiffness_out);
+    EXPECT_EQ(x.torsional_stiffness, y.torsional_stiffness);
+    EXPECT_EQ(x.friction_coefficient, y.friction_coefficient);
   }
   EXPECT_EQ(a.model.type, b.model.type);
   EXPECT_EQ(a.model.segments, b.model.segments);
@@ -101,7 +104,7 @@ TEST(RobotYaml, UnknownKeyIsAnErrorWithLineAndPath) {
   EXPECT_EQ(errorOf(yaml),
             "robot.yaml:10: modules[0].lenght: unknown key (expected one of: length, plane_angle, plane_angle_deg, mass, "
             "inertia_x, inertia_y, inertia_z, damping, bending_stiffness, youngs_modulus, area_moment, cable_distance, sheets, "
-            "bending_stiffness_out, torsional_stiffness, friction_coefficient)");
+            "bending_stiffness_out, torsional_stiffness, backbone, friction_coefficient)");
   EXPECT_EQ(errorOf(std::string(kMinimal) + "colour: red\n"),
             "robot.yaml:10: colour: unknown key (expected one of: name, gravity, model, module_defaults, modules, uniform)");
 }
@@ -162,6 +165,69 @@ modules:
   EXPECT_DOUBLE_EQ(r.modules[0].bending_stiffness, 0.2);
   EXPECT_EQ(r.modules[1].plane_angle, 0.5);
   EXPECT_EQ(r.modules[1].bending_stiffness, 0.3);
+}
+
+// The paper's strip (26 x 0.6 mm, E = 200 GPa, nu = 0.3) by its geometry: the preset's
+// out-of-plane and torsional stiffnesses, and the strip's own in-plane E w t^3 / 12 (the
+// paper's Table 1 gives a larger I_b, 0.818 mm^4 against the strip's 0.468 mm^4).
+const char* kStrip = R"(
+module_defaults: {length: 0.09, mass: 0.02621, inertia_x: 1.757e-7, inertia_y: 1.7313e-7, cable_distance: 0.046,
+                  backbone: {width: 0.026, thickness: 0.0006, youngs_modulus: 2.0e11, poisson_ratio: 0.3}}
+modules:
+  - {plane_angle: 0}
+  - {plane_angle_deg: 90, backbone: {width: 0.026, thickness: 0.0006, youngs_modulus: 2.0e11, shear_modulus: 7.6923076923076923e10}}
+  - {plane_angle: 0, bending_stiffness: 0.2}
+)";
+
+TEST(RobotYaml, TheBackbonesGeometryGivesItsThreeStiffnesses) {
+  const Robot r = io::parseRobotYaml(kStrip, "robot.yaml");
+  const Module paper = presets::dcmCdcr().modules[0];
+  for (int k = 0; k < 2; ++k) {
+    const Module& m = r.modules[static_cast<std::size_t>(k)];
+    EXPECT_NEAR(m.bending_stiffness, 2.0e11 * 0.026 * 0.0006 * 0.0006 * 0.0006 / 12, 1e-15) << k;
+    EXPECT_NEAR(m.bending_stiffness, 0.0936, 1e-12) << k;
+    EXPECT_NEAR(m.bending_stiffness_out / paper.bending_stiffness_out, 1.0, 1e-14) << k;
+    EXPECT_NEAR(m.torsional_stiffness / paper.torsional_stiffness, 1.0, 1e-14) << k;
+  }
+  // A module that gives a stiffness of its own takes no geometry from the defaults.
+  EXPECT_EQ(r.modules[2].bending_stiffness, 0.2);
+  EXPECT_EQ(r.modules[2].bending_stiffness_out, 0.0);
+  EXPECT_EQ(r.modules[2].torsional_stiffness, 0.0);
+  // Written out as the stiffnesses, the robot loads back the same.
+  expectSameRobot(io::parseRobotYaml(io::robotToYaml(r)), r);
+}
+
+TEST(RobotYaml, BadBackbonesNameTheKey) {
+  const std::string module =
+      "modules:\n  - {length: 0.09, plane_angle: 0, mass: 0.02, inertia_x: 1e-7, inertia_y: 1e-7, cable_distance: 0.04,\n";
+  const auto error = [&](const std::string& rest) { return errorOf(module + "     " + rest + "}\n"); };
+  const std::string ok = "width: 0.026, thickness: 0.0006, youngs_modulus: 2e11";
+  EXPECT_EQ(error("backbone: {" + ok + ", poisson_ratio: 0.3}"), "(accepted)");
+  EXPECT_EQ(error("backbone: {" + ok + ", poisson_ratio: 0.3}, bending_stiffness: 0.1"),
+            "robot.yaml:3: modules[0].bending_stiffness: give backbone (the strip's geometry, which sets every stiffness) or "
+            "bending_stiffness, not both");
+  EXPECT_NE(
+      error("backbone: {" + ok + ", poisson_ratio: 0.3}, torsional_stiffness: 0.1").find("modules[0].torsional_stiffness: give backbone"),
+      std::string::npos);
+  EXPECT_EQ(error("backbone: {width: 0.026, thickness: 0.03, youngs_modulus: 2e11, poisson_ratio: 0.3}"),
+            "robot.yaml:3: modules[0].backbone.thickness: must be <= width (0.026 m) for a strip, got 0.03 m");
+  EXPECT_EQ(error("backbone: {thickness: 0.0006, youngs_modulus: 2e11, poisson_ratio: 0.3}"),
+            "robot.yaml:3: modules[0].backbone.width: missing (a number in m)");
+  EXPECT_EQ(error("backbone: {width: -0.026, thickness: 0.0006, youngs_modulus: 2e11, poisson_ratio: 0.3}"),
+            "robot.yaml:3: modules[0].backbone.width: must be > 0 m, got -0.026");
+  EXPECT_EQ(error("backbone: {" + ok + ", poisson_ratio: 0.5}"),
+            "robot.yaml:3: modules[0].backbone.poisson_ratio: must be in (-1, 0.5), got 0.5");
+  EXPECT_EQ(error("backbone: {" + ok + "}"),
+            "robot.yaml:3: modules[0].backbone.poisson_ratio: missing (poisson_ratio [-] or shear_modulus [Pa])");
+  EXPECT_EQ(error("backbone: {" + ok + ", poisson_ratio: 0.3, shear_modulus: 8e10}"),
+            "robot.yaml:3: modules[0].backbone: give poisson_ratio [-] or shear_modulus [Pa], not both");
+  EXPECT_NE(error("backbone: {" + ok + ", poisson: 0.3}").find("modules[0].backbone.poisson: unknown key"), std::string::npos);
+  EXPECT_NE(error("backbone: 0.026").find("modules[0].backbone: expected a mapping"), std::string::npos);
+  // Geometry in the defaults and a stiffness beside it there: refused, naming the defaults' key.
+  EXPECT_NE(errorOf(std::string(kStrip).replace(std::string(kStrip).find("cable_distance: 0.046,"), 22,
+                                                "cable_distance: 0.046, torsional_stiffness: 0.1,"))
+                .find("module_defaults.torsional_stiffness: give backbone"),
+            std::string::npos);
 }
 
 TEST(RobotYaml, NamesWithYamlSyntaxRoundTrip) {

@@ -262,7 +262,14 @@ const char* kClosedLoopHelper = "robot: dcm-cdcr\ncontroller: {preset: PID}\nref
 
 std::vector<Kind> kinds() {
   std::vector<Kind> k;
-  k.push_back({"robot file", {{"robot.yaml", robotDoc()}}, [](const std::string& p) { loadRobotFile(p); }});
+  k.push_back({"robot file",
+               {{"robot.yaml", robotDoc()},
+                {"strip.yaml",
+                 "module_defaults: {length: 0.09, mass: 0.02, inertia_x: 1.0e-7, inertia_y: 1.0e-7, cable_distance: 0.046,"
+                 " backbone: {width: 0.026, thickness: 0.0006, youngs_modulus: 2.0e11, poisson_ratio: 0.3}}\n"
+                 "modules:\n  - {plane_angle: 0.0}\n"
+                 "  - {plane_angle: 1.5, backbone: {width: 0.026, thickness: 0.0006, youngs_modulus: 2.0e11, shear_modulus: 7.7e10}}\n"}},
+               [](const std::string& p) { loadRobotFile(p); }});
   k.push_back(
       {"scenario file",
        {{"open.yaml", fmt::format("name: open\ndescription: every input type\n"
@@ -382,6 +389,12 @@ TEST(UnknownKeysWalk, VisitsTheKnownLevels) {
   for (const char* level : {"", "scenarios[]", "parameters", "parameters.kd", "cost", "cost.penalties", "algorithm", "algorithm.pso",
                             "algorithm.cmaes", "algorithm.de", "algorithm.nsga2", "budget"})
     EXPECT_TRUE(w.walked().count(level)) << "'" << level << "'";
+  const Kind robot = kinds()[0];
+  Walker robots(robot, d);
+  robots.run();
+  for (const char* level : {"", "model", "module_defaults", "module_defaults.sheets", "module_defaults.backbone", "modules[]",
+                            "modules[].sheets", "modules[].backbone"})
+    EXPECT_TRUE(robots.walked().count(level)) << "'" << level << "'";
 }
 
 }  // namespace
