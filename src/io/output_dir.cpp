@@ -90,14 +90,15 @@ fs::path normalise(const std::string& option, const std::string& given) {
 
 bool alive(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
 
-// Staging and old folders of runs into `target` whose process is gone.
+// Staging and old folders of runs into `target` whose process is gone (one pass over the
+// parent folder, which may be large: /tmp).
 void removeStale(const fs::path& target) {
   std::error_code ec;
   const std::string name = target.filename().string();
-  for (const char* tag : {kStaging, kOld}) {
-    const std::string prefix = "." + name + tag;
-    for (fs::directory_iterator it(target.parent_path(), ec), end; !ec && it != end; it.increment(ec)) {
-      const std::string f = it->path().filename().string();
+  const std::string prefixes[] = {"." + name + kStaging, "." + name + kOld};
+  for (fs::directory_iterator it(target.parent_path(), ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string f = it->path().filename().string();
+    for (const std::string& prefix : prefixes) {
       if (f.rfind(prefix, 0) != 0) continue;
       const std::string digits = f.substr(prefix.size());
       if (digits.empty() || digits.size() > 10 || digits.find_first_not_of("0123456789") != std::string::npos) continue;

@@ -308,17 +308,29 @@ TEST(OutputFolders, StaleStagingOfKilledRunsIsRemovedAndOldResultsReplaceable) {
   const fs::path stale = parent / ("." + name.string() + ".cdcr-partial.4194305");
   fs::create_directories(stale);
   write((stale / "timeseries.csv").string(), std::string(1000, 'x'));
+  const fs::path stale_old = parent / ("." + name.string() + ".cdcr-old.4194305");
+  fs::create_directories(stale_old);
+  // A live run's staging folder (of the parent process) and one of another folder are left alone.
+  const fs::path live = parent / ("." + name.string() + ".cdcr-partial." + std::to_string(::getppid()));
+  const fs::path other = parent / ("." + name.string() + "x.cdcr-partial.4194305");
+  fs::create_directories(live);
+  fs::create_directories(other);
   // A folder written by an earlier cdcr (no marker, only its file names, a left temp file).
   fs::create_directories(dir + "/tuned");
   for (const char* f : {"best.json", "history.csv", "tuned/fig15a_module1.yaml", ".best.json.tmp.123"}) write(dir + "/" + f, "old");
   {
     io::OutputDir out("--out", dir);
     EXPECT_FALSE(fs::exists(stale));
+    EXPECT_FALSE(fs::exists(stale_old));
+    EXPECT_TRUE(fs::exists(live));
+    EXPECT_TRUE(fs::exists(other));
     out.commit({{"best.json", "new"}});
   }
   EXPECT_EQ(io::readInputFile(dir + "/best.json", "file"), "new");
   EXPECT_FALSE(fs::exists(dir + "/history.csv"));
   EXPECT_FALSE(fs::exists(dir + "/.best.json.tmp.123"));
+  fs::remove_all(live);
+  fs::remove_all(other);
 }
 
 // --- 1. integration intervals below the time resolution -----------------------------------
