@@ -165,6 +165,20 @@ TEST(Simulate, OutputGridAndColumns) {
   EXPECT_EQ(t.values(5, t.column("tip_x")), t.values(5, t.column("tip2_x")));
 }
 
+TEST(Simulate, AScheduleForAnotherNumberOfCablesIsRefusedNamingInputs) {
+  for (int ncables : {2, 6}) {
+    Scenario sc = paper("fig7c_step_both", {"duration=0.001"});
+    sc.inputs.ncables = ncables;
+    try {
+      simulate(sc);
+      ADD_FAILURE() << ncables << " cables accepted for a robot of 4";
+    } catch (const InvalidParameter& e) {
+      EXPECT_EQ(e.key(), "inputs") << e.what();
+      EXPECT_NE(std::string(e.what()).find(fmt::format("schedule has {} cables, the robot 4", ncables)), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Simulate, UnstableIntegrationEndsAsDivergedWithFiniteSamples) {
   // rk4 with a 10 ms step is unstable for the 88 Hz mode (h w = 5.5 > 2.8).
   const Trajectory tr =
