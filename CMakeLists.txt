@@ -77,6 +77,7 @@ add_library(cdcr_core
   src/dynamics/dynamics.cpp
   src/models/pcc.cpp
   src/models/cosserat.cpp
+  src/models/strain_rod.cpp
   src/plant/plant.cpp
   src/dynamics/modes.cpp
   src/integration/integrator.cpp

@@ -13,6 +13,7 @@
 #include "cdcr/kinematics/model_range.hpp"
 #include "cdcr/model/data.hpp"
 #include "cdcr/models/pcc.hpp"
+#include "cdcr/models/strain_rod.hpp"
 
 namespace cdcr {
 
@@ -191,16 +192,92 @@ class PccPlant final : public Plant {
   Eigen::VectorXd range_;  // the range of each segment angle [rad]
 };
 
+// The cosserat model's dynamics: the strain rod (models/strain_rod.hpp), three coordinates per
+// segment (alpha, theta, psi: out-of-plane bending, in-plane bending, twist).
+class StrainRodPlant final : public Plant {
+ public:
+  explicit StrainRodPlant(const Robot& robot) : Plant(robot), model_(robot_), data_(model_) {
+    input_matrix_ = -model_.cableJacobian().transpose();
+    angle_matrix_ = model_.moduleMap();
+  }
+  std::unique_ptr<Plant> clone() const override { return std::make_unique<StrainRodPlant>(robot_); }
+  int nq() const override { return model_.nq(); }
+  const char* modelName() const override { return "cosserat"; }
+  int moduleOf(int i) const override { return model_.pcc().segments()[static_cast<std::size_t>(i / 3)].module; }
+
+  void moduleAngles(Vec q, VecOut theta) const override { theta.noalias() = model_.moduleMap() * q; }
+  void moduleRates(Vec, Vec qd, VecOut dtheta) const override { dtheta.noalias() = model_.moduleMap() * qd; }
+  Eigen::VectorXd coordinatesOf(const Eigen::VectorXd& theta) const override {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(model_.nq());
+    for (int j = 0; j < model_.nsegments(); ++j) {
+      const PccSegment& s = model_.pcc().segments()[static_cast<std::size_t>(j)];
+      q(3 * j + 1) = theta(s.module) * s.length / robot_.modules[static_cast<std::size_t>(s.module)].length;
+    }
+    return q;
+  }
+  Eigen::VectorXd ratesOf(const Eigen::VectorXd& dtheta) const override { return coordinatesOf(dtheta); }
+  void moduleEnds(Vec q, std::vector<Eigen::Vector3d>& points) override {
+    strainRodKinematics(model_, data_, q);
+    points.resize(static_cast<std::size_t>(model_.nmodules()));
+    for (int k = 0; k < model_.nmodules(); ++k)
+      points[static_cast<std::size_t>(k)] = data_.p[static_cast<std::size_t>(model_.pcc().firstSegment(k + 1))];
+  }
+  Eigen::Vector3d tipPosition(Vec q) override {
+    strainRodKinematics(model_, data_, q);
+    return data_.p.back();
+  }
+  void backbonePoints(Vec q, int k, const std::vector<double>& s, std::vector<Eigen::Vector3d>& p,
+                      std::vector<Eigen::Matrix3d>& R) override {
+    strainRodKinematics(model_, data_, q);
+    p.resize(s.size());
+    R.resize(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) strainRodBackbonePoint(model_, data_, q, k, s[i], p[i], R[i]);
+  }
+
+  const Eigen::VectorXd& forwardDynamics(Vec q, Vec qd, Vec Q) override { return strainRodForwardDynamics(model_, data_, q, qd, Q); }
+  const Eigen::MatrixXd& massMatrix(Vec q) override { return strainRodMassMatrix(model_, data_, q); }
+  const Eigen::VectorXd& coriolisForces(Vec q, Vec qd) override {
+    strainRodJacobians(model_, data_, q);
+    return strainRodCoriolis(model_, data_, q, qd);
+  }
+  const Eigen::VectorXd& potentialForces(Vec q, const Eigen::Vector3d& f) override { return strainRodPotentialForces(model_, data_, q, f); }
+  const Eigen::MatrixXd& stiffnessMatrix(Vec q, const Eigen::Vector3d& f) override { return strainRodStiffnessMatrix(model_, data_, q, f); }
+  void cableLengths(Vec q, VecOut L) const override { L = strainRodCableLengths(model_, q); }
+  // Every cable's piece along every segment it passes, h_j + dL_c/dphi_j . phi_j, stays
+  // positive; the coordinate named is the segment's largest contributor.
+  std::string outsideRange(Vec q, std::string_view verb) const override {
+    const Eigen::MatrixXd& J = model_.cableJacobian();
+    for (int j = 0; j < model_.nsegments() && 3 * j + 2 < q.size(); ++j) {
+      const PccSegment& sg = model_.pcc().segments()[static_cast<std::size_t>(j)];
+      for (int c = 0; c < J.rows(); ++c) {
+        const Eigen::Vector3d dl = J.block<1, 3>(c, 3 * j).transpose(), phi = q.segment<3>(3 * j);
+        if (sg.length + dl.dot(phi) > 0) continue;
+        Eigen::Index worst = 0;
+        dl.cwiseProduct(phi).minCoeff(&worst);
+        const int k = sg.module, i = 3 * (j - model_.pcc().firstSegment(k)) + static_cast<int>(worst) + 1;
+        return fmt::format(
+            "q{}_{} = {:.4g} rad {} the model's range (cable {}_{} would have a negative length in segment {} of module {}: h + dL/dq . q "
+            "= {:.4g} m)",
+            k + 1, i, phi(worst), verb, c / 2 + 1, c % 2 + 1, j - model_.pcc().firstSegment(k) + 1, k + 1, sg.length + dl.dot(phi));
+      }
+    }
+    return {};
+  }
+  double kineticEnergy(Vec q, Vec qd) override { return strainRodKineticEnergy(model_, data_, q, qd); }
+  double potentialEnergy(Vec q) override { return strainRodPotentialEnergy(model_, data_, q); }
+
+ private:
+  StrainRodModel model_;
+  StrainRodData data_;
+};
+
 }  // namespace
 
 std::unique_ptr<Plant> makePlant(const Robot& robot) {
   robot.validate();
   switch (robot.model.type) {
     case ModelType::pcc: return std::make_unique<PccPlant>(robot);
-    case ModelType::cosserat:
-      throw InvalidParameter(
-          "model.type: the cosserat model has statics only in this version (cdcr static, cdcr verify); "
-          "dynamics, controllers and modes need cc or pcc");
+    case ModelType::cosserat: return std::make_unique<StrainRodPlant>(robot);
     case ModelType::cc: break;
   }
   return std::make_unique<CcPlant>(robot);

@@ -77,10 +77,15 @@ Branches checkContinuous(const ClosedLoopScenario& s, const ClosedLoopTrajectory
     const double e = s.setpoint[k] - tr.plant.q(i, k), D = -tr.plant.qd(i, k), I = tr.integral(i, k), u = tr.u(i, k);
     const bool at_max = u == kUmax, at_min = u == kUmin;
     const double raw = g.kp * e + g.ki * I + g.kd * D;  // without a filter
-    if (tf == 0 && !at_max && !at_min)
+    if (tf == 0 && !at_max && !at_min) {
       EXPECT_NEAR(u, raw, 1e-12 * std::max(1.0, std::abs(raw))) << "module " << k + 1 << ", t = " << tr.plant.t[i];
-    if (tf == 0 && at_max) EXPECT_GE(raw, kUmax);
-    if (tf == 0 && at_min) EXPECT_LE(raw, kUmin);
+    }
+    if (tf == 0 && at_max) {
+      EXPECT_GE(raw, kUmax);
+    }
+    if (tf == 0 && at_min) {
+      EXPECT_LE(raw, kUmin);
+    }
     // How close the law is to switching; with a filter, from y integrated along the recorded D
     // (trapezoidal rule: accurate to ~1e-5 here, far inside the margin used below).
     if (tf > 0 && i > 0) {
