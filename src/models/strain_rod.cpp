@@ -222,6 +222,24 @@ StrainRodModel::StrainRodModel(const Robot& robot) : pcc_(robot) {
     const double ratio = sg.damping / sg.stiffness;
     damping_.segment(3 * j, 3) = ratio * stiffness_.segment(3 * j, 3);
   }
+  // A twist of segment j turns the bodies from there on about the tangent: without rotary
+  // inertia about it on every segment, two twists of a straight rod move the same bodies alike
+  // and M is singular.
+  for (int j = 0; j < S; ++j) {
+    bool inertia = false;
+    for (int b = pcc_.bodyBegin(j); b < pcc_.bodyBegin(j + 1); ++b) {
+      const PccBody& body = pcc_.bodies()[static_cast<std::size_t>(b)];
+      inertia = inertia || (body.sigma > 0 && body.inertia.z() > 0);
+    }
+    if (!inertia) {
+      const PccSegment& sg = pcc_.segments()[static_cast<std::size_t>(j)];
+      throw InvalidParameter("model.segments",
+                             fmt::format("segment {} of module {} carries no rotary inertia about the backbone (no sheet on it, and the "
+                                         "strip's is not described), which the strain rod's twist needs: use fewer segments than "
+                                         "sheets, or the uniform mass distribution with the module's inertia_z",
+                                         j - pcc_.firstSegment(sg.module) + 1, sg.module + 1));
+    }
+  }
   // Cable (k, 1) at r = +d_k/2 (cos D, sin D, 0) in segment j's strip frame, D = phi_k - phi_j;
   // (k, 2) at -r. dL/dphi_j = r x e3 = (r_y, -r_x, 0).
   const int N = pcc_.nmodules();

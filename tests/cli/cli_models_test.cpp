@@ -203,7 +203,7 @@ TEST(CliModels, StaticOnTheCosseratModelWritesTheTwists) {
   EXPECT_NEAR(a[2], b[2], 1e-4);
 }
 
-TEST(CliModels, TheCosseratModelNeedsItsStiffnessesAndHasNoDynamicsYet) {
+TEST(CliModels, TheCosseratModelNeedsItsStiffnesses) {
   // Without the out-of-plane and torsional stiffnesses: exit 2 naming the key, nothing written.
   std::string text = slurp(kRobot);
   const auto cut = [&](const std::string& key) {
@@ -217,12 +217,45 @@ TEST(CliModels, TheCosseratModelNeedsItsStiffnessesAndHasNoDynamicsYet) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("bending_stiffness_out"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
-  // Dynamics on the cosserat model: refused with the key.
-  const std::string out2 = tempDir("cosserat_sim");
-  const auto s = runCli("simulate " + kPaper + "fig7a_step_cable11.yaml --set model.type=cosserat --out " + out2);
+  // And for its dynamics (the strain rod).
+  const std::string out2 = tempDir("cosserat_sim_bad");
+  const std::string scenario =
+      writeFile("cosserat_bad_scenario", "robot: {file: " + bad + "}\ninputs: [{cable: 2_1, type: step, value: 2.0}]\nduration: 0.01\n");
+  const auto s = runCli("simulate " + scenario + " --out " + out2);
   EXPECT_EQ(s.code, 2);
-  EXPECT_NE(s.err.find("model.type"), std::string::npos) << s.err;
+  EXPECT_NE(s.err.find("bending_stiffness_out"), std::string::npos) << s.err;
   EXPECT_FALSE(fs::exists(out2));
+}
+
+TEST(CliModels, TheCosseratModelSimulatesWithThreeCoordinatesPerSegment) {
+  // Module 2's cables pass module 1 across its plane: pulled, they bend module 1 out of its
+  // plane too (the q1_1 column, alpha of module 1's first segment), which cc and pcc cannot show.
+  const std::string out = tempDir("cosserat_sim");
+  const auto r = runCli("simulate " + kPaper +
+                        "fig7b_step_cable21.yaml --set model.type=cosserat --set model.segments=2 --duration 0.01 --set "
+                        "integrator.method=generalized_alpha --set integrator.step=1e-4 --out " +
+                        out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string ts = slurp(out + "/timeseries.csv");
+  const std::string header = ts.substr(0, ts.find('\n'));
+  for (const char* col : {"theta1", "theta2", "q1_1", "q1_6", "q2_6", "tip_x"})
+    EXPECT_NE(header.find(col), std::string::npos) << col << " in " << header;
+  EXPECT_EQ(header.find("q1_7"), std::string::npos) << header;
+  EXPECT_NE(slurp(out + "/inputs/robot.yaml").find("type: cosserat"), std::string::npos);
+  // Module 1 bends out of its plane, alone: its in-plane angle stays 0.
+  const std::string last = ts.substr(ts.rfind('\n', ts.size() - 2) + 1);
+  EXPECT_EQ(last.substr(0, last.find(',', last.find(',') + 1)), "0.01,0") << last;
+  const auto cell = [](const std::string& line, std::size_t index) {
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < index; ++i) at = line.find(',', at) + 1;
+    return line.substr(at, line.find(',', at) - at);
+  };
+  const auto column = [&](const std::string& name) {
+    const std::size_t at = header.find("," + name + ",");
+    return static_cast<std::size_t>(std::count(header.begin(), header.begin() + static_cast<long>(at) + 1, ','));
+  };
+  EXPECT_GT(std::abs(std::stod(cell(last, column("q1_1")))), 1e-6) << header << "\n" << last;  // alpha of module 1, segment 1
+  EXPECT_EQ(std::stod(cell(last, column("q1_2"))), 0.0) << last;                               // its theta
 }
 
 TEST(CliModels, AStaticSweepUpAndDownWithCableFrictionTracesAHysteresisLoop) {

@@ -81,6 +81,20 @@ TEST(Allocation, DecoupledForceAllocationEqualsTheNnlsOptimum) {
   EXPECT_EQ(F[0], 100.0);
 }
 
+TEST(Allocation, CoupledRoutingClipsAtTheMaximumTensionAndSaysSo) {
+  // A coupled routing (the NNLS path) asked for more than its cables can give: every tension
+  // stays at or below max_tension, at least one is there, and the call reports it.
+  Robot r = presets::uniform(3, {0.0, 0.785398, 1.745329});
+  TensionAllocator a(r, {0.2, 5.0});
+  Eigen::VectorXd F(6);
+  for (const Eigen::Vector3d& tau : {Eigen::Vector3d(3.0, 0.0, 0.0), Eigen::Vector3d(-1.0, 2.0, -2.5)}) {
+    EXPECT_TRUE(a.allocateForce(tau, F)) << tau.transpose();
+    EXPECT_LE(F.maxCoeff(), 5.0) << F.transpose();
+    EXPECT_EQ(F.maxCoeff(), 5.0) << F.transpose();
+    EXPECT_GE(F.minCoeff(), 0.2);
+  }
+}
+
 TEST(Allocation, RejectsBadOptions) {
   EXPECT_THROW(TensionAllocator(presets::dcmCdcr(), {-1.0, 10.0}), std::invalid_argument);
   EXPECT_THROW(TensionAllocator(presets::dcmCdcr(), {5.0, 5.0}), std::invalid_argument);

@@ -126,6 +126,28 @@ TEST(DivergenceBounds, StepSizeUnderflowEndsARunWhoseStateStaysSmall) {
   }
 }
 
+// The same singularity at t = 1e-6, where steps far below 1e-14 s are still representable
+// (the spacing of doubles there is 2e-22 s): the run ends at the first accepted step shorter
+// than the bound, not at the limit of floating point.
+TEST(DivergenceBounds, StepSizeUnderflowIsTheDocumentedBoundNotTheRoundOff) {
+  OdeSystem s;
+  s.dim = 1;
+  s.rhs = [](double, OdeSystem::Vec x, OdeSystem::VecOut dx) { dx[0] = -0.5e6 / x[0]; };  // x = sqrt(1 - t / 1e-6)
+  for (IntegrationMethod m : kAdaptive) {
+    IntegratorOptions o;
+    o.method = m;
+    o.step = 1e-9;
+    const Outcome r = run(s, Eigen::VectorXd::Ones(1), grid(1.5e-6, 150), o);
+    const std::string& msg = r.result.message;
+    const auto open = msg.find("step size underflow (");
+    ASSERT_NE(open, std::string::npos) << toString(m) << ": " << msg;
+    const double taken = std::stod(msg.substr(open + 21));
+    EXPECT_LT(taken, 1e-14) << toString(m) << ": " << msg;
+    EXPECT_GT(taken, 1e-16) << toString(m) << ": " << msg;  // adaptive steps shrink by at most a factor 5 at a time
+    EXPECT_NEAR(r.result.end_time, 1e-6, 1e-12) << toString(m);
+  }
+}
+
 TEST(DivergenceBounds, StepLimitIsExact) {
   // x' = -x over 1 s: a benign problem whose run needs S steps; S allowed is enough,
   // S - 1 is not (and the run stops at the step after the limit, not before).

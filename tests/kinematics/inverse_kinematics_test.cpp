@@ -38,6 +38,19 @@ TEST_P(IkRoundTrip, ForwardKinematicsOfTheAnswerReproducesReachableTargets) {
 INSTANTIATE_TEST_SUITE_P(Robots, IkRoundTrip, ::testing::ValuesIn(test::invariantRobots()),
                          [](const auto& info) { return info.param.name; });
 
+TEST(Ik, TheDefaultLimitsAreTheModelsRangeTwoLOverD) {
+  const Robot r = presets::dcmCdcr();
+  const Eigen::VectorXd b = defaultJointLimits(r);
+  for (int k = 0; k < r.nq(); ++k) EXPECT_EQ(b[k], 2.0 * r.modules[k].length / r.modules[k].cable_distance) << k;
+  // So a pose beyond l/d (1.96 rad) but inside 2 l/d (3.91 rad) is reached with the defaults.
+  Data d(r);
+  const Eigen::Vector2d q(2.5, 0.3);
+  const Eigen::Vector3d target = tipPose(r, q).position;
+  const IkResult ik = solveIk(r, d, target, Eigen::Vector2d(2.4, 0.2));
+  EXPECT_EQ(ik.status, IkStatus::Converged) << ik.distance;
+  EXPECT_LT((tipPose(r, ik.theta).position - target).norm(), 1e-9);
+}
+
 TEST(Ik, WarmStartNearTheAnswerConvergesInAFewIterations) {
   const Robot r = presets::dcmCdcr();
   Data d(r);

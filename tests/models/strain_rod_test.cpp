@@ -13,7 +13,10 @@
 #include <random>
 
 #include "cdcr/model/presets.hpp"
+#include "cdcr/models/cosserat.hpp"
 #include "cdcr/models/pcc.hpp"
+#include "cdcr/plant/plant.hpp"
+#include "cdcr/statics/equilibrium.hpp"
 
 namespace cdcr {
 namespace strain_rod_test {
@@ -95,6 +98,21 @@ TEST(StrainRod, WithoutOutOfPlaneBendingAndTwistItIsThePccModel) {
         EXPECT_NEAR(rod.cableJacobian()(c2, 3 * j + 1), pcc.cableJacobian()(c2, j), 1e-17) << c2 << " " << j;
     EXPECT_EQ(rod.moduleMap() * q, pcc.moduleMap() * th);
   }
+}
+
+TEST(StrainRod, EverySegmentNeedsRotaryInertiaAboutTheBackbone) {
+  // The paper's 15 sheets per module: 15 segments hold one each, 16 leave one without.
+  EXPECT_NO_THROW(StrainRodModel{paperRod(15)});
+  try {
+    StrainRodModel rod(paperRod(16));
+    ADD_FAILURE() << "accepted";
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(e.key(), "model.segments");
+    EXPECT_NE(std::string(e.what()).find("of module 1 carries no rotary inertia"), std::string::npos) << e.what();
+  }
+  Robot uniform = paperRod(16);
+  uniform.model.mass_distribution = MassDistribution::uniform;
+  EXPECT_NO_THROW(StrainRodModel{uniform});
 }
 
 // p' = R e3, R' = R [u] with u = phi / h constant, by RK4 in 4000 steps.
@@ -227,6 +245,35 @@ TEST(StrainRod, FreeMotionConservesTheEnergy) {
   }
   EXPECT_LT(drift[1], 1e-7);
   EXPECT_GT(drift[0] / drift[1], 10.0);  // 16 for fourth order (measured: 7.8e-7 and 3.8e-8)
+}
+
+// The strain rod's equilibrium (K(q) = B F by Newton's method on the plant) converges to the
+// Cosserat rod's shooting solution of the same robot as the segments shrink, at second order:
+// in the plane (cable 1_1) and out of it (module 2's cable 2_1 tilts module 1 across its plane).
+TEST(StrainRod, ItsStaticsConvergeToTheCosseratRodsAtSecondOrder) {
+  Robot robot = presets::dcmCdcr();
+  robot.model.type = ModelType::cosserat;
+  std::vector<CosseratSection> sections;
+  for (const Module& m : robot.modules) sections.push_back({m.bending_stiffness_out, m.torsional_stiffness});
+  const CosseratRod rod(robot, sections, CosseratOptions{400, 1e-12, 60});
+  for (int cable : {0, 2}) {
+    VectorXd F = VectorXd::Zero(4);
+    F(cable) = 6.0;
+    const CosseratStatics exact = rod.solve(F);
+    ASSERT_TRUE(exact.converged);
+    std::vector<double> err;
+    for (int n : {2, 4, 8}) {
+      robot.model.segments = n;
+      const auto plant = makePlant(robot);
+      const Equilibrium eq = solveEquilibrium(*plant, plant->inputMatrix() * F, Vector3d::Zero(), VectorXd::Zero(plant->nq()));
+      ASSERT_TRUE(eq.converged) << n;
+      err.push_back((plant->tipPosition(eq.q) - exact.tip).norm());
+    }
+    std::printf("cable %d: %g %g %g\n", cable, err[0], err[1], err[2]);
+    EXPECT_LT(err.back(), 2e-5) << cable;
+    for (std::size_t i = 1; i < err.size(); ++i)
+      EXPECT_GT(err[i - 1] / err[i], 3.0) << cable << " " << i << ": " << err[i - 1] << " " << err[i];
+  }
 }
 
 }  // namespace strain_rod_test
