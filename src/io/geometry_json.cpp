@@ -97,7 +97,7 @@ std::string geometryJson(const Robot& robot, const std::vector<int>& swept_cable
   if (robot.model.type == ModelType::pcc)  // the shape's resolution (the mass distribution does not move the nodes)
     j["robot"]["model"] = {{"type", "pcc"}, {"segments", robot.model.segments}};
   json state = json::array();
-  if (robot.model.type == ModelType::cosserat)  // statics only: the module angles (the viewer draws cc and pcc)
+  if (robot.model.type == ModelType::cosserat)  // the module angles: the viewer draws cc and pcc shapes, not the rod
     for (int k = 1; k <= robot.nq(); ++k) state.push_back("theta" + std::to_string(k));
   else
     for (const std::string& c : makePlant(robot)->stateColumns()) state.push_back(c);

@@ -295,6 +295,30 @@ void cosseratChecks(std::vector<Check>& out, bool quick) {
   }
 }
 
+// 6. The cosserat model's dynamics discretisation, the strain rod: its equilibrium under 6 N on
+// module 2's cable (which also tilts module 1 out of its plane), against the shooting solution
+// of the same robot (400 steps per module), at 2, 4 and 8 segments per module (second order).
+void strainRodChecks(std::vector<Check>& out, bool quick) {
+  Robot robot = presets::dcmCdcr();
+  robot.model.type = ModelType::cosserat;
+  std::vector<CosseratSection> sections;
+  for (const Module& m : robot.modules) sections.push_back({m.bending_stiffness_out, m.torsional_stiffness});
+  Eigen::VectorXd F = Eigen::VectorXd::Zero(4);
+  F(2) = 6.0;
+  const CosseratStatics exact = CosseratRod(robot, sections, CosseratOptions{400, 1e-12, 60}).solve(F);
+  const double L = robot.modules[0].length + robot.modules[1].length;
+  const std::vector<int> ns = quick ? std::vector<int>{2, 4} : std::vector<int>{2, 4, 8};
+  for (int n : ns) {
+    robot.model.segments = n;
+    const auto plant = makePlant(robot);
+    const Equilibrium eq = solveEquilibrium(*plant, plant->inputMatrix() * F, Eigen::Vector3d::Zero(), Eigen::VectorXd::Zero(plant->nq()));
+    const Eigen::Vector3d tip = plant->tipPosition(eq.q);
+    out.push_back(makeCheck("strain_rod.cable_2_1.tip_y", "cosserat", n, tip.y(), exact.tip.y(), (tip - exact.tip).norm() / L,
+                            n == 8 && exact.converged ? 1e-6 : 0.0, "m"));
+    if (!eq.converged || !exact.converged) out.back().passed = false;
+  }
+}
+
 }  // namespace
 
 std::vector<Check> runAll(bool quick) {
@@ -304,6 +328,7 @@ std::vector<Check> runAll(bool quick) {
   elasticaChecks(out, quick);
   greenhillChecks(out, quick);
   cosseratChecks(out, quick);
+  strainRodChecks(out, quick);
   return out;
 }
 

@@ -39,6 +39,7 @@ Robot irregularRod(int segments) {
     r.modules[k].bending_stiffness_out = (20.0 + 5.0 * k) * r.modules[k].bending_stiffness;
     r.modules[k].torsional_stiffness = (1.2 + 0.3 * k) * r.modules[k].bending_stiffness;
     r.modules[k].length *= 1.0 + 0.1 * k;
+    r.modules[k].damping = 1e-3 * (k + 1);
   }
   r.gravity = Vector3d(1.5, -2.0, -9.0);
   r.model.type = ModelType::pcc;
@@ -97,6 +98,17 @@ TEST(StrainRod, WithoutOutOfPlaneBendingAndTwistItIsThePccModel) {
       for (int j = 0; j < pcc.nq(); ++j)  // (pcc's cosine of 90 deg is 6e-17, the strain rod's exact)
         EXPECT_NEAR(rod.cableJacobian()(c2, 3 * j + 1), pcc.cableJacobian()(c2, j), 1e-17) << c2 << " " << j;
     EXPECT_EQ(rod.moduleMap() * q, pcc.moduleMap() * th);
+    // Stiffness and damping about the three axes: (E I_out, E I, G J) / h, damping in proportion.
+    for (int j = 0; j < pcc.nq(); ++j) {
+      const PccSegment& sg = pcc.segments()[static_cast<std::size_t>(j)];
+      const Module& m = robot.modules[static_cast<std::size_t>(sg.module)];
+      EXPECT_EQ(rod.stiffness()(3 * j), m.bending_stiffness_out / sg.length);
+      EXPECT_EQ(rod.stiffness()(3 * j + 1), sg.stiffness);
+      EXPECT_EQ(rod.stiffness()(3 * j + 2), m.torsional_stiffness / sg.length);
+      EXPECT_NEAR(rod.damping()(3 * j + 1), sg.damping, 1e-15 * sg.damping);
+      EXPECT_NEAR(rod.damping()(3 * j), sg.damping * m.bending_stiffness_out / m.bending_stiffness, 1e-12 * sg.damping);
+      EXPECT_NEAR(rod.damping()(3 * j + 2), sg.damping * m.torsional_stiffness / m.bending_stiffness, 1e-12 * sg.damping);
+    }
   }
 }
 
@@ -215,6 +227,7 @@ TEST(StrainRod, MassMatrixIsSymmetricPositiveDefinite) {
 // integrator's error, which falls at fourth order. A wrong c or K (or M) breaks it.
 TEST(StrainRod, FreeMotionConservesTheEnergy) {
   Robot robot = irregularRod(1);
+  for (Module& m : robot.modules) m.damping = 0.0;
   const StrainRodModel rod(robot);
   StrainRodData d(rod);
   const int n = rod.nq();

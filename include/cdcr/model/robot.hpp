@@ -54,7 +54,8 @@ struct Module {
 enum class ModelType {
   cc,        ///< one constant-curvature arc per module, the mass at the arc's centre of mass (the paper's model)
   pcc,       ///< piecewise constant curvature: `segments` arcs per module, distributed mass (models/pcc.hpp)
-  cosserat,  ///< a Kirchhoff rod with tendons, statics only in this version (models/cosserat.hpp)
+  cosserat,  ///< a Kirchhoff rod with tendons: statics by shooting (models/cosserat.hpp), dynamics by the strain rod
+             ///< (models/strain_rod.hpp)
 };
 
 /// How the pcc model distributes a module's mass along its arc.
