@@ -126,6 +126,7 @@ add_library(cdcr_io
   src/io/output_dir.cpp
   src/io/provenance.cpp
   src/io/rerun.cpp
+  src/io/campaign.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp
 )
 target_link_libraries(cdcr_io PUBLIC cdcr_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers)
@@ -201,6 +202,7 @@ add_executable(cdcr_cli
   apps/cdcr/cmd_verify.cpp
   apps/cdcr/cmd_view.cpp
   apps/cdcr/cmd_rerun.cpp
+  apps/cdcr/cmd_campaign.cpp
 )
 set_target_properties(cdcr_cli PROPERTIES OUTPUT_NAME cdcr)
 if(CDCR_UNITY_BUILD)

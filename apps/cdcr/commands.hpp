@@ -28,6 +28,7 @@ Command addTrackCommand(CLI::App& app);
 Command addVerifyCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app);
 Command addRerunCommand(CLI::App& app);
+Command addCampaignCommand(CLI::App& app);
 
 /// Parses the command line into one of `commands` and runs it: help, version, usage errors
 /// (exit 2), bad input (exit 2) and failures (exit 1) handled alike in every executable.

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
     app.option_defaults()->disable_flag_override();  // a flag takes no value: --json=3 is an error
     const std::vector<Command> commands = {addEvalCommand(app),      addInfoCommand(app),    addSimulateCommand(app), addStaticCommand(app),
                                            addCalibrateCommand(app), addCompareCommand(app), addTuneLauncher(app),    addPlotCommand(app),
-                                           addTrackCommand(app),     addVerifyCommand(app),  addViewCommand(app),     addRerunCommand(app)};
+                                           addTrackCommand(app),     addVerifyCommand(app),  addViewCommand(app),     addRerunCommand(app),
+                                           addCampaignCommand(app)};
 
     return runApp(app, commands, argc, argv);
   } catch (const std::exception& e) {

@@ -54,7 +54,7 @@ void releaseStopSignals() {
 }
 
 void armStop(const std::string& command) {
-  if (command == "tune" || command == "compare" || command == "track") return;
+  if (command == "tune" || command == "compare" || command == "track" || command == "campaign") return;
   g_immediate.store(true);
   if (const int sig = g_signal.load()) {
     std::signal(sig, SIG_DFL);

@@ -2,7 +2,7 @@
 //
 // Both are caught from the first instruction of main, before the arguments are parsed, so
 // that a signal in the first milliseconds is not lost. Commands that stop cleanly (tune,
-// compare, track) poll stopRequested(): the first signal asks them to stop and write what is
+// compare, track, campaign) poll stopRequested(): the first signal asks them to stop and write what is
 // done (exit 1); a second one ends the process as usual. Every other command ends at the
 // signal as without a handler (and a signal that came before it started ends it at once).
 #pragma once
@@ -22,7 +22,7 @@ void installStopHandlers();
 void holdStopSignalsForExec();
 void releaseStopSignals();
 
-/// Called with the parsed command's name before it runs: tune, compare and track keep the
+/// Called with the parsed command's name before it runs: tune, compare, track and campaign keep the
 /// clean stop; any other command ends now if a signal came, and at any later one.
 void armStop(const std::string& command);
 

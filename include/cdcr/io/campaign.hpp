@@ -1,0 +1,147 @@
+// Campaign files (YAML): parameter sweeps and Monte-Carlo studies over a scenario file, each
+// point one run with `--set`-style overrides, run in-process on a thread pool into one
+// results table. Schema, determinism and resume rules: docs/campaigns.md.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cdcr/io/provenance.hpp"
+#include "cdcr/io/scenario_yaml.hpp"
+
+namespace cdcr::io {
+
+/// Which files of every run are kept in DIR/runs/<index>/.
+enum class CampaignKeep { Summary, All, None };
+
+/// How the points are made: the Cartesian product of the grid's lists, or n random draws
+/// (independent, or a Latin hypercube: every key's values fall one in each of n strata).
+enum class CampaignDesign { Grid, Random, LatinHypercube };
+
+/// A random key's distribution: uniform on [a, b], normal (mean a, standard deviation b),
+/// log-uniform on [a, b] (0 < a < b), or relative: uniform on [v - a|v|, v + a|v|] about the
+/// base file's value v at that key.
+struct CampaignDistribution {
+  enum class Kind { Uniform, Normal, LogUniform, Relative };
+  Kind kind = Kind::Uniform;
+  double a = 0, b = 0;
+  double base_value = 0;  ///< v of a relative distribution
+};
+
+/// One varied key: its key path (the `--set` syntax) and its grid values (YAML text) or
+/// its distribution.
+struct CampaignKey {
+  std::string path;
+  std::vector<std::string> values;  ///< grid
+  CampaignDistribution dist;        ///< random, latin_hypercube
+};
+
+struct CampaignSpec {
+  std::string source;  ///< the campaign file
+  std::string base;    ///< the base scenario file (resolved against the campaign's folder)
+  CampaignKeep keep = CampaignKeep::Summary;
+  CampaignDesign design = CampaignDesign::Grid;
+  std::vector<std::string> set;   ///< fixed overrides of every point ("key.path=value")
+  std::vector<CampaignKey> keys;  ///< in the file's order: the columns of runs.csv
+  long n = 0;                     ///< random, latin_hypercube: the number of points
+  std::uint64_t seed = 0;
+  /// "robot=<the base's robot as an inline mapping>" when a key path under robot needs the
+  /// preset or file the base names written out (applied before `set` and the point's values).
+  std::string robot_override;
+  /// latin_hypercube: per key, the stratum of every point (strataPermutation).
+  std::vector<std::vector<long>> strata;
+};
+
+/// One point of a campaign: its index and one value per key (YAML text, as written into
+/// runs.csv and applied with the key's path).
+struct CampaignPoint {
+  long index = 0;
+  std::vector<std::string> values;
+};
+
+/// Loads and checks a campaign file: unknown keys, an empty grid or list, n <= 0, a bad
+/// distribution and a base file that does not load are InvalidParameter naming the key and
+/// the value. Every point is not yet checked (checkCampaignPoints does).
+CampaignSpec loadCampaignFile(const std::string& path);
+CampaignSpec parseCampaignYaml(const std::string& text, const std::string& source, const std::string& base_dir);
+
+/// The number of points (the grid's product, or n).
+long campaignSize(const CampaignSpec& spec);
+
+/// Point `index` (0 <= index < campaignSize): for a grid the mixed-radix digits of the index
+/// (the first key varies slowest); for random and latin_hypercube values that depend only on
+/// (seed, index, key) (and for a Latin hypercube on n: the strata).
+CampaignPoint campaignPoint(const CampaignSpec& spec, long index);
+
+/// The overrides that make a point's scenario: robot_override, set, then "path=value" per key.
+std::vector<std::string> campaignOverrides(const CampaignSpec& spec, const CampaignPoint& point);
+
+/// The scenario of a point (loadScenario of the base with its overrides).
+ScenarioFile campaignScenario(const CampaignSpec& spec, const CampaignPoint& point);
+
+/// Loads the scenario of every point; the first that fails is an InvalidParameter
+/// "<campaign>: point <i> (<key>=<value>, ...): <why>". Returns the largest number of modules
+/// and whether any point is a closed loop (which decide the columns of runs.csv).
+struct CampaignShape {
+  int modules = 0;
+  bool closed_loop = false;
+};
+CampaignShape checkCampaignPoints(const CampaignSpec& spec);
+
+/// The header line of runs.csv (with its '\n').
+std::string campaignHeader(const CampaignSpec& spec, const CampaignShape& shape);
+
+struct CampaignProgress {
+  long done = 0;       ///< points complete (those of an earlier run included)
+  long total = 0;      ///< points of the campaign
+  long this_run = 0;   ///< points completed by this run
+  double elapsed = 0;  ///< [s] since this run started
+};
+
+struct CampaignOptions {
+  std::string out;  ///< DIR
+  int threads = 1;  ///< >= 1
+  bool resume = false;
+  const std::atomic<bool>* stop = nullptr;  ///< once true: no new point starts, the runs in progress end early and are not recorded
+  std::function<void(const CampaignProgress&)> progress;  ///< after every row written (under the writer's lock)
+};
+
+struct CampaignResult {
+  long total = 0, done_before = 0, done = 0;  ///< done: rows in runs.csv at the end
+  long diverged = 0, failed = 0;              ///< among the rows of this run
+  bool stopped = false;                       ///< the stop request ended it before every point was done
+};
+
+/// Runs the campaign into DIR: DIR/runs.csv (one row per point, sorted by index, written as
+/// complete lines in index order and synced) and DIR/runs/<index>/ per `keep`. Without
+/// `resume` DIR must be missing or empty; with it, DIR/runs.csv must have this campaign's
+/// header and rows (a trailing partial line is dropped), and only the missing points run.
+/// Throws InvalidParameter for a DIR that does not fit, std::runtime_error on I/O failure.
+CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& options);
+
+/// inputs/ of `cdcr campaign`: campaign.yaml with `base: base/scenario.yaml`, and the base
+/// resolved under base/ as `cdcr simulate` resolves it (its `set` applied).
+ResolvedInputs resolvedCampaignInputs(const std::string& path);
+
+/// Writes DIR/provenance.json and DIR/inputs/ of the process's run record (provenance.hpp),
+/// each file atomically (nothing when the record is inactive); when the campaign is
+/// `complete`, then the marker .cdcr-run listing every file of DIR (cdcr rerun compares them).
+void finishCampaignFolder(const std::string& dir, bool complete);
+
+namespace campaign_detail {
+/// splitmix64's output function of `x` (Steele, Lea and Flood 2014).
+std::uint64_t splitmix64(std::uint64_t x);
+/// A uniform number in (0, 1) from (seed, index, stream) alone: counter-based.
+double uniform01(std::uint64_t seed, std::uint64_t index, std::uint64_t stream);
+/// The standard normal quantile Phi^-1(p), 0 < p < 1 (Acklam's rational approximation,
+/// refined by one Halley step on erfc: full double precision).
+double normalQuantile(double p);
+/// The permutation of 0..n-1 that a Latin hypercube gives key `key` (Fisher-Yates drawn
+/// from (seed, key)).
+std::vector<long> strataPermutation(std::uint64_t seed, std::uint64_t key, long n);
+}  // namespace campaign_detail
+
+}  // namespace cdcr::io

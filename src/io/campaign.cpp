@@ -1,0 +1,755 @@
+// Campaigns: the file loader, the point generator and the in-process runner (docs/campaigns.md).
+#include "cdcr/io/campaign.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "cdcr/io/files.hpp"
+#include "cdcr/io/geometry_json.hpp"
+#include "cdcr/io/output_dir.hpp"
+#include "cdcr/io/results.hpp"
+#include "cdcr/io/robot_yaml.hpp"
+#include "cdcr/io/status.hpp"
+#include "cdcr/simulation/metrics.hpp"
+#include "yaml_util.hpp"
+
+namespace cdcr::io {
+
+namespace campaign_detail {
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+double uniform01(std::uint64_t seed, std::uint64_t index, std::uint64_t stream) {
+  const std::uint64_t h = splitmix64(splitmix64(splitmix64(seed) ^ index) ^ (stream * 0xD1B54A32D192ED03ULL));
+  return (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53;  // the midpoints of 2^53 cells: never 0 or 1
+}
+
+double normalQuantile(double p) {
+  // P. J. Acklam, "An algorithm for computing the inverse normal cumulative distribution
+  // function" (2003): relative error below 1.15e-9, then one Halley step.
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02, 6.680131188771972e+01,
+                             -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00, 3.754408661907416e+00};
+  const double plow = 0.02425;
+  double x = 0;
+  if (p < plow) {
+    const double q = std::sqrt(-2 * std::log(p));
+    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) / ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  } else if (p <= 1 - plow) {
+    const double q = p - 0.5, r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+  } else {
+    const double q = std::sqrt(-2 * std::log1p(-p));
+    x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) / ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  }
+  // Halley: e = Phi(x) - p, u = e sqrt(2 pi) exp(x^2 / 2), x -= u / (1 + x u / 2).
+  const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
+  const double u = e * std::sqrt(2 * M_PI) * std::exp(x * x / 2);
+  return x - u / (1 + x * u / 2);
+}
+
+std::vector<long> strataPermutation(std::uint64_t seed, std::uint64_t key, long n) {
+  std::vector<long> perm(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i) perm[static_cast<std::size_t>(i)] = i;
+  const std::uint64_t s = splitmix64(seed ^ 0x4C48532D5045524DULL);  // the permutations' own stream ("LHS-PERM")
+  for (long i = n - 1; i > 0; --i) {
+    const std::uint64_t h = splitmix64(splitmix64(s ^ key) ^ static_cast<std::uint64_t>(i));
+    const auto j = static_cast<long>(h % static_cast<std::uint64_t>(i + 1));  // in [0, i]; bias below n / 2^64
+    std::swap(perm[static_cast<std::size_t>(i)], perm[static_cast<std::size_t>(j)]);
+  }
+  return perm;
+}
+
+}  // namespace campaign_detail
+
+namespace campaign_impl {
+
+using namespace detail;
+namespace cfs = std::filesystem;
+using campaign_detail::normalQuantile;
+using campaign_detail::uniform01;
+
+const std::vector<std::string> kCampaignKeys = {"base", "keep", "set", "grid", "random", "latin_hypercube"};
+constexpr long kMaxPoints = 10000000;  // 1e7 points: beyond any study on local cores; the strata of a Latin hypercube stay in memory
+
+/// The YAML text of a grid value, as --set reads it back (a quoted scalar stays text).
+std::string valueText(const YAML::Node& n) {
+  YAML::Emitter e;
+  e << YAML::Flow;
+  if (n.IsScalar() && n.Tag() == "!")
+    e << YAML::DoubleQuoted << n.Scalar();
+  else
+    e << n;
+  return e.c_str();
+}
+
+/// The node at a key path of the --set syntax, or an undefined node.
+YAML::Node nodeAt(const YAML::Node& root, const std::string& path) {
+  YAML::Node cur;
+  cur.reset(root);
+  std::size_t pos = 0;
+  while (pos < path.size()) {
+    const std::size_t dot = path.find('.', pos);
+    const std::string token = path.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+    pos = dot == std::string::npos ? path.size() : dot + 1;
+    const std::size_t br = token.find('[');
+    const std::string key = token.substr(0, br);
+    if (!cur.IsMap() || !cur[key]) return YAML::Node(YAML::NodeType::Undefined);
+    YAML::Node next = cur[key];
+    cur.reset(next);
+    for (std::size_t b = br; b != std::string::npos; b = token.find('[', b + 1)) {
+      const std::size_t close = token.find(']', b);
+      const std::string digits = close == std::string::npos ? "" : token.substr(b + 1, close - b - 1);
+      if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+        return YAML::Node(YAML::NodeType::Undefined);
+      const std::size_t idx = std::stoul(digits);
+      if (!cur.IsSequence() || idx >= cur.size()) return YAML::Node(YAML::NodeType::Undefined);
+      YAML::Node elem = cur[idx];
+      cur.reset(elem);
+    }
+  }
+  return cur;
+}
+
+/// A key path as --set accepts it: names of [A-Za-z0-9_-] separated by '.', each followed by
+/// any number of [digits]; none empty.
+void checkKeyPath(const Ctx& ctx, const YAML::Node& at, const std::string& where, const std::string& path) {
+  bool ok = !path.empty() && path.size() <= 1000;
+  std::size_t i = 0;
+  while (ok && i < path.size()) {
+    const std::size_t start = i;
+    while (i < path.size() && (std::isalnum(static_cast<unsigned char>(path[i])) || path[i] == '_' || path[i] == '-')) ++i;
+    ok = i > start;
+    while (ok && i < path.size() && path[i] == '[') {
+      const std::size_t digits = ++i;
+      while (i < path.size() && std::isdigit(static_cast<unsigned char>(path[i]))) ++i;
+      ok = i > digits && i - digits <= 9 && i < path.size() && path[i] == ']';
+      ++i;
+    }
+    if (ok && i < path.size()) ok = path[i++] == '.' && i < path.size();
+  }
+  if (!ok)
+    ctx.fail(at, where,
+             fmt::format("{} is not a key path (names of letters, digits, _ and -, separated by '.', with [i] for list elements)",
+                         quotedName(path)));
+}
+
+bool underRobot(const std::string& path) { return path.rfind("robot.", 0) == 0 || path.rfind("robot[", 0) == 0; }
+
+CampaignDistribution parseDistribution(const Ctx& ctx, const YAML::Node& n, const std::string& path) {
+  if (!n.IsMap() || n.size() != 1)
+    ctx.fail(n, path,
+             fmt::format("expected one of {{relative: r}}, {{uniform: [a, b]}}, {{normal: [mean, sd]}}, {{log_uniform: [a, b]}}, got {}",
+                         describe(n)));
+  const std::string kind = n.begin()->first.Scalar();
+  const YAML::Node v = n.begin()->second;
+  const std::string vpath = join(path, quotedName(kind));
+  CampaignDistribution d;
+  auto pair = [&](const char* what) {
+    const std::vector<double> p = numbers(ctx, v, vpath);
+    if (p.size() != 2) ctx.fail(v, vpath, fmt::format("expected [{}], got {} values", what, p.size()));
+    d.a = p[0];
+    d.b = p[1];
+  };
+  if (kind == "relative") {
+    d.kind = CampaignDistribution::Kind::Relative;
+    d.a = number(ctx, v, vpath);
+    if (!(d.a > 0)) ctx.fail(v, vpath, fmt::format("must be > 0 (a fraction of the base value), got {}", d.a));
+  } else if (kind == "uniform") {
+    d.kind = CampaignDistribution::Kind::Uniform;
+    pair("a, b");
+    if (!(d.a < d.b)) ctx.fail(v, vpath, fmt::format("expected a < b, got [{}, {}]", d.a, d.b));
+  } else if (kind == "normal") {
+    d.kind = CampaignDistribution::Kind::Normal;
+    pair("mean, sd");
+    if (!(d.b > 0)) ctx.fail(v, vpath, fmt::format("the standard deviation must be > 0, got {}", d.b));
+  } else if (kind == "log_uniform") {
+    d.kind = CampaignDistribution::Kind::LogUniform;
+    pair("a, b");
+    if (!(d.a > 0 && d.a < d.b)) ctx.fail(v, vpath, fmt::format("expected 0 < a < b, got [{}, {}]", d.a, d.b));
+  } else {
+    ctx.fail(n.begin()->first, vpath, "unknown distribution (expected relative, uniform, normal or log_uniform)");
+  }
+  return d;
+}
+
+/// The base file's tree as the points see it before their own values: robot written out
+/// when needed, then `set`.
+YAML::Node baseTree(const CampaignSpec& spec) {
+  YAML::Node root = loadDocument(readTextFile(spec.base, "scenario file"), spec.base, "scenario file");
+  if (!spec.robot_override.empty()) applyOverride(root, spec.robot_override);
+  for (const std::string& s : spec.set) applyOverride(root, s);
+  return root;
+}
+
+/// robot_override, then set: what every point applies before its own values.
+std::vector<std::string> fixedOverrides(const CampaignSpec& spec) {
+  std::vector<std::string> out;
+  if (!spec.robot_override.empty()) out.push_back(spec.robot_override);
+  out.insert(out.end(), spec.set.begin(), spec.set.end());
+  return out;
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string(); }
+
+}  // namespace campaign_impl
+using namespace campaign_impl;
+
+CampaignSpec parseCampaignYaml(const std::string& text_in, const std::string& source, const std::string& base_dir) {
+  const YAML::Node root = loadDocument(text_in, source, "campaign file");
+  const Ctx ctx{source};
+  rejectUnknownKeys(ctx, root, "", kCampaignKeys);
+  CampaignSpec spec;
+  spec.source = source;
+  if (!root["base"]) ctx.fail(root, "base", "missing (the scenario file every point runs)");
+  spec.base = resolvePath(base_dir, text(ctx, root["base"], "base"));
+  if (const YAML::Node k = root["keep"]) {
+    const std::string keep = text(ctx, k, "keep");
+    if (keep == "summary")
+      spec.keep = CampaignKeep::Summary;
+    else if (keep == "all")
+      spec.keep = CampaignKeep::All;
+    else if (keep == "none")
+      spec.keep = CampaignKeep::None;
+    else
+      ctx.fail(k, "keep", fmt::format("expected summary, all or none, got '{}'", keep));
+  }
+  if (const YAML::Node s = root["set"]) {
+    if (!s.IsSequence()) ctx.fail(s, "set", fmt::format("expected a list of key.path=value, got {}", describe(s)));
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const std::string a = text(ctx, s[i], fmt::format("set[{}]", i));
+      const auto eq = a.find('=');
+      if (eq == std::string::npos || eq == 0)
+        ctx.fail(s[i], fmt::format("set[{}]", i), fmt::format("expected key.path=value, got '{}'", a));
+      checkKeyPath(ctx, s[i], fmt::format("set[{}]", i), a.substr(0, eq));  // the value is YAML, checked when applied
+      spec.set.push_back(a);
+    }
+  }
+  const int designs = (root["grid"] ? 1 : 0) + (root["random"] ? 1 : 0) + (root["latin_hypercube"] ? 1 : 0);
+  if (designs != 1) ctx.fail(root, designs ? "grid" : "(top level)", "give exactly one of grid, random or latin_hypercube");
+
+  std::vector<std::pair<YAML::Node, YAML::Node>> entries;  // (key node, value node)
+  std::string section;
+  if (const YAML::Node g = root["grid"]) {
+    spec.design = CampaignDesign::Grid;
+    section = "grid";
+    if (!g.IsMap() || g.size() == 0)
+      ctx.fail(g, "grid", fmt::format("expected a mapping of key paths to lists of values, got {}", describe(g)));
+    for (const auto& kv : g) entries.emplace_back(kv.first, kv.second);
+  } else {
+    const bool lhs = static_cast<bool>(root["latin_hypercube"]);
+    section = lhs ? "latin_hypercube" : "random";
+    spec.design = lhs ? CampaignDesign::LatinHypercube : CampaignDesign::Random;
+    const YAML::Node r = root[section];
+    rejectUnknownKeys(ctx, r, section, {"n", "seed", "vary"});
+    if (!r["n"]) ctx.fail(r, section + ".n", "missing (the number of points, >= 1)");
+    spec.n = integer(ctx, r["n"], section + ".n");
+    if (spec.n <= 0 || spec.n > kMaxPoints) ctx.fail(r["n"], section + ".n", fmt::format("must be in [1, {}], got {}", kMaxPoints, spec.n));
+    if (r["seed"]) {
+      const long s = integer(ctx, r["seed"], section + ".seed");
+      if (s < 0) ctx.fail(r["seed"], section + ".seed", fmt::format("must be >= 0, got {}", s));
+      spec.seed = static_cast<std::uint64_t>(s);
+    }
+    const YAML::Node v = r["vary"];
+    if (!v) ctx.fail(r, section + ".vary", "missing (a mapping of key paths to distributions)");
+    if (!v.IsMap() || v.size() == 0)
+      ctx.fail(v, section + ".vary", fmt::format("expected a mapping of key paths to distributions, got {}", describe(v)));
+    section += ".vary";
+    for (const auto& kv : v) entries.emplace_back(kv.first, kv.second);
+  }
+  std::set<std::string> seen;
+  for (const auto& [k, v] : entries) {
+    if (!k.IsScalar()) ctx.fail(k, section, "keys must be key paths");
+    CampaignKey key;
+    key.path = k.Scalar();
+    checkKeyPath(ctx, k, section, key.path);
+    const std::string where = join(section, key.path);
+    if (!seen.insert(key.path).second) ctx.fail(k, where, "given twice");
+    if (spec.design == CampaignDesign::Grid) {
+      if (!v.IsSequence() || v.size() == 0) ctx.fail(v, where, fmt::format("expected a non-empty list of values, got {}", describe(v)));
+      for (std::size_t i = 0; i < v.size(); ++i) key.values.push_back(valueText(v[i]));
+    } else {
+      key.dist = parseDistribution(ctx, v, where);
+    }
+    spec.keys.push_back(key);
+  }
+  bool robot_keys = false;
+  for (const CampaignKey& k : spec.keys) robot_keys = robot_keys || underRobot(k.path);
+  for (const std::string& s : spec.set) robot_keys = robot_keys || underRobot(s.substr(0, s.find('=')));
+  if (robot_keys) {
+    // A preset name or a robot file has no keys to set: the points get the robot written out.
+    try {
+      const YAML::Node base_root = loadDocument(readTextFile(spec.base, "scenario file"), spec.base, "scenario file");
+      const YAML::Node rb = base_root["robot"];
+      if (rb && (rb.IsScalar() || (rb.IsMap() && (rb["preset"] || rb["file"]))))
+        spec.robot_override =
+            "robot=" + robotToYaml(robotFromScenarioNode(rb, spec.base, cfs::path(spec.base).parent_path().string(), "robot"));
+    } catch (const InvalidParameter& e) {
+      ctx.fail(root["base"], "base", e.what());
+    }
+  }
+  // The base must load with the fixed overrides (its own errors are its own, not a point's).
+  try {
+    (void)loadScenario(spec.base, fixedOverrides(spec));
+  } catch (const InvalidParameter& e) {
+    ctx.fail(root["base"], "base", e.what());
+  }
+  const YAML::Node tree = baseTree(spec);
+  for (std::size_t i = 0; i < spec.keys.size(); ++i) {
+    CampaignKey& key = spec.keys[i];
+    const std::string where = join(section, key.path);
+    if (key.dist.kind == CampaignDistribution::Kind::Relative && spec.design != CampaignDesign::Grid) {
+      const YAML::Node at = nodeAt(tree, key.path);
+      double bv = 0;
+      if (!at || !numericScalar(at) || parseNumber(at.Scalar(), bv) != NumberStatus::Ok)
+        ctx.fail(entries[i].second, where,
+                 fmt::format("relative: the base file has no number at {} to vary about (give uniform: [a, b] instead)", key.path));
+      if (bv == 0) ctx.fail(entries[i].second, where, fmt::format("relative: the base value at {} is 0, which it cannot vary", key.path));
+      key.dist.base_value = bv;
+    }
+  }
+  if (spec.design == CampaignDesign::LatinHypercube)
+    for (std::size_t j = 0; j < spec.keys.size(); ++j) spec.strata.push_back(campaign_detail::strataPermutation(spec.seed, j, spec.n));
+  if (spec.design == CampaignDesign::Grid) {
+    long total = 1;
+    for (const CampaignKey& k : spec.keys) {
+      if (total > kMaxPoints / static_cast<long>(k.values.size()))
+        ctx.fail(root["grid"], "grid", fmt::format("more than {} points", kMaxPoints));
+      total *= static_cast<long>(k.values.size());
+    }
+  }
+  return spec;
+}
+
+CampaignSpec loadCampaignFile(const std::string& path) {
+  const std::string text = readTextFile(path, "campaign file");
+  return locatedYamlErrors(path, [&] { return parseCampaignYaml(text, path, cfs::path(path).parent_path().string()); });
+}
+
+long campaignSize(const CampaignSpec& spec) {
+  if (spec.design != CampaignDesign::Grid) return spec.n;
+  long total = 1;
+  for (const CampaignKey& k : spec.keys) total *= static_cast<long>(k.values.size());
+  return total;
+}
+
+CampaignPoint campaignPoint(const CampaignSpec& spec, long index) {
+  const long total = campaignSize(spec);
+  if (index < 0 || index >= total) throw std::out_of_range(fmt::format("campaign point {} of {}", index, total));
+  CampaignPoint p;
+  p.index = index;
+  p.values.resize(spec.keys.size());
+  if (spec.design == CampaignDesign::Grid) {
+    long rest = index;
+    for (std::size_t j = spec.keys.size(); j-- > 0;) {  // the last key varies fastest
+      const auto m = static_cast<long>(spec.keys[j].values.size());
+      p.values[j] = spec.keys[j].values[static_cast<std::size_t>(rest % m)];
+      rest /= m;
+    }
+    return p;
+  }
+  for (std::size_t j = 0; j < spec.keys.size(); ++j) {
+    double u = uniform01(spec.seed, static_cast<std::uint64_t>(index), j);
+    if (spec.design == CampaignDesign::LatinHypercube) {
+      // Stratum perm[index] of n, at the point's own place inside it (McKay, Beckman and Conover 1979).
+      u = (static_cast<double>(spec.strata[j][static_cast<std::size_t>(index)]) + u) / static_cast<double>(spec.n);
+    }
+    const CampaignDistribution& d = spec.keys[j].dist;
+    double x = 0;
+    switch (d.kind) {
+      case CampaignDistribution::Kind::Uniform: x = d.a + (d.b - d.a) * u; break;
+      case CampaignDistribution::Kind::Normal: x = d.a + d.b * normalQuantile(u); break;
+      case CampaignDistribution::Kind::LogUniform: x = std::exp(std::log(d.a) + (std::log(d.b) - std::log(d.a)) * u); break;
+      case CampaignDistribution::Kind::Relative: x = d.base_value + d.a * std::abs(d.base_value) * (2 * u - 1); break;
+    }
+    p.values[j] = fmt::format("{}", x);  // the shortest text that reads back as x
+  }
+  return p;
+}
+
+std::vector<std::string> campaignOverrides(const CampaignSpec& spec, const CampaignPoint& point) {
+  std::vector<std::string> out = fixedOverrides(spec);
+  for (std::size_t j = 0; j < spec.keys.size(); ++j) out.push_back(spec.keys[j].path + "=" + point.values[j]);
+  return out;
+}
+
+ScenarioFile campaignScenario(const CampaignSpec& spec, const CampaignPoint& point) {
+  return loadScenario(spec.base, campaignOverrides(spec, point));
+}
+
+namespace campaign_impl {
+std::string pointLabel(const CampaignSpec& spec, const CampaignPoint& p) {
+  std::string s;
+  for (std::size_t j = 0; j < spec.keys.size(); ++j) s += fmt::format("{}{}={}", j ? ", " : "", spec.keys[j].path, p.values[j]);
+  return s;
+}
+}  // namespace campaign_impl
+using namespace campaign_impl;
+
+CampaignShape checkCampaignPoints(const CampaignSpec& spec) {
+  CampaignShape shape;
+  const long total = campaignSize(spec);
+  for (long i = 0; i < total; ++i) {
+    const CampaignPoint p = campaignPoint(spec, i);
+    try {
+      const ScenarioFile f = campaignScenario(spec, p);
+      shape.modules = std::max(shape.modules, f.plant.robot.nq());
+      shape.closed_loop = shape.closed_loop || f.closed_loop.has_value();
+    } catch (const InvalidParameter& e) {
+      throw InvalidParameter(printable(fmt::format("{}: point {} ({}): {}", spec.source, i, pointLabel(spec, p), e.what())));
+    }
+  }
+  return shape;
+}
+
+namespace campaign_impl {
+
+const char* const kControlColumns[] = {
+    "IAE", "ISE", "ITAE", "ITSE", "overshoot", "rise_time", "settling_time", "steady_state_error", "peak_tension", "control_effort"};
+
+std::vector<std::string> headerColumns(const CampaignSpec& spec, const CampaignShape& shape) {
+  std::vector<std::string> h = {"index"};
+  for (const CampaignKey& k : spec.keys) h.push_back(k.path);
+  h.insert(h.end(), {"status", "wall_time", "end_time", "steps", "rhs_evaluations"});
+  if (shape.closed_loop) h.insert(h.end(), std::begin(kControlColumns), std::end(kControlColumns));
+  for (int k = 1; k <= shape.modules; ++k)
+    for (const char* c : {"peak_angle", "peak_time", "dominant_frequency", "tip_max_displacement"}) h.push_back(fmt::format("{}{}", c, k));
+  h.insert(h.end(), {"energy_max_drift", "message"});
+  return h;
+}
+
+/// One finished point: its row (without the newline) and its files under runs/<index>/.
+struct PointResult {
+  std::string row;
+  std::vector<std::pair<std::string, std::string>> files;
+  RunStatus status = RunStatus::Ok;
+};
+
+PointResult runPoint(const CampaignSpec& spec, const CampaignShape& shape, const CampaignPoint& p, const std::atomic<bool>* stop) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PointResult out;
+  std::vector<std::string> cells = {std::to_string(p.index)};
+  for (const std::string& v : p.values) cells.push_back(csvField(v));
+  std::vector<std::string> metrics;
+  std::string message;
+  try {
+    ScenarioFile f = campaignScenario(spec, p);
+    f.plant.integrator.stop = stop;
+    Trajectory tr;
+    Table series;
+    RunSummary summary;
+    std::string json;
+    std::vector<double> control(std::size(kControlColumns), NAN);
+    if (f.closed_loop) {
+      f.closed_loop->plant.integrator.stop = stop;
+      const ClosedLoopTrajectory cl = simulateClosedLoop(*f.closed_loop);
+      f.closed_loop->plant.integrator.stop = nullptr;
+      tr = cl.plant;
+      series = closedLoopSeries(*f.closed_loop, cl);
+      summary = summarize(*f.closed_loop, series);
+      if (spec.keep != CampaignKeep::None) json = simulationSummaryJson(*f.closed_loop, cl, summary);
+      const ControlMetrics m = controlMetrics(*f.closed_loop, cl);
+      control = {m.iae,          m.ise,           m.itae, m.itse, m.overshoot, m.rise_time, m.settling_time, m.steady_state_error,
+                 m.peak_tension, m.control_effort};
+    } else {
+      tr = simulate(f.plant);
+      f.plant.integrator.stop = nullptr;
+      series = timeSeries(f.plant.robot, tr);
+      summary = summarize(f.plant, series);
+      if (spec.keep != CampaignKeep::None) json = simulationSummaryJson(f.plant, tr, summary);
+    }
+    const IntegrationResult& ig = tr.integration;
+    out.status = ig.status == IntegrationStatus::Ok            ? RunStatus::Ok
+                 : ig.status == IntegrationStatus::Interrupted ? RunStatus::Interrupted
+                                                               : RunStatus::Diverged;
+    message = ig.message;
+    metrics.push_back(num(tr.t.empty() ? 0.0 : tr.t.back()));
+    metrics.push_back(std::to_string(ig.stats.steps));
+    metrics.push_back(std::to_string(ig.stats.rhs_evaluations));
+    if (shape.closed_loop)
+      for (const double v : control) metrics.push_back(f.closed_loop ? num(v) : std::string());
+    for (int k = 0; k < shape.modules; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const bool has = uk < summary.peak_angle.size();
+      metrics.push_back(has ? num(summary.peak_angle[uk]) : "");
+      metrics.push_back(has ? num(summary.peak_time[uk]) : "");
+      metrics.push_back(has ? num(summary.dominant_frequency[uk]) : "");
+      metrics.push_back(uk < summary.tip_max_displacement.size() ? num(summary.tip_max_displacement[uk]) : "");
+    }
+    metrics.push_back(num(summary.energy_max_drift));
+    if (spec.keep != CampaignKeep::None) out.files.push_back({"summary.json", json});
+    if (spec.keep == CampaignKeep::All) {
+      out.files.push_back({"timeseries.csv", formatCsv(series)});
+      out.files.push_back({"geometry.json", geometryJson(f.plant.robot)});
+    }
+  } catch (const std::exception& e) {  // e.g. fractional orders the operators reject: the point failed, the campaign goes on
+    out.status = RunStatus::Failed;
+    message = e.what();
+    metrics.assign(headerColumns(spec, shape).size() - cells.size() - 3, "");
+    out.files.clear();
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  cells.push_back(toString(out.status));
+  cells.push_back(fmt::format("{:.6g}", wall));
+  cells.insert(cells.end(), metrics.begin(), metrics.end());
+  cells.push_back(csvField(message));
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (i) out.row += ',';
+    out.row += cells[i];
+  }
+  return out;
+}
+
+/// Splits a CSV line into fields (RFC 4180 quotes).
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        out.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        out.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+void writeAll(int fd, const std::string& data, const std::string& path) {
+  std::size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t w = ::write(fd, data.data() + done, data.size() - done);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  if (::fdatasync(fd) != 0) throw std::runtime_error(fmt::format("{}: cannot sync: {}", path, std::strerror(errno)));
+}
+
+struct AppendFile {
+  int fd = -1;
+  ~AppendFile() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+}  // namespace campaign_impl
+using namespace campaign_impl;
+
+std::string campaignHeader(const CampaignSpec& spec, const CampaignShape& shape) {
+  std::string h;
+  const std::vector<std::string> cols = headerColumns(spec, shape);
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    if (i) h += ',';
+    h += csvField(cols[i]);
+  }
+  return h + "\n";
+}
+
+CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& options) {
+  if (options.threads < 1) throw std::invalid_argument(fmt::format("runCampaign: threads must be >= 1, got {}", options.threads));
+  OutputDir::check("--out", options.out);
+  const CampaignShape shape = checkCampaignPoints(spec);
+  const std::string header = campaignHeader(spec, shape);
+  const cfs::path dir(options.out);
+  const cfs::path csv = dir / "runs.csv";
+  CampaignResult result;
+  result.total = campaignSize(spec);
+  std::map<long, std::string> rows;  // index -> the row as written
+  bool sorted = true;
+  std::error_code ec;
+  if (!options.resume) {
+    if (cfs::exists(dir, ec) && !cfs::is_empty(dir, ec))
+      throw InvalidParameter(fmt::format("--out {}: the folder is not empty{} (choose a new folder)", options.out,
+                                         cfs::exists(csv, ec) ? "; it holds a campaign: --resume completes it" : ""));
+    cfs::create_directories(dir, ec);
+    if (ec) throw InvalidParameter(fmt::format("--out {}: cannot create the folder: {}", options.out, ec.message()));
+    writeFilesAtomically({{csv.string(), header}});
+  } else {
+    if (!cfs::exists(csv, ec))
+      throw InvalidParameter(fmt::format("--resume: {} does not exist (run without --resume first)", csv.string()));
+    cfs::remove(dir / kRunMarker, ec);  // no longer complete until this run ends
+    std::string text = readInputFile(csv.string(), "campaign table");
+    // A row is complete only with its newline: a trailing partial line (a kill mid-write) is dropped.
+    const std::size_t keep = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
+    if (keep < text.size()) {
+      text.resize(keep);
+      cfs::resize_file(csv, keep, ec);
+      if (ec) throw std::runtime_error(fmt::format("{}: cannot drop its partial last line: {}", csv.string(), ec.message()));
+    }
+    if (text.compare(0, header.size(), header) != 0)
+      throw InvalidParameter(fmt::format("--resume: {}: its header is not this campaign's (another campaign file wrote it)", csv.string()));
+    std::size_t pos = header.size();
+    long last = -1, line = 1;
+    while (pos < text.size()) {
+      const std::size_t nl = text.find('\n', pos);
+      const std::string row = text.substr(pos, nl - pos);
+      pos = nl + 1;
+      ++line;
+      const std::vector<std::string> cells = splitCsv(row);
+      long idx = -1;
+      if (cells.size() < 1 + spec.keys.size() || parseWholeNumber(cells[0], idx) != NumberStatus::Ok || idx < 0 || idx >= result.total)
+        throw InvalidParameter(fmt::format("--resume: {}:{}: not a row of this campaign", csv.string(), line));
+      const CampaignPoint p = campaignPoint(spec, idx);
+      for (std::size_t j = 0; j < spec.keys.size(); ++j)
+        if (cells[1 + j] != p.values[j])
+          throw InvalidParameter(fmt::format("--resume: {}:{}: point {} has {}={}, this campaign gives it {}", csv.string(), line, idx,
+                                             spec.keys[j].path, cells[1 + j], p.values[j]));
+      if (!rows.emplace(idx, row).second)
+        throw InvalidParameter(fmt::format("--resume: {}:{}: point {} appears twice", csv.string(), line, idx));
+      sorted = sorted && idx > last;
+      last = idx;
+    }
+  }
+  result.done_before = static_cast<long>(rows.size());
+  std::vector<long> todo;
+  for (long i = 0; i < result.total; ++i)
+    if (!rows.count(i)) todo.push_back(i);
+  sorted = sorted && (todo.empty() || rows.empty() || todo.front() > rows.rbegin()->first);  // appended rows follow the kept ones
+
+  AppendFile out;
+  out.fd = ::open(csv.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (out.fd < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", csv.string(), std::strerror(errno)));
+
+  std::mutex mu;
+  std::map<std::size_t, PointResult> pending;  // position in todo -> finished, not yet written
+  std::size_t next_write = 0;
+  std::atomic<std::size_t> next_start{0};
+  std::exception_ptr error;
+  const auto start = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    while (true) {
+      if (options.stop && options.stop->load()) return;
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (error) return;
+      }
+      const std::size_t k = next_start.fetch_add(1);
+      if (k >= todo.size()) return;
+      try {
+        PointResult r = runPoint(spec, shape, campaignPoint(spec, todo[k]), options.stop);
+        if (r.status == RunStatus::Interrupted || (options.stop && options.stop->load())) return;  // not complete: --resume runs it
+        if (!r.files.empty()) {
+          std::vector<std::pair<std::string, std::string>> files;
+          for (const auto& [name, content] : r.files) files.push_back({(dir / "runs" / std::to_string(todo[k]) / name).string(), content});
+          writeFilesAtomically(files);  // before the row: a row's folder is complete
+        }
+        std::lock_guard<std::mutex> lock(mu);
+        pending.emplace(k, std::move(r));
+        while (!pending.empty() && pending.begin()->first == next_write) {
+          PointResult& w = pending.begin()->second;
+          writeAll(out.fd, w.row + "\n", csv.string());  // one complete line, synced
+          result.diverged += w.status == RunStatus::Diverged;
+          result.failed += w.status == RunStatus::Failed;
+          rows.emplace(todo[next_write], std::move(w.row));
+          pending.erase(pending.begin());
+          ++next_write;
+          if (options.progress)
+            options.progress({static_cast<long>(rows.size()), result.total, static_cast<long>(next_write),
+                              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        return;
+      }
+    }
+  };
+  const int nthreads =
+      static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(options.threads), std::max<std::size_t>(todo.size(), 1)));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < nthreads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  result.done = static_cast<long>(rows.size());
+  result.stopped = result.done < result.total;
+  if (!result.stopped && !sorted) {  // rows resumed out of order: the table sorted by index, in one rename
+    std::string text = header;
+    for (const auto& [idx, row] : rows) text += row + "\n";
+    writeFilesAtomically({{csv.string(), text}});
+  }
+  return result;
+}
+
+ResolvedInputs resolvedCampaignInputs(const std::string& path) {
+  const CampaignSpec spec = loadCampaignFile(path);
+  const std::vector<std::string> fixed = fixedOverrides(spec);
+  const ScenarioFile base = loadScenario(spec.base, fixed);
+  const ResolvedInputs b =
+      resolvedScenarioInputs("simulate", spec.base, fixed, base.plant, {}, base.closed_loop ? &base.closed_loop->controller : nullptr);
+  ResolvedInputs out;
+  YAML::Node root = loadDocument(readTextFile(path, "campaign file"), path, "campaign file");
+  root["base"] = "base/scenario.yaml";
+  YAML::Emitter e;
+  e << root;
+  out.files.push_back({"campaign.yaml", std::string("# As run by cdcr campaign: the base resolved under base/.\n") + e.c_str() + "\n"});
+  for (const auto& [name, content] : b.files) out.files.push_back({"base/" + name, content});
+  out.rerun = {"campaign", "inputs/campaign.yaml"};
+  return out;
+}
+
+void finishCampaignFolder(const std::string& dir, bool complete) {
+  std::vector<std::pair<std::string, std::string>> files = provenanceFiles();
+  for (auto& f : files) f.first = (cfs::path(dir) / f.first).string();
+  if (!files.empty()) writeFilesAtomically(files);
+  if (!complete) return;
+  // The marker of a complete run folder (output_dir.hpp): every file now in DIR, so that
+  // `cdcr rerun DIR` compares them all.
+  std::vector<std::string> listing;
+  for (const auto& e : cfs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) {
+      const std::string rel = cfs::relative(e.path(), dir).generic_string();
+      if (rel != kRunMarker && rel[0] != '.' && rel.find("/.") == std::string::npos) listing.push_back(rel);
+    }
+  std::sort(listing.begin(), listing.end());
+  std::string text = "# A complete run of cdcr: these files were written together.\n";
+  for (const std::string& rel : listing) text += rel + "\n";
+  writeFilesAtomically({{(cfs::path(dir) / kRunMarker).string(), text}});
+}
+
+}  // namespace cdcr::io

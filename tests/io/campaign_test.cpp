@@ -1,0 +1,164 @@
+// Campaign files: the points depend only on (seed, index), a Latin hypercube puts one value in
+// every stratum, grid points are the mixed-radix digits of the index, and bad files are refused
+// naming the key and the value.
+#include "cdcr/io/campaign.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "cdcr/io/number.hpp"
+
+namespace cdcr::campaign_test {
+
+namespace fs = std::filesystem;
+using io::CampaignSpec;
+
+const std::string kBase = std::string(CDCR_SOURCE_DIR) + "/examples/paper/fig7c_step_both.yaml";
+
+CampaignSpec parse(const std::string& yaml) { return io::parseCampaignYaml("base: " + kBase + "\n" + yaml, "c.yaml", ""); }
+
+std::string campaignError(const std::string& yaml) {
+  try {
+    parse(yaml);
+  } catch (const InvalidParameter& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+double value(const io::CampaignPoint& p, std::size_t j) {
+  double v = 0;
+  EXPECT_EQ(io::parseNumber(p.values[j], v), io::NumberStatus::Ok) << p.values[j];
+  return v;
+}
+
+TEST(Campaign, GridPointsAreTheIndexDigitsFirstKeySlowest) {
+  const CampaignSpec spec = parse("grid:\n  duration: [0.1, 0.2]\n  inputs[0].value: [1, 2, 3]\n");
+  ASSERT_EQ(io::campaignSize(spec), 6);
+  const std::vector<std::vector<std::string>> expected = {{"0.1", "1"}, {"0.1", "2"}, {"0.1", "3"},
+                                                          {"0.2", "1"}, {"0.2", "2"}, {"0.2", "3"}};
+  for (long i = 0; i < 6; ++i) EXPECT_EQ(io::campaignPoint(spec, i).values, expected[static_cast<std::size_t>(i)]) << i;
+  const std::vector<std::string> o = io::campaignOverrides(spec, io::campaignPoint(spec, 4));
+  EXPECT_EQ(o, (std::vector<std::string>{"duration=0.2", "inputs[0].value=2"}));
+  EXPECT_EQ(io::campaignScenario(spec, io::campaignPoint(spec, 4)).plant.duration, 0.2);
+}
+
+TEST(Campaign, RandomPointDependsOnlyOnSeedAndIndex) {
+  const std::string vary =
+      "  seed: 7\n  vary:\n    duration: {uniform: [0.1, 0.3]}\n    inputs[0].value: {normal: [2, 0.5]}\n"
+      "    inputs[1].value: {log_uniform: [0.5, 4]}\n    robot.modules[0].bending_stiffness: {relative: 0.1}\n";
+  const CampaignSpec a = parse("random:\n  n: 10\n" + vary), b = parse("random:\n  n: 20\n" + vary);
+  for (long i = 0; i < 10; ++i) EXPECT_EQ(io::campaignPoint(a, i).values, io::campaignPoint(b, i).values) << i;
+  const CampaignSpec c =
+      parse("random:\n  n: 20\n" + vary.substr(0, vary.find("seed: 7")) + "seed: 8" + vary.substr(vary.find("seed: 7") + 7));
+  EXPECT_NE(io::campaignPoint(b, 7).values, io::campaignPoint(c, 7).values);
+  // In range, and the text reads back as the drawn double.
+  for (long i = 0; i < 20; ++i) {
+    const io::CampaignPoint p = io::campaignPoint(b, i);
+    EXPECT_GE(value(p, 0), 0.1);
+    EXPECT_LT(value(p, 0), 0.3);
+    EXPECT_GE(value(p, 2), 0.5);
+    EXPECT_LT(value(p, 2), 4.0);
+    EXPECT_GE(value(p, 3), 0.163594 * 0.9);
+    EXPECT_LE(value(p, 3), 0.163594 * 1.1);
+  }
+}
+
+TEST(Campaign, LatinHypercubePutsOneValueInEveryStratum) {
+  const long n = 37;
+  const CampaignSpec spec =
+      parse(fmt::format("latin_hypercube:\n  n: {}\n  seed: 3\n  vary:\n    duration: {{uniform: [0.1, 0.5]}}\n"
+                        "    inputs[0].value: {{log_uniform: [1, 100]}}\n    inputs[1].value: {{normal: [0, 1]}}\n",
+                        n));
+  std::vector<std::set<long>> strata(3);
+  for (long i = 0; i < n; ++i) {
+    const io::CampaignPoint p = io::campaignPoint(spec, i);
+    strata[0].insert(static_cast<long>(std::floor((value(p, 0) - 0.1) / 0.4 * n)));
+    strata[1].insert(static_cast<long>(std::floor(std::log(value(p, 1)) / std::log(100.0) * n)));
+    strata[2].insert(static_cast<long>(std::floor(0.5 * std::erfc(-value(p, 2) / std::sqrt(2.0)) * n)));
+  }
+  for (const auto& s : strata) {
+    EXPECT_EQ(static_cast<long>(s.size()), n);
+    EXPECT_EQ(*s.begin(), 0);
+    EXPECT_EQ(*s.rbegin(), n - 1);
+  }
+  // The keys' permutations differ (a diagonal design would pass the check above).
+  EXPECT_NE(spec.strata[0], spec.strata[1]);
+}
+
+TEST(Campaign, NormalQuantileInvertsTheCdf) {
+  for (const double p : {1e-12, 1e-6, 0.01, 0.02425, 0.1, 0.5, 0.7, 0.975, 0.999999}) {
+    const double x = io::campaign_detail::normalQuantile(p);
+    EXPECT_NEAR(0.5 * std::erfc(-x / std::sqrt(2.0)), p, 1e-15 + 1e-13 * p) << p;
+  }
+  EXPECT_EQ(io::campaign_detail::normalQuantile(0.5), 0.0);
+  EXPECT_NEAR(io::campaign_detail::normalQuantile(0.975), 1.959963984540054, 1e-14);
+}
+
+TEST(Campaign, Splitmix64KnownValues) {
+  // The first outputs of splitmix64 seeded with 0 (Vigna's reference implementation).
+  EXPECT_EQ(io::campaign_detail::splitmix64(0), 0xE220A8397B1DCDAFULL);
+  EXPECT_EQ(io::campaign_detail::splitmix64(0x9E3779B97F4A7C15ULL), 0x6E789E6AA1B965F4ULL);
+}
+
+TEST(Campaign, BadFilesNameTheKeyAndValue) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"grid: {}\n", "c.yaml:2: grid: expected a mapping of key paths to lists of values, got a mapping"},
+      {"grid:\n  duration: []\n", "c.yaml:3: grid.duration: expected a non-empty list of values, got a list"},
+      {"random:\n  n: 0\n  vary: {duration: {uniform: [0.1, 0.2]}}\n", "random.n: must be in [1, 10000000], got 0"},
+      {"random:\n  n: -3\n  vary: {duration: {uniform: [0.1, 0.2]}}\n", "random.n: must be in [1, 10000000], got -3"},
+      {"random:\n  n: 5\n  vary: {duration: {uniform: [0.2, 0.1]}}\n", "random.vary.duration.uniform: expected a < b, got [0.2, 0.1]"},
+      {"random:\n  n: 5\n  vary: {duration: {gauss: [0.2, 0.1]}}\n", "random.vary.duration.gauss: unknown distribution"},
+      {"random:\n  n: 5\n  vary: {duration: {normal: [0.2, -1]}}\n", "the standard deviation must be > 0, got -1"},
+      {"random:\n  n: 5\n  vary: {duration: {log_uniform: [0, 1]}}\n", "log_uniform: expected 0 < a < b, got [0, 1]"},
+      {"random:\n  n: 5\n  vary: {duration: {relative: -0.1}}\n", "random.vary.duration.relative: must be > 0"},
+      {"random:\n  n: 5\n  vary: {integrator.rtol: {relative: 0.1}}\n", "the base file has no number at integrator.rtol"},
+      {"grid: {duration: [0.1]}\nsweep: 1\n",
+       "c.yaml:3: sweep: unknown key (expected one of: base, keep, set, grid, random, latin_hypercube)"},
+      {"grid: {duration: [0.1]}\nkeep: some\n", "keep: expected summary, all or none, got 'some'"},
+      {"grid: {duration: [0.1]}\nrandom: {n: 1, vary: {duration: {relative: 0.1}}}\n",
+       "give exactly one of grid, random or latin_hypercube"},
+      {"grid: {a..b: [1]}\n", "c.yaml:2: grid: \"a..b\" is not a key path"},
+      {"grid:\n  inputs[x].value: [1]\n", "c.yaml:3: grid: \"inputs[x].value\" is not a key path"},
+      {"set: [duration]\ngrid: {duration: [0.1]}\n", "set[0]: expected key.path=value, got 'duration'"},
+      {"random:\n  n: 5\n  vary: {duration: {uniform: [0.1, 0.2]}, name: {uniform: [0.1, 0.2]}, duration: {uniform: [1, 2]}}\n",
+       "random.vary.duration: given twice"},
+  };
+  for (const auto& [yaml, message] : cases) EXPECT_NE(campaignError(yaml).find(message), std::string::npos) << yaml << campaignError(yaml);
+}
+
+TEST(Campaign, PointsThatDoNotLoadNameThePointKeyAndValue) {
+  const CampaignSpec unknown = parse("grid:\n  robot.modules[0].EI: [0.1, 0.2]\n");
+  try {
+    io::checkCampaignPoints(unknown);
+    FAIL() << "accepted";
+  } catch (const InvalidParameter& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("c.yaml: point 0 (robot.modules[0].EI=0.1): "), std::string::npos) << m;
+    EXPECT_NE(m.find("robot.modules[0].EI: unknown key (expected one of: length,"), std::string::npos) << m;
+  }
+  const CampaignSpec negative = parse("grid:\n  duration: [0.1, -1]\n");
+  try {
+    io::checkCampaignPoints(negative);
+    FAIL() << "accepted";
+  } catch (const InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("point 1 (duration=-1): --set duration: must be > 0 [s], got -1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Campaign, RobotKeysWriteOutAPresetRobot) {
+  const CampaignSpec spec = parse("grid:\n  robot.modules[1].damping: [0.001]\n");
+  EXPECT_EQ(spec.robot_override.rfind("robot=", 0), 0u);
+  const io::ScenarioFile f = io::campaignScenario(spec, io::campaignPoint(spec, 0));
+  EXPECT_EQ(f.plant.robot.modules[1].damping, 0.001);
+  EXPECT_EQ(f.plant.robot.modules[0].damping, 0.0);
+  EXPECT_EQ(f.plant.robot.modules[0].bending_stiffness, 0.163594);
+  EXPECT_TRUE(parse("grid:\n  duration: [0.1]\n").robot_override.empty());
+}
+
+}  // namespace cdcr::campaign_test
