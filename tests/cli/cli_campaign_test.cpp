@@ -1,13 +1,21 @@
 // `cdcr campaign` end to end: the table is the same whatever the threads, --resume after a
-// kill completes it exactly, bad files exit 2 writing nothing, robot parameters are applied.
+// kill completes it exactly, SIGINT stops cleanly, bad files exit 2 writing nothing, robot
+// parameters are applied.
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "support/cli.hpp"
 
@@ -122,6 +130,51 @@ TEST(CliCampaign, ResumeAfterATruncatedTableCompletesItExactly) {
   const CliRun fresh = runCli(fmt::format("campaign {} --out {}", file, cut));
   EXPECT_EQ(fresh.code, 2);
   EXPECT_NE(fresh.err.find("--resume completes it"), std::string::npos) << fresh.err;
+}
+
+TEST(CliCampaign, SigintStopsCleanlyAndResumeCompletes) {
+  const std::string file = writeCampaign("sigint",
+                                         "keep: none\nrandom:\n  n: 200\n  seed: 2\n  vary:\n    inputs[0].value: {uniform: [1, 3]}\n"
+                                         "    duration: {uniform: [0.15, 0.25]}\n");
+  const std::string dir = campaignDir("sigint");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execl(CDCR_CLI_PATH, CDCR_CLI_PATH, "campaign", file.c_str(), "--out", dir.c_str(), "--threads", "2", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Stop it once two rows are written.
+  const auto t0 = std::chrono::steady_clock::now();
+  auto lines = [&] {
+    const std::string t = slurp(dir + "/runs.csv");
+    return std::count(t.begin(), t.end(), '\n');
+  };
+  while (lines() < 3 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string stopped = slurp(dir + "/runs.csv");
+  ASSERT_FALSE(stopped.empty());
+  EXPECT_EQ(stopped.back(), '\n');  // complete rows only
+  const auto before = table(stopped);
+  EXPECT_LT(before.size(), 201u);
+  for (std::size_t i = 1; i < before.size(); ++i) EXPECT_EQ(before[i][0], std::to_string(i - 1));
+  EXPECT_FALSE(fs::exists(dir + "/.cdcr-run"));  // not a complete run
+  EXPECT_TRUE(fs::exists(dir + "/provenance.json"));
+  const CliRun r = runCli(fmt::format("campaign {} --out {} --resume", file, dir));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string done = slurp(dir + "/runs.csv");
+  EXPECT_EQ(done.substr(0, stopped.size()), stopped);  // the rows written stay as they were
+  const auto after = table(done);
+  ASSERT_EQ(after.size(), 201u);
+  for (std::size_t i = 1; i < after.size(); ++i) EXPECT_EQ(after[i][0], std::to_string(i - 1));
+  EXPECT_TRUE(fs::exists(dir + "/.cdcr-run"));
 }
 
 TEST(CliCampaign, ResumeRefusesAnotherCampaignsTable) {

@@ -57,6 +57,10 @@ TEST(Campaign, RandomPointDependsOnlyOnSeedAndIndex) {
   const CampaignSpec c =
       parse("random:\n  n: 20\n" + vary.substr(0, vary.find("seed: 7")) + "seed: 8" + vary.substr(vary.find("seed: 7") + 7));
   EXPECT_NE(io::campaignPoint(b, 7).values, io::campaignPoint(c, 7).values);
+  // Every point draws its own values.
+  std::set<std::string> distinct;
+  for (long i = 0; i < 20; ++i) distinct.insert(io::campaignPoint(b, i).values[0]);
+  EXPECT_EQ(distinct.size(), 20u);
   // In range, and the text reads back as the drawn double.
   for (long i = 0; i < 20; ++i) {
     const io::CampaignPoint p = io::campaignPoint(b, i);
@@ -76,12 +80,19 @@ TEST(Campaign, LatinHypercubePutsOneValueInEveryStratum) {
                         "    inputs[0].value: {{log_uniform: [1, 100]}}\n    inputs[1].value: {{normal: [0, 1]}}\n",
                         n));
   std::vector<std::set<long>> strata(3);
+  std::vector<std::vector<long>> of_point(3);  // the stratum of every point, per key
   for (long i = 0; i < n; ++i) {
     const io::CampaignPoint p = io::campaignPoint(spec, i);
-    strata[0].insert(static_cast<long>(std::floor((value(p, 0) - 0.1) / 0.4 * n)));
-    strata[1].insert(static_cast<long>(std::floor(std::log(value(p, 1)) / std::log(100.0) * n)));
-    strata[2].insert(static_cast<long>(std::floor(0.5 * std::erfc(-value(p, 2) / std::sqrt(2.0)) * n)));
+    of_point[0].push_back(static_cast<long>(std::floor((value(p, 0) - 0.1) / 0.4 * n)));
+    of_point[1].push_back(static_cast<long>(std::floor(std::log(value(p, 1)) / std::log(100.0) * n)));
+    of_point[2].push_back(static_cast<long>(std::floor(0.5 * std::erfc(-value(p, 2) / std::sqrt(2.0)) * n)));
+    for (int j = 0; j < 3; ++j) strata[j].insert(of_point[j].back());
   }
+  // The keys are paired at random, not along the diagonal (which has one value per stratum too).
+  EXPECT_NE(of_point[0], of_point[1]);
+  EXPECT_NE(of_point[1], of_point[2]);
+  EXPECT_NE(of_point[0], spec.strata[1]);
+  EXPECT_EQ(of_point[0], spec.strata[0]);
   for (const auto& s : strata) {
     EXPECT_EQ(static_cast<long>(s.size()), n);
     EXPECT_EQ(*s.begin(), 0);
