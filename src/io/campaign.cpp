@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <set>
@@ -224,17 +225,7 @@ std::string csvField(const std::string& s) {
 
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string(); }
 
-}  // namespace campaign_impl
-using namespace campaign_impl;
-
-CampaignSpec parseCampaignYaml(const std::string& text_in, const std::string& source, const std::string& base_dir) {
-  const YAML::Node root = loadDocument(text_in, source, "campaign file");
-  const Ctx ctx{source};
-  rejectUnknownKeys(ctx, root, "", kCampaignKeys);
-  CampaignSpec spec;
-  spec.source = source;
-  if (!root["base"]) ctx.fail(root, "base", "missing (the scenario file every point runs)");
-  spec.base = resolvePath(base_dir, text(ctx, root["base"], "base"));
+void parseKeepAndSet(const Ctx& ctx, const YAML::Node& root, CampaignSpec& spec) {
   if (const YAML::Node k = root["keep"]) {
     const std::string keep = text(ctx, k, "keep");
     if (keep == "summary")
@@ -257,11 +248,16 @@ CampaignSpec parseCampaignYaml(const std::string& text_in, const std::string& so
       spec.set.push_back(a);
     }
   }
+}
+
+/// grid, random or latin_hypercube: the design, n, seed and the keys; returns every key's
+/// (key node, value node) and sets `section` to the mapping that holds them.
+std::vector<std::pair<YAML::Node, YAML::Node>> parseDesign(const Ctx& ctx, const YAML::Node& root, CampaignSpec& spec,
+                                                           std::string& section) {
   const int designs = (root["grid"] ? 1 : 0) + (root["random"] ? 1 : 0) + (root["latin_hypercube"] ? 1 : 0);
   if (designs != 1) ctx.fail(root, designs ? "grid" : "(top level)", "give exactly one of grid, random or latin_hypercube");
 
   std::vector<std::pair<YAML::Node, YAML::Node>> entries;  // (key node, value node)
-  std::string section;
   if (const YAML::Node g = root["grid"]) {
     spec.design = CampaignDesign::Grid;
     section = "grid";
@@ -305,6 +301,23 @@ CampaignSpec parseCampaignYaml(const std::string& text_in, const std::string& so
     }
     spec.keys.push_back(key);
   }
+  return entries;
+}
+
+}  // namespace campaign_impl
+using namespace campaign_impl;
+
+CampaignSpec parseCampaignYaml(const std::string& text_in, const std::string& source, const std::string& base_dir) {
+  const YAML::Node root = loadDocument(text_in, source, "campaign file");
+  const Ctx ctx{source};
+  rejectUnknownKeys(ctx, root, "", kCampaignKeys);
+  CampaignSpec spec;
+  spec.source = source;
+  if (!root["base"]) ctx.fail(root, "base", "missing (the scenario file every point runs)");
+  spec.base = resolvePath(base_dir, text(ctx, root["base"], "base"));
+  parseKeepAndSet(ctx, root, spec);
+  std::string section;  // grid, random.vary or latin_hypercube.vary
+  const std::vector<std::pair<YAML::Node, YAML::Node>> entries = parseDesign(ctx, root, spec, section);
   bool robot_keys = false;
   for (const CampaignKey& k : spec.keys) robot_keys = robot_keys || underRobot(k.path);
   for (const std::string& s : spec.set) robot_keys = robot_keys || underRobot(s.substr(0, s.find('=')));
@@ -418,19 +431,43 @@ std::string pointLabel(const CampaignSpec& spec, const CampaignPoint& p) {
 }  // namespace campaign_impl
 using namespace campaign_impl;
 
-CampaignShape checkCampaignPoints(const CampaignSpec& spec) {
-  CampaignShape shape;
+CampaignShape checkCampaignPoints(const CampaignSpec& spec, int threads) {
   const long total = campaignSize(spec);
-  for (long i = 0; i < total; ++i) {
-    const CampaignPoint p = campaignPoint(spec, i);
-    try {
-      const ScenarioFile f = campaignScenario(spec, p);
-      shape.modules = std::max(shape.modules, f.plant.robot.nq());
-      shape.closed_loop = shape.closed_loop || f.closed_loop.has_value();
-    } catch (const InvalidParameter& e) {
-      throw InvalidParameter(printable(fmt::format("{}: point {} ({}): {}", spec.source, i, pointLabel(spec, p), e.what())));
+  const int n = std::max(1, static_cast<int>(std::min<long>(threads, total)));
+  std::vector<CampaignShape> shapes(static_cast<std::size_t>(n));
+  std::vector<long> bad(static_cast<std::size_t>(n), -1);  // per thread: its first point that does not load
+  std::vector<std::string> why(static_cast<std::size_t>(n));
+  auto check = [&](int t) {
+    for (long i = t; i < total; i += n) {
+      try {
+        const ScenarioFile f = campaignScenario(spec, campaignPoint(spec, i));
+        shapes[t].modules = std::max(shapes[t].modules, f.plant.robot.nq());
+        shapes[t].closed_loop = shapes[t].closed_loop || f.closed_loop.has_value();
+      } catch (const InvalidParameter& e) {
+        bad[t] = i;
+        why[t] = e.what();
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(check, t);
+  check(0);
+  for (std::thread& t : pool) t.join();
+  CampaignShape shape;
+  long first = -1;
+  std::string message;
+  for (int t = 0; t < n; ++t) {
+    shape.modules = std::max(shape.modules, shapes[t].modules);
+    shape.closed_loop = shape.closed_loop || shapes[t].closed_loop;
+    if (bad[t] >= 0 && (first < 0 || bad[t] < first)) {
+      first = bad[t];
+      message = why[t];
     }
   }
+  if (first >= 0)  // the lowest index that fails, whatever the threads
+    throw InvalidParameter(
+        printable(fmt::format("{}: point {} ({}): {}", spec.source, first, pointLabel(spec, campaignPoint(spec, first)), message)));
   return shape;
 }
 
@@ -591,16 +628,71 @@ std::string campaignHeader(const CampaignSpec& spec, const CampaignShape& shape)
   return h + "\n";
 }
 
+namespace campaign_impl {
+
+/// Reads an existing runs.csv at `csv`: the header must be `header`, every complete row one
+/// of this campaign's points with its values, no point twice; marks them in `done`. Returns the
+/// size of the complete lines (a trailing line without its newline, cut by a kill, is not read);
+/// `sorted` tells whether the rows are in index order. Streams: the table is never held whole.
+std::size_t readTable(const CampaignSpec& spec, const std::string& header, const std::string& csv, std::vector<char>& done, bool& sorted) {
+  const long total = campaignSize(spec);
+  std::ifstream in(csv, std::ios::binary);
+  if (!in) throw InvalidParameter(fmt::format("--resume: {}: cannot open", csv));
+  std::string row;
+  std::size_t keep = 0;
+  long last = -1, line = 0;
+  while (std::getline(in, row)) {
+    if (in.eof()) break;  // no newline: the partial last line
+    ++line;
+    keep += row.size() + 1;
+    if (line == 1) {
+      if (row + "\n" != header)
+        throw InvalidParameter(fmt::format("--resume: {}: its header is not this campaign's (another campaign file wrote it)", csv));
+      continue;
+    }
+    const std::vector<std::string> cells = splitCsv(row);
+    long idx = -1;
+    if (cells.size() < 1 + spec.keys.size() || parseWholeNumber(cells[0], idx) != NumberStatus::Ok || idx < 0 || idx >= total)
+      throw InvalidParameter(fmt::format("--resume: {}:{}: not a row of this campaign", csv, line));
+    const CampaignPoint p = campaignPoint(spec, idx);
+    for (std::size_t j = 0; j < spec.keys.size(); ++j)
+      if (cells[1 + j] != p.values[j])
+        throw InvalidParameter(fmt::format("--resume: {}:{}: point {} has {}={}, this campaign gives it {}", csv, line, idx,
+                                           spec.keys[j].path, cells[1 + j], p.values[j]));
+    if (done[static_cast<std::size_t>(idx)]) throw InvalidParameter(fmt::format("--resume: {}:{}: point {} appears twice", csv, line, idx));
+    done[static_cast<std::size_t>(idx)] = 1;
+    sorted = sorted && idx > last;
+    last = idx;
+  }
+  if (line == 0) throw InvalidParameter(fmt::format("--resume: {}: no header (another campaign file wrote it)", csv));
+  return keep;
+}
+
+/// Rewrites runs.csv with its rows in index order (one rename).
+void sortTable(const std::string& csv) {
+  std::ifstream in(csv, std::ios::binary);
+  std::string header, row;
+  std::getline(in, header);
+  std::vector<std::pair<long, std::string>> rows;
+  while (std::getline(in, row)) rows.emplace_back(std::stol(row.substr(0, row.find(','))), row);
+  std::sort(rows.begin(), rows.end());
+  std::string text = header + "\n";
+  for (const auto& r : rows) text += r.second + "\n";
+  writeFilesAtomically({{csv, text}});
+}
+
+}  // namespace campaign_impl
+
 CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& options) {
   if (options.threads < 1) throw std::invalid_argument(fmt::format("runCampaign: threads must be >= 1, got {}", options.threads));
   OutputDir::check("--out", options.out);
-  const CampaignShape shape = checkCampaignPoints(spec);
+  const CampaignShape shape = checkCampaignPoints(spec, options.threads);
   const std::string header = campaignHeader(spec, shape);
   const cfs::path dir(options.out);
   const cfs::path csv = dir / "runs.csv";
   CampaignResult result;
   result.total = campaignSize(spec);
-  std::map<long, std::string> rows;  // index -> the row as written
+  std::vector<char> done(static_cast<std::size_t>(result.total), 0);  // the points with a row
   bool sorted = true;
   std::error_code ec;
   if (!options.resume) {
@@ -613,44 +705,24 @@ CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& opti
   } else {
     if (!cfs::exists(csv, ec))
       throw InvalidParameter(fmt::format("--resume: {} does not exist (run without --resume first)", csv.string()));
-    cfs::remove(dir / kRunMarker, ec);  // no longer complete until this run ends
-    std::string text = readInputFile(csv.string(), "campaign table");
-    // A row is complete only with its newline: a trailing partial line (a kill mid-write) is dropped.
-    const std::size_t keep = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-    if (keep < text.size()) {
-      text.resize(keep);
+    const std::size_t keep = readTable(spec, header, csv.string(), done, sorted);
+    // Checked: now the partial last line (a kill mid-write) goes, and the folder is no longer complete until this run ends.
+    if (keep < cfs::file_size(csv, ec)) {
       cfs::resize_file(csv, keep, ec);
       if (ec) throw std::runtime_error(fmt::format("{}: cannot drop its partial last line: {}", csv.string(), ec.message()));
     }
-    if (text.compare(0, header.size(), header) != 0)
-      throw InvalidParameter(fmt::format("--resume: {}: its header is not this campaign's (another campaign file wrote it)", csv.string()));
-    std::size_t pos = header.size();
-    long last = -1, line = 1;
-    while (pos < text.size()) {
-      const std::size_t nl = text.find('\n', pos);
-      const std::string row = text.substr(pos, nl - pos);
-      pos = nl + 1;
-      ++line;
-      const std::vector<std::string> cells = splitCsv(row);
-      long idx = -1;
-      if (cells.size() < 1 + spec.keys.size() || parseWholeNumber(cells[0], idx) != NumberStatus::Ok || idx < 0 || idx >= result.total)
-        throw InvalidParameter(fmt::format("--resume: {}:{}: not a row of this campaign", csv.string(), line));
-      const CampaignPoint p = campaignPoint(spec, idx);
-      for (std::size_t j = 0; j < spec.keys.size(); ++j)
-        if (cells[1 + j] != p.values[j])
-          throw InvalidParameter(fmt::format("--resume: {}:{}: point {} has {}={}, this campaign gives it {}", csv.string(), line, idx,
-                                             spec.keys[j].path, cells[1 + j], p.values[j]));
-      if (!rows.emplace(idx, row).second)
-        throw InvalidParameter(fmt::format("--resume: {}:{}: point {} appears twice", csv.string(), line, idx));
-      sorted = sorted && idx > last;
-      last = idx;
-    }
+    cfs::remove(dir / kRunMarker, ec);
   }
-  result.done_before = static_cast<long>(rows.size());
   std::vector<long> todo;
+  long last_done = -1;
   for (long i = 0; i < result.total; ++i)
-    if (!rows.count(i)) todo.push_back(i);
-  sorted = sorted && (todo.empty() || rows.empty() || todo.front() > rows.rbegin()->first);  // appended rows follow the kept ones
+    if (!done[static_cast<std::size_t>(i)])
+      todo.push_back(i);
+    else
+      last_done = i;
+  result.done_before = result.total - static_cast<long>(todo.size());
+  result.done = result.done_before;
+  sorted = sorted && (todo.empty() || todo.front() > last_done);  // appended rows follow the kept ones
 
   AppendFile out;
   out.fd = ::open(csv.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
@@ -686,11 +758,11 @@ CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& opti
           writeAll(out.fd, w.row + "\n", csv.string());  // one complete line, synced
           result.diverged += w.status == RunStatus::Diverged;
           result.failed += w.status == RunStatus::Failed;
-          rows.emplace(todo[next_write], std::move(w.row));
+          ++result.done;
           pending.erase(pending.begin());
           ++next_write;
           if (options.progress)
-            options.progress({static_cast<long>(rows.size()), result.total, static_cast<long>(next_write),
+            options.progress({result.done, result.total, static_cast<long>(next_write),
                               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
         }
       } catch (...) {
@@ -706,13 +778,8 @@ CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& opti
   for (int t = 0; t < nthreads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
-  result.done = static_cast<long>(rows.size());
   result.stopped = result.done < result.total;
-  if (!result.stopped && !sorted) {  // rows resumed out of order: the table sorted by index, in one rename
-    std::string text = header;
-    for (const auto& [idx, row] : rows) text += row + "\n";
-    writeFilesAtomically({{csv.string(), text}});
-  }
+  if (!result.stopped && !sorted) sortTable(csv.string());  // rows resumed out of order
   return result;
 }
 

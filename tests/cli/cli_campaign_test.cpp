@@ -45,10 +45,12 @@ std::vector<std::vector<std::string>> table(const std::string& csv) {
   std::istringstream in(csv);
   std::string line;
   while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream l(line);
-    while (std::getline(l, cell, ',')) cells.push_back(cell);
+    std::vector<std::string> cells(1);  // empty cells kept, the last one too
+    for (const char c : line)
+      if (c == ',')
+        cells.emplace_back();
+      else
+        cells.back() += c;
     rows.push_back(cells);
   }
   return rows;
@@ -99,6 +101,11 @@ TEST(CliCampaign, SameTableWithOneAndTwoThreads) {
   EXPECT_TRUE(fs::exists(a + "/provenance.json"));
   EXPECT_TRUE(fs::exists(a + "/inputs/campaign.yaml"));
   EXPECT_TRUE(fs::exists(a + "/inputs/base/scenario.yaml"));
+  // cdcr rerun runs inputs/ again and finds every file equal (but the timings).
+  fs::remove_all(a + ".rerun");
+  const CliRun re = runCli("rerun " + a);
+  EXPECT_EQ(re.code, 0) << re.out << re.err;
+  EXPECT_NE(re.out.find("rerun: equal"), std::string::npos) << re.out;
 }
 
 TEST(CliCampaign, ResumeAfterATruncatedTableCompletesItExactly) {
@@ -122,10 +129,21 @@ TEST(CliCampaign, ResumeAfterATruncatedTableCompletesItExactly) {
   for (const auto& row : table(resumed)) EXPECT_TRUE(indices.insert(row[0]).second) << row[0];
   EXPECT_EQ(indices.size(), 7u);
   EXPECT_TRUE(fs::exists(cut + "/runs/4/summary.json"));
+  // A row missing from the middle (a table edited by hand): resumed, and the table sorted again.
+  std::string holed, line;
+  std::istringstream lines(resumed);
+  while (std::getline(lines, line))
+    if (line.rfind("2,", 0) != 0) holed += line + "\n";
+  std::ofstream(cut + "/runs.csv", std::ios::trunc) << holed;
+  const CliRun hole = runCli(fmt::format("campaign {} --out {} --resume", file, cut));
+  ASSERT_EQ(hole.code, 0) << hole.err;
+  EXPECT_NE(hole.out.find("1 run now, 5 before"), std::string::npos) << hole.out;
+  EXPECT_EQ(withoutWallTime(slurp(cut + "/runs.csv")), withoutWallTime(slurp(whole + "/runs.csv")));
   // Resuming a complete table runs nothing and changes nothing.
+  const std::string complete = slurp(cut + "/runs.csv");
   const CliRun again = runCli(fmt::format("campaign {} --out {} --resume", file, cut));
   ASSERT_EQ(again.code, 0) << again.err;
-  EXPECT_EQ(slurp(cut + "/runs.csv"), resumed);
+  EXPECT_EQ(slurp(cut + "/runs.csv"), complete);
   // Without --resume a folder holding a campaign is refused.
   const CliRun fresh = runCli(fmt::format("campaign {} --out {}", file, cut));
   EXPECT_EQ(fresh.code, 2);

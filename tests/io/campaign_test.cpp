@@ -153,13 +153,18 @@ TEST(Campaign, PointsThatDoNotLoadNameThePointKeyAndValue) {
     EXPECT_NE(m.find("c.yaml: point 0 (robot.modules[0].EI=0.1): "), std::string::npos) << m;
     EXPECT_NE(m.find("robot.modules[0].EI: unknown key (expected one of: length,"), std::string::npos) << m;
   }
-  const CampaignSpec negative = parse("grid:\n  duration: [0.1, -1]\n");
-  try {
-    io::checkCampaignPoints(negative);
-    FAIL() << "accepted";
-  } catch (const InvalidParameter& e) {
-    EXPECT_NE(std::string(e.what()).find("point 1 (duration=-1): --set duration: must be > 0 [s], got -1"), std::string::npos) << e.what();
+  // The lowest index that fails, whatever the threads that check.
+  const CampaignSpec negative = parse("grid:\n  duration: [0.1, 0.2, 0.3, -1, 0.4, -2, -3]\n");
+  for (const int threads : {1, 2, 3, 8}) {
+    try {
+      io::checkCampaignPoints(negative, threads);
+      FAIL() << "accepted";
+    } catch (const InvalidParameter& e) {
+      EXPECT_NE(std::string(e.what()).find("point 3 (duration=-1): --set duration: must be > 0 [s], got -1"), std::string::npos)
+          << threads << e.what();
+    }
   }
+  EXPECT_EQ(io::checkCampaignPoints(parse("grid:\n  duration: [0.1, 0.2, 0.3]\n"), 2).modules, 2);
 }
 
 TEST(Campaign, RobotKeysWriteOutAPresetRobot) {

@@ -82,14 +82,14 @@ std::vector<std::string> campaignOverrides(const CampaignSpec& spec, const Campa
 /// The scenario of a point (loadScenario of the base with its overrides).
 ScenarioFile campaignScenario(const CampaignSpec& spec, const CampaignPoint& point);
 
-/// Loads the scenario of every point; the first that fails is an InvalidParameter
-/// "<campaign>: point <i> (<key>=<value>, ...): <why>". Returns the largest number of modules
-/// and whether any point is a closed loop (which decide the columns of runs.csv).
+/// Loads the scenario of every point (on `threads` threads); the lowest index that fails is an
+/// InvalidParameter "<campaign>: point <i> (<key>=<value>, ...): <why>". Returns the largest
+/// number of modules and whether any point is a closed loop (which decide the columns of runs.csv).
 struct CampaignShape {
   int modules = 0;
   bool closed_loop = false;
 };
-CampaignShape checkCampaignPoints(const CampaignSpec& spec);
+CampaignShape checkCampaignPoints(const CampaignSpec& spec, int threads = 1);
 
 /// The header line of runs.csv (with its '\n').
 std::string campaignHeader(const CampaignSpec& spec, const CampaignShape& shape);
