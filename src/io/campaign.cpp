@@ -451,6 +451,7 @@ CampaignShape checkCampaignPoints(const CampaignSpec& spec, int threads) {
     }
   };
   std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(n));
   for (int t = 1; t < n; ++t) pool.emplace_back(check, t);
   check(0);
   for (std::thread& t : pool) t.join();
@@ -775,6 +776,7 @@ CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& opti
   const int nthreads =
       static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(options.threads), std::max<std::size_t>(todo.size(), 1)));
   std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(nthreads));
   for (int t = 0; t < nthreads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
