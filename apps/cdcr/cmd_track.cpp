@@ -28,8 +28,8 @@ int runTrack(const TrackOptions& o) {
   io::TrackFile f;
   try {
     f = io::loadTrackFile(o.file, o.sets);
-    io::currentRun().inputs = io::resolvedScenarioInputs(
-        "track", o.file, o.sets, f.scenario.plant, o.workspace ? std::vector<std::string>{"--workspace"} : std::vector<std::string>{});
+    io::currentRun().inputs =
+        io::resolvedTrackInputs(o.file, o.sets, f, o.workspace ? std::vector<std::string>{"--workspace"} : std::vector<std::string>{});
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }

@@ -40,6 +40,7 @@ int runTune(const TuneOptions& o) {
   try {
     file = io::loadTuningFile(o.file, overrides);
     io::currentRun().inputs = io::resolvedTuningInputs(o.file, overrides);
+    io::writeTuningDefaults(io::currentRun().inputs, file);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }

@@ -15,6 +15,8 @@
 
 #include "cdcr/io/robot_yaml.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
+#include "cdcr/io/track_file.hpp"
+#include "cdcr/kinematics/inverse_kinematics.hpp"
 #include "cdcr/model/presets.hpp"
 #include "yaml_util.hpp"
 
@@ -51,51 +53,140 @@ std::string cpuModel() {
 
 std::string exact(double v) { return fmt::format("{}", v); }  // the shortest text that reads back as v
 
+// Assignments applied to a file after it is written and before it is run (the `set` of a
+// comparison's controllers, a tuning file's `set`): a default is written only where each of
+// them gives the same on the file as written as on the file as given.
+struct LaterSets {
+  std::vector<std::string> paths;  ///< the key paths they assign ("controller.preset", ...)
+
+  // Whether the default of `key` may be written: no assignment goes inside it ("key.x": the
+  // written value may be a list where the file had a mapping, as for the gains), and none
+  // changes what its default is (`depends`: controller.preset for the gains, robot for the
+  // per-module lists). An assignment of `key` itself or of a mapping above it replaces the
+  // written value, as it would have replaced the default.
+  bool allow(const std::string& key, std::initializer_list<const char*> depends = {}) const {
+    for (const std::string& p : paths) {
+      if (p.rfind(key + ".", 0) == 0) return false;
+      for (const std::string d : depends)
+        if (p == d || p.rfind(d + ".", 0) == 0 || p.rfind(d + "[", 0) == 0) return false;
+    }
+    return true;
+  }
+};
+
+LaterSets laterSets(const YAML::Node& set) {
+  LaterSets l;
+  for (std::size_t j = 0; set && set.IsSequence() && j < set.size(); ++j)
+    if (set[j].IsScalar()) l.paths.push_back(set[j].Scalar().substr(0, set[j].Scalar().find('=')));
+  return l;
+}
+
+YAML::Node flowNumbers(const Eigen::VectorXd& v) {
+  std::vector<std::string> items;
+  for (Eigen::Index i = 0; i < v.size(); ++i) items.push_back(exact(v[i]));
+  return flowSequence(items);
+}
+
+std::string boolText(bool b) { return b ? "true" : "false"; }
+
+// An output limit: the shortest text of a finite value, YAML's .inf and -.inf (which the
+// loader reads, docs/scenario-file.md) for the unbounded default.
+std::string limitText(double v) { return std::isfinite(v) ? exact(v) : v > 0 ? ".inf" : "-.inf"; }
+
 // The defaults of the run settings, written out where the file leaves them (the values the
 // loader used, the shortest text of each that reads back as the same double).
-void writeDefaults(YAML::Node& root, const Scenario& sc) {
+void writeDefaults(YAML::Node& root, const Scenario& sc, const LaterSets& later) {
   if (!root["output"] || !root["output"]["dt"]) root["output"]["dt"] = exact(sc.dt_out);
   YAML::Node ig = root["integrator"];
-  if (!ig["method"]) ig["method"] = toString(sc.integrator.method);
-  if (!ig["rtol"]) ig["rtol"] = exact(sc.integrator.rtol);
-  if (!ig["atol"]) ig["atol"] = exact(sc.integrator.atol);
-  if (!ig["step"]) ig["step"] = exact(sc.integrator.step);
-  if (!ig["rho_inf"]) ig["rho_inf"] = exact(sc.integrator.rho_inf);
-  if (!ig["max_steps"]) ig["max_steps"] = std::to_string(sc.integrator.max_steps);
+  fillDefault(ig, "method", toString(sc.integrator.method));
+  fillDefault(ig, "rtol", exact(sc.integrator.rtol));
+  fillDefault(ig, "atol", exact(sc.integrator.atol));
+  fillDefault(ig, "step", exact(sc.integrator.step));
+  fillDefault(ig, "rho_inf", exact(sc.integrator.rho_inf));
+  fillDefault(ig, "max_steps", std::to_string(sc.integrator.max_steps));
   root["integrator"] = ig;
   for (const auto& [key, v] : {std::pair<const char*, const Eigen::VectorXd*>{"q", &sc.q0}, {"qd", &sc.qd0}})
-    if (!root["initial"] || !root["initial"][key]) {
-      YAML::Node seq(YAML::NodeType::Sequence);
-      seq.SetStyle(YAML::EmitterStyle::Flow);
-      for (Eigen::Index i = 0; i < v->size(); ++i) seq.push_back(exact((*v)[i]));
-      root["initial"][key] = seq;
+    if ((!root["initial"] || !root["initial"][key]) && later.allow(std::string("initial.") + key, {"robot"}))
+      root["initial"][key] = flowNumbers(*v);
+  // The optional numbers of the tension profiles (0 where the file leaves them out).
+  if (YAML::Node in = root["inputs"]; in && in.IsSequence())
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      YAML::Node p = in[i];
+      if (!p.IsMap() || !p["type"] || !p["type"].IsScalar()) continue;
+      const std::string type = p["type"].Scalar();
+      for (const char* key : type == "step"   ? std::vector<const char*>{"before", "t0"}
+                             : type == "ramp" ? std::vector<const char*>{"from", "t0"}
+                             : type == "sine" ? std::vector<const char*>{"phase"}
+                                              : std::vector<const char*>{})
+        fillDefault(p, key, "0");
     }
+  // The set-point's tensions: 0 for each cable the file leaves out.
+  if (YAML::Node r = root["reference"]; r && r.IsMap() && r["equilibrium_of"] && r["equilibrium_of"].IsMap()) {
+    YAML::Node eq = r["equilibrium_of"];
+    for (int i = 0; i < sc.robot.ncables(); ++i) fillDefault(eq, cableName(i).c_str(), "0");
+  }
 }
 
 // The controller block as loaded: every module's gains (after its preset) and every setting
-// the file leaves out; the output limits only when finite (a file cannot spell infinity).
-void writeControllerDefaults(YAML::Node& root, const ControllerSpec& c) {
+// the file leaves out. A tracking file takes no `feedforward` (its mode says).
+void writeControllerDefaults(YAML::Node& root, const ControllerSpec& c, const LaterSets& later, bool tracking = false) {
   YAML::Node n = root["controller"];
-  YAML::Node gains(YAML::NodeType::Sequence);
-  gains.SetStyle(YAML::EmitterStyle::Flow);
-  for (const PidGains& g : c.modules) {
-    YAML::Node m(YAML::NodeType::Map);
-    m.SetStyle(YAML::EmitterStyle::Flow);
-    m["kp"] = exact(g.kp), m["ki"] = exact(g.ki), m["kd"] = exact(g.kd), m["lambda"] = exact(g.lambda), m["mu"] = exact(g.mu);
-    gains.push_back(m);
+  if (later.allow("controller.gains", {"controller.preset", "robot"})) {
+    YAML::Node gains(YAML::NodeType::Sequence);
+    gains.SetStyle(YAML::EmitterStyle::Flow);
+    for (const PidGains& g : c.modules) {
+      YAML::Node m(YAML::NodeType::Map);
+      m.SetStyle(YAML::EmitterStyle::Flow);
+      m["kp"] = exact(g.kp), m["ki"] = exact(g.ki), m["kd"] = exact(g.kd), m["lambda"] = exact(g.lambda), m["mu"] = exact(g.mu);
+      gains.push_back(m);
+    }
+    n["gains"] = gains;
   }
-  n["gains"] = gains;
-  if (!n["derivative_on"]) n["derivative_on"] = c.derivative_on_measurement ? "measurement" : "error";
-  if (!n["feedforward"]) n["feedforward"] = c.feedforward ? "true" : "false";
-  if (!n["derivative_filter"]) n["derivative_filter"] = exact(c.derivative_filter);
-  if (!n["sample_time"]) n["sample_time"] = exact(c.sample_time);
-  if (!n["gl_memory"]) n["gl_memory"] = std::to_string(c.gl_memory);
-  if (!n["sampled_fractional"]) n["sampled_fractional"] = c.sampled_oustaloup ? "oustaloup" : "grunwald_letnikov";
-  if (!n["pretension"]) n["pretension"] = exact(c.allocation.pretension);
-  if (!n["max_tension"]) n["max_tension"] = exact(c.allocation.max_tension);
-  if (!n["u_min"] && std::isfinite(c.u_min)) n["u_min"] = exact(c.u_min);
-  if (!n["u_max"] && std::isfinite(c.u_max)) n["u_max"] = exact(c.u_max);
+  fillDefault(n, "derivative_on", c.derivative_on_measurement ? "measurement" : "error");
+  if (!tracking) fillDefault(n, "feedforward", boolText(c.feedforward));
+  fillDefault(n, "derivative_filter", exact(c.derivative_filter));
+  fillDefault(n, "sample_time", exact(c.sample_time));
+  fillDefault(n, "gl_memory", std::to_string(c.gl_memory));
+  fillDefault(n, "sampled_fractional", c.sampled_oustaloup ? "oustaloup" : "grunwald_letnikov");
+  fillDefault(n, "pretension", exact(c.allocation.pretension));
+  fillDefault(n, "max_tension", exact(c.allocation.max_tension));
+  fillDefault(n, "u_min", limitText(c.u_min));
+  fillDefault(n, "u_max", limitText(c.u_max));
   root["controller"] = n;
+}
+
+// A tracking file's own defaults: duration (the reference's end), mode, every ik setting
+// (the joint limits of the robot when not given), a path's every setting, workspace.samples.
+void writeTrackDefaults(YAML::Node& root, const TrackFile& f) {
+  const TrackingScenario& ts = f.scenario;
+  fillDefault(root, "duration", exact(ts.plant.duration));
+  fillDefault(root, "mode", toString(ts.mode));
+  YAML::Node ik = root["ik"];
+  fillDefault(ik, "weights", flowNumbers(f.ik.weights));
+  fillDefault(ik, "limits", flowNumbers(f.ik.limits.size() ? f.ik.limits : defaultJointLimits(ts.plant.robot)));
+  fillDefault(ik, "tolerance", exact(f.ik.position_tolerance));
+  fillDefault(ik, "gradient_tolerance", exact(f.ik.gradient_tolerance));
+  fillDefault(ik, "max_iterations", std::to_string(f.ik.max_iterations));
+  fillDefault(ik, "multi_start", boolText(f.ik.multi_start));
+  fillDefault(ik, "max_starts", std::to_string(f.ik.max_starts));
+  root["ik"] = ik;
+  if (YAML::Node tr = root["trajectory"]; tr && tr.IsMap() && tr["type"] && tr["type"].Scalar() == "path") {
+    const PathShape& p = f.path;
+    fillDefault(tr, "shape", p.shape);
+    fillDefault(tr, "center", flowNumbers(p.center));
+    fillDefault(tr, "height", exact(p.height));
+    fillDefault(tr, "radius", exact(p.radius));
+    fillDefault(tr, "radius_start", exact(p.radius_start));
+    fillDefault(tr, "turns", exact(p.turns));
+    fillDefault(tr, "phase", exact(p.phase));
+    fillDefault(tr, "duration", exact(p.duration));
+    fillDefault(tr, "timing", p.timing);
+    fillDefault(tr, "knot_spacing", exact(f.knot_spacing));
+  }
+  YAML::Node w = root["workspace"];
+  fillDefault(w, "samples", std::to_string(f.workspace_samples));
+  root["workspace"] = w;
+  if (YAML::Node c = root["controller"]; c && c.IsMap()) writeControllerDefaults(root, ts.controller, {}, true);
 }
 
 std::string emit(const YAML::Node& root, const std::string& header) {
@@ -110,14 +201,15 @@ std::string emit(const YAML::Node& root, const std::string& header) {
 // Adds the files to `out` under `folder` and returns the file's text.
 std::string resolveScenario(const std::string& path, const std::vector<std::string>& overrides, const Scenario& plant,
                             const std::string& folder, const std::string& stem, const std::string& robot_file, ResolvedInputs& out,
-                            const ControllerSpec* controller = nullptr) {
+                            const ControllerSpec* controller = nullptr, const LaterSets& later = {}, const TrackFile* track = nullptr) {
   const Robot& robot = plant.robot;
   YAML::Node root = loadDocument(readTextFile(path, "scenario file"), path, "scenario file");
   for (const std::string& o : overrides) applyOverride(root, o);
   const std::string base = fs::path(path).parent_path().string();
   if (!root["name"]) root["name"] = fs::path(path).stem().string();  // the default, written out
-  writeDefaults(root, plant);
-  if (controller && root["controller"] && root["controller"].IsMap()) writeControllerDefaults(root, *controller);
+  writeDefaults(root, plant, later);
+  if (controller && root["controller"] && root["controller"].IsMap()) writeControllerDefaults(root, *controller, later);
+  if (track) writeTrackDefaults(root, *track);
   YAML::Node r(YAML::NodeType::Map);
   r["file"] = robot_file;
   root["robot"] = r;
@@ -134,17 +226,18 @@ std::string resolveScenario(const std::string& path, const std::vector<std::stri
     out.files.push_back({folder + copy, readInputFile(resolvePath(base, tr["file"].Scalar()), "CSV file")});
     tr["file"] = copy;
   }
-  return emit(root, "# As run by cdcr: overrides applied, the name written out, the robot and CSV files copied beside it.\n");
+  return emit(root, "# As run by cdcr: overrides applied, every default written out, the robot and CSV files copied beside it.\n");
 }
 
 // The scenario files of a comparison or tuning, each resolved under scenarios/: returns
 // their names relative to the top file.
-std::string nestedScenario(const std::string& file, std::size_t k, ResolvedInputs& out) {
+std::string nestedScenario(const std::string& file, std::size_t k, ResolvedInputs& out, const LaterSets& later) {
   const ScenarioFile loaded = loadScenario(file);
   // <k>-<stem>; a file already so named (inputs/ being resolved again) keeps its name.
   const std::string prefix = fmt::format("{}-", k + 1), own = fs::path(file).stem().string();
   const std::string stem = own.rfind(prefix, 0) == 0 ? own : prefix + own;
-  const std::string text = resolveScenario(file, {}, loaded.plant, "scenarios/", stem, stem + ".robot.yaml", out);
+  const std::string text = resolveScenario(file, {}, loaded.plant, "scenarios/", stem, stem + ".robot.yaml", out,
+                                           loaded.closed_loop ? &loaded.closed_loop->controller : nullptr, later);
   out.files.push_back({"scenarios/" + stem + ".yaml", text});
   return "scenarios/" + stem + ".yaml";
 }
@@ -223,13 +316,33 @@ ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::str
   return out;
 }
 
+ResolvedInputs resolvedTrackInputs(const std::string& path, const std::vector<std::string>& overrides, const TrackFile& loaded,
+                                   const std::vector<std::string>& extra) {
+  ResolvedInputs out;
+  const std::string text = resolveScenario(path, overrides, loaded.scenario.plant, "", "track", "robot.yaml", out, nullptr, {}, &loaded);
+  out.files.insert(out.files.begin(), {"track.yaml", text});
+  out.rerun = {"track", "inputs/track.yaml"};
+  out.rerun.insert(out.rerun.end(), extra.begin(), extra.end());
+  return out;
+}
+
 ResolvedInputs resolvedComparisonInputs(const std::string& path) {
   ResolvedInputs out;
   YAML::Node root = loadDocument(readTextFile(path, "comparison file"), path, "comparison file");
   if (!root["name"]) root["name"] = fs::path(path).stem().string();
   const std::string base = fs::path(path).parent_path().string();
+  // Every controller's set is applied to every scenario: the defaults they could change stay implicit.
+  LaterSets later;
+  YAML::Node cs = root["controllers"];
+  for (std::size_t i = 0; cs && cs.IsSequence() && i < cs.size(); ++i) {
+    if (!cs[i].IsMap()) continue;
+    const LaterSets own = laterSets(cs[i]["set"]);
+    later.paths.insert(later.paths.end(), own.paths.begin(), own.paths.end());
+    if (!cs[i]["set"]) cs[i]["set"] = flowSequence({});
+  }
   YAML::Node sc = root["scenarios"];
-  for (std::size_t k = 0; sc && sc.IsSequence() && k < sc.size(); ++k) sc[k] = nestedScenario(resolvePath(base, sc[k].Scalar()), k, out);
+  for (std::size_t k = 0; sc && sc.IsSequence() && k < sc.size(); ++k)
+    sc[k] = nestedScenario(resolvePath(base, sc[k].Scalar()), k, out, later);
   out.files.insert(out.files.begin(),
                    {"comparison.yaml", emit(root, "# As run by cdcr compare: every scenario resolved under scenarios/.\n")});
   out.rerun = {"compare", "inputs/comparison.yaml"};
@@ -242,12 +355,13 @@ ResolvedInputs resolvedTuningInputs(const std::string& path, const std::vector<s
   for (const std::string& o : overrides) applyOverride(root, o);
   if (!root["name"]) root["name"] = fs::path(path).stem().string();
   const std::string base = fs::path(path).parent_path().string();
+  const LaterSets later = laterSets(root["set"]);  // applied to every scenario
   YAML::Node sc = root["scenarios"];
   for (std::size_t k = 0; sc && sc.IsSequence() && k < sc.size(); ++k) {
     if (sc[k].IsMap())
-      sc[k]["file"] = nestedScenario(resolvePath(base, sc[k]["file"].Scalar()), k, out);
+      sc[k]["file"] = nestedScenario(resolvePath(base, sc[k]["file"].Scalar()), k, out, later);
     else
-      sc[k] = nestedScenario(resolvePath(base, sc[k].Scalar()), k, out);
+      sc[k] = nestedScenario(resolvePath(base, sc[k].Scalar()), k, out, later);
   }
   out.files.insert(out.files.begin(),
                    {"tuning.yaml", emit(root, "# As run by cdcr tune: overrides applied, every scenario resolved under scenarios/.\n")});

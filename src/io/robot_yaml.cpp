@@ -244,8 +244,7 @@ std::string robotToYaml(const Robot& robot) {
   std::string out;
   out += fmt::format("name: {}\n", nlohmann::json(robot.name).dump());  // a JSON string is a YAML scalar
   out += fmt::format("gravity: [{}, {}, {}]        # m/s^2, base frame (z up)\n", robot.gravity.x(), robot.gravity.y(), robot.gravity.z());
-  if (robot.model.type != ModelType::cc || robot.model.segments != 1 || robot.model.mass_distribution != MassDistribution::automatic ||
-      robot.model.nodes != ModelSpec{}.nodes) {
+  {  // written whatever it is: the defaults of a robot file are explicit in what cdcr writes
     const char* dist = robot.model.mass_distribution == MassDistribution::uniform  ? "uniform"
                        : robot.model.mass_distribution == MassDistribution::sheets ? "sheets"
                                                                                    : "auto";
@@ -264,11 +263,10 @@ std::string robotToYaml(const Robot& robot) {
     out += fmt::format("    bending_stiffness: {}   # E I_b, N m^2\n", m.bending_stiffness);
     out += fmt::format("    damping: {}             # N m s/rad\n", m.damping);
     out += fmt::format("    cable_distance: {}      # m\n", m.cable_distance);
-    if (m.bending_stiffness_out > 0)
-      out += fmt::format("    bending_stiffness_out: {}   # E I out of the plane, N m^2\n", m.bending_stiffness_out);
-    if (m.torsional_stiffness > 0) out += fmt::format("    torsional_stiffness: {}   # G J, N m^2\n", m.torsional_stiffness);
-    if (m.friction_coefficient > 0)
-      out += fmt::format("    friction_coefficient: {}   # cables in the sheets' holes (cosserat), -\n", m.friction_coefficient);
+    out += fmt::format("    bending_stiffness_out: {}   # E I out of the plane, N m^2 (0: not given; cosserat needs > 0)\n",
+                       m.bending_stiffness_out);
+    out += fmt::format("    torsional_stiffness: {}   # G J, N m^2 (0: not given; cosserat needs > 0)\n", m.torsional_stiffness);
+    out += fmt::format("    friction_coefficient: {}   # cables in the sheets' holes (cosserat), -\n", m.friction_coefficient);
     if (m.sheets.count > 0) {
       out += fmt::format("    sheets: {{count: {}, mass: {}, inertia_x: {}, inertia_y: {}, inertia_z: {}", m.sheets.count, m.sheets.mass,
                          m.sheets.inertia.x(), m.sheets.inertia.y(), m.sheets.inertia.z());

@@ -297,8 +297,8 @@ ControllerSpec parseController(const Ctx& ctx, const YAML::Node& c, int n) {
       ctx.fail(c["derivative_on"], "controller.derivative_on", fmt::format("expected measurement or error, got '{}'", d));
     spec.derivative_on_measurement = d == "measurement";
   }
-  if (c["u_min"]) spec.u_min = number(ctx, c["u_min"], "controller.u_min");
-  if (c["u_max"]) spec.u_max = number(ctx, c["u_max"], "controller.u_max");
+  if (c["u_min"]) spec.u_min = numberOrInfinity(ctx, c["u_min"], "controller.u_min");
+  if (c["u_max"]) spec.u_max = numberOrInfinity(ctx, c["u_max"], "controller.u_max");
   if (c["feedforward"]) {
     bool b = false;
     if (!c["feedforward"].IsScalar() || !YAML::convert<bool>::decode(c["feedforward"], b))

@@ -211,13 +211,12 @@ TrackFile parseTrackYaml(const std::string& text_in, const std::string& source, 
   for (const Module& m : sc.robot.modules) height += m.length;
   try {
     if (type == "path") {
-      double knot_spacing = 0.005;
-      const PathShape shape = parsePath(ctx, tr, height, knot_spacing);
+      file.path = parsePath(ctx, tr, height, file.knot_spacing);
       IkOptions def;
       def.weights = Eigen::Vector3d(1, 1, 0);
       file.ik = parseIk(ctx, root["ik"], n, def);
-      file.trajectory = "path " + shape.shape;
-      ts.reference = followPath(sc.robot, builtInPath(shape), file.ik, knot_spacing, &file.ik_report);
+      file.trajectory = "path " + file.path.shape;
+      ts.reference = followPath(sc.robot, builtInPath(file.path), file.ik, file.knot_spacing, &file.ik_report);
     } else if (type == "waypoints") {
       const Waypoints w = parseWaypoints(ctx, tr, n, base_dir);
       file.ik = parseIk(ctx, root["ik"], n, IkOptions{});

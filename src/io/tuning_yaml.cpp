@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cdcr/io/output_dir.hpp"
+#include "cdcr/io/provenance.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "cdcr/io/status.hpp"
 #include "summary_json.hpp"
@@ -197,6 +198,86 @@ void checkSpec(const Ctx& ctx, const std::string& path, const tuning::TuningSpec
   }
 }
 
+// A tuning file's defaults: every scenario's weight, every parameter's scale, the cost, the
+// objectives, every algorithm's settings (those of the algorithms not chosen too: they are
+// read, and a --set of algorithm.name on a rerun would use them), the budget, seed, threads
+// and set.
+void writeDefaults(YAML::Node& root, const TuningFile& f) {
+  const tuning::TuningSpec& spec = f.spec;
+  YAML::Node sc = root["scenarios"];
+  for (std::size_t k = 0; sc && sc.IsSequence() && k < sc.size() && k < spec.scenarios.size(); ++k) {
+    if (!sc[k].IsMap()) {
+      YAML::Node m(YAML::NodeType::Map);
+      m["file"] = sc[k].Scalar();
+      sc[k] = m;
+    }
+    YAML::Node entry = sc[k];
+    fillDefault(entry, "weight", shortestText(spec.scenarios[k].weight));
+  }
+  YAML::Node ps = root["parameters"];
+  std::vector<std::string> names;
+  for (const auto& kv : ps) names.push_back(kv.first.Scalar());
+  for (std::size_t i = 0; i < names.size() && i < spec.parameters.size(); ++i) {
+    YAML::Node v = ps[names[i]];
+    if (v.IsSequence() && v.size() == 2) {
+      YAML::Node m(YAML::NodeType::Map);
+      m.SetStyle(YAML::EmitterStyle::Flow);
+      m["min"] = YAML::Clone(v[0]), m["max"] = YAML::Clone(v[1]);
+      ps[names[i]] = m;
+      v = ps[names[i]];
+    }
+    fillDefault(v, "scale", spec.parameters[i].log_scale ? "log" : "linear");
+  }
+  YAML::Node cost = root["cost"];
+  fillDefault(cost, "metric", spec.cost.metric);
+  fillDefault(cost, "diverged", shortestText(spec.cost.diverged));
+  YAML::Node pen = cost["penalties"];
+  fillDefault(pen, "overshoot", shortestText(spec.cost.overshoot));
+  fillDefault(pen, "settling_time", shortestText(spec.cost.settling_time));
+  fillDefault(pen, "peak_tension", shortestText(spec.cost.peak_tension));
+  fillDefault(pen, "control_effort", shortestText(spec.cost.control_effort));
+  cost["penalties"] = pen;
+  root["cost"] = cost;
+  fillDefault(root, "objectives", flowSequence(spec.objectives));
+  const tuning::AlgorithmSpec& al = spec.algorithm;
+  YAML::Node a = root["algorithm"];
+  fillDefault(a, "name", tuning::algorithmName(al.kind));
+  fillDefault(a, "population", std::to_string(al.population));
+  YAML::Node pso = a["pso"];
+  fillDefault(pso, "omega", shortestText(al.pso.omega));
+  fillDefault(pso, "eta1", shortestText(al.pso.eta1));
+  fillDefault(pso, "eta2", shortestText(al.pso.eta2));
+  fillDefault(pso, "max_vel", shortestText(al.pso.max_vel));
+  fillDefault(pso, "variant", std::to_string(al.pso.variant));
+  static const char* const kNeighbourhoods[] = {"gbest", "lbest", "von_neumann", "adaptive_random"};  // 1..4, as the loader reads them
+  if (al.pso.neighbourhood >= 1 && al.pso.neighbourhood <= 4) fillDefault(pso, "neighbourhood", kNeighbourhoods[al.pso.neighbourhood - 1]);
+  fillDefault(pso, "neighbourhood_size", std::to_string(al.pso.neighbourhood_size));
+  a["pso"] = pso;
+  YAML::Node cmaes = a["cmaes"];
+  fillDefault(cmaes, "sigma0", shortestText(al.cmaes.sigma0));
+  a["cmaes"] = cmaes;
+  YAML::Node de = a["de"];
+  fillDefault(de, "F", shortestText(al.de.F));
+  fillDefault(de, "CR", shortestText(al.de.CR));
+  fillDefault(de, "variant", std::to_string(al.de.variant));
+  a["de"] = de;
+  YAML::Node ns = a["nsga2"];
+  fillDefault(ns, "cr", shortestText(al.nsga2.cr));
+  fillDefault(ns, "eta_c", shortestText(al.nsga2.eta_c));
+  fillDefault(ns, "m", shortestText(al.nsga2.m));
+  fillDefault(ns, "eta_m", shortestText(al.nsga2.eta_m));
+  a["nsga2"] = ns;
+  root["algorithm"] = a;
+  YAML::Node b = root["budget"];
+  fillDefault(b, "generations", std::to_string(spec.budget.generations));
+  fillDefault(b, "evaluations", std::to_string(spec.budget.evaluations));
+  fillDefault(b, "wall_time", shortestText(spec.budget.wall_time));
+  root["budget"] = b;
+  fillDefault(root, "seed", std::to_string(spec.seed));
+  fillDefault(root, "threads", std::to_string(spec.threads));
+  fillDefault(root, "set", flowSequence(f.set));
+}
+
 }  // namespace
 
 TuningFile loadTuningFile(const std::string& path, const std::vector<std::string>& overrides) {
@@ -237,6 +318,21 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
     checkSpec(ctx, path, spec);
     return f;
   });
+}
+
+void writeTuningDefaults(ResolvedInputs& inputs, const TuningFile& loaded) {
+  for (auto& [name, text] : inputs.files)
+    if (name == "tuning.yaml") {
+      YAML::Node root = loadDocument(text, name, "tuning file");
+      writeDefaults(root, loaded);
+      YAML::Emitter em;
+      em.SetDoublePrecision(17);
+      em << root;
+      text = std::string(
+                 "# As run by cdcr tune: overrides applied, every default written out, every scenario resolved under "
+                 "scenarios/.\n") +
+             em.c_str() + "\n";
+    }
 }
 
 std::string gainsOverride(const ControllerSpec& c) {

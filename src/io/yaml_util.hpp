@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -73,6 +74,20 @@ inline double number(const Ctx& ctx, const YAML::Node& n, const std::string& pat
   return v;
 }
 
+/// A number or an infinity in YAML's spelling (.inf, +.inf, -.inf; also .Inf and .INF, the
+/// YAML 1.2 core schema's): for bounds that are unbounded by default (controller.u_min and
+/// u_max), so that inputs/ can write them out. Every other text, NaN included, as number().
+inline double numberOrInfinity(const Ctx& ctx, const YAML::Node& n, const std::string& path) {
+  if (numericScalar(n)) {
+    std::string_view s = n.Scalar();
+    const bool negative = !s.empty() && s[0] == '-';
+    if (!s.empty() && (s[0] == '-' || s[0] == '+')) s.remove_prefix(1);
+    if (s == ".inf" || s == ".Inf" || s == ".INF")
+      return negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  }
+  return number(ctx, n, path);
+}
+
 /// A whole number (io::parseWholeNumber).
 inline long integer(const Ctx& ctx, const YAML::Node& n, const std::string& path) {
   long v = 0;
@@ -106,6 +121,25 @@ inline std::vector<double> numbers(const Ctx& ctx, const YAML::Node& n, const st
   for (std::size_t i = 0; i < n.size(); ++i) v.push_back(number(ctx, n[i], fmt::format("{}[{}]", path, i)));
   return v;
 }
+
+/// `map[key] = value` unless the map gives the key: a default written out (inputs/ of a run).
+inline void fillDefault(YAML::Node& map, const char* key, const YAML::Node& value) {
+  if (!map[key]) map[key] = value;
+}
+inline void fillDefault(YAML::Node& map, const char* key, const std::string& value) {
+  if (!map[key]) map[key] = value;
+}
+
+/// A list of scalars written in flow style ([a, b]).
+inline YAML::Node flowSequence(const std::vector<std::string>& items) {
+  YAML::Node seq(YAML::NodeType::Sequence);
+  seq.SetStyle(YAML::EmitterStyle::Flow);
+  for (const std::string& i : items) seq.push_back(i);
+  return seq;
+}
+
+/// The shortest text that reads back as the same double (fmt's default).
+inline std::string shortestText(double v) { return fmt::format("{}", v); }
 
 /// Fails on the first key of `map` not in `allowed` (and if `map` is not a mapping).
 inline void rejectUnknownKeys(const Ctx& ctx, const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed) {

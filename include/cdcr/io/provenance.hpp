@@ -15,6 +15,8 @@
 
 namespace cdcr::io {
 
+struct TrackFile;  // cdcr/io/track_file.hpp
+
 /// How this cdcr was built (the revision at build time: cmake/build_info.cmake).
 struct BuildInfo {
   std::string version;     ///< cdcr's version (project(VERSION))
@@ -71,12 +73,22 @@ ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::str
                                       const Scenario& plant, const std::vector<std::string>& extra = {},
                                       const ControllerSpec* controller = nullptr);
 
+/// inputs/ of `cdcr track`: track.yaml resolved as above from `loaded` (the file loaded with
+/// `overrides`), with the tracking file's own defaults written out too: duration, mode, every
+/// `ik` setting, a path's every setting, workspace.samples and the controller's (but
+/// `feedforward`, which tracking files do not take).
+ResolvedInputs resolvedTrackInputs(const std::string& path, const std::vector<std::string>& overrides, const TrackFile& loaded,
+                                   const std::vector<std::string>& extra = {});
+
 /// inputs/ of `cdcr compare`: comparison.yaml naming scenarios/<k>-<stem>.yaml, each resolved
-/// as above (with its robot as scenarios/<k>-<stem>.robot.yaml).
+/// as above (with its robot as scenarios/<k>-<stem>.robot.yaml), but for the defaults that a
+/// controller's `set` could change (docs/cli.md, "Provenance").
 ResolvedInputs resolvedComparisonInputs(const std::string& path);
 
-/// inputs/ of `cdcr tune`: tuning.yaml with `overrides` (--seed, --threads, --set) applied
-/// and its scenarios resolved as for compare.
+/// inputs/ of `cdcr tune`: tuning.yaml with `overrides` (--seed, --threads, --set) applied,
+/// its scenarios resolved as for compare (the tuning file's `set` in place of the
+/// controllers'); io::writeTuningDefaults (cdcr::tuning) then writes the tuning file's own
+/// defaults out.
 ResolvedInputs resolvedTuningInputs(const std::string& path, const std::vector<std::string>& overrides);
 
 /// inputs/ of a command whose inputs are a robot and options: robot.yaml, `copies`

@@ -17,6 +17,8 @@ struct TrackFile {
   TrackingScenario scenario;     ///< ready to run (reference built, validated)
   std::string trajectory;        ///< what the reference is, for reports: "path circle", "waypoints joint", ...
   IkOptions ik;                  ///< as used to build the reference
+  PathShape path;                ///< trajectory type path: the curve (with every default)
+  double knot_spacing = 0.005;   ///< trajectory type path: the largest knot spacing [s]
   TrajectoryIkReport ik_report;  ///< how the IK went (zero points for joint waypoints)
   int workspace_samples = 41;    ///< per module, for workspace.csv
   double build_time = 0.0;       ///< IK and trajectory construction [s]

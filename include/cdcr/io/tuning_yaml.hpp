@@ -9,6 +9,8 @@
 
 namespace cdcr::io {
 
+struct ResolvedInputs;  // cdcr/io/provenance.hpp
+
 struct TuningFile {
   std::string source;  ///< the file's path
   tuning::TuningSpec spec;
@@ -21,6 +23,12 @@ struct TuningFile {
 /// scenario is loaded (with `set`) and checked. Errors are InvalidParameters naming file,
 /// line and key.
 TuningFile loadTuningFile(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// inputs/tuning.yaml of `inputs` (resolvedTuningInputs) with every default of `loaded` (the
+/// file loaded with the same overrides) written out: each scenario's weight, each parameter's
+/// scale, the cost, the objectives, every algorithm's settings (those of the algorithms not
+/// chosen too: the loader reads them all), the budget, seed, threads and set.
+void writeTuningDefaults(ResolvedInputs& inputs, const TuningFile& loaded);
 
 /// "controller.gains=[{kp: ..., ...}, ...]": a --set assignment that gives every module's
 /// gains exactly (17 significant digits).
