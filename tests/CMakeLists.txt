@@ -54,6 +54,7 @@ add_executable(cdcr_tests
   control/sampled_fopid_test.cpp
   cli/cli_provenance_test.cpp
   io/provenance_test.cpp
+  cli/cli_inputs_defaults_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(CDCR_UNITY_BUILD)

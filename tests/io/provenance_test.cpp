@@ -97,7 +97,8 @@ TEST(ProvenanceInputs, ClosedLoopScenarioRoundTrip) {
   for (const char* key :
        {"preset: OPID", "derivative_on: measurement", "sampled_fractional: grunwald_letnikov", "max_tension: ", "lambda: 1"})
     EXPECT_NE(text.find(key), std::string::npos) << key << " in\n" << text;
-  EXPECT_EQ(text.find("u_max"), std::string::npos);  // infinite: left to its default
+  EXPECT_NE(text.find("u_min: -.inf"), std::string::npos) << text;  // infinite: YAML's spelling, which the loader reads
+  EXPECT_NE(text.find("u_max: .inf"), std::string::npos) << text;
   const std::string dst = tempDir("closed");
   writeFiles(dst, in);
   const io::ScenarioFile again = io::loadScenario(dst + "/scenario.yaml");
