@@ -66,9 +66,10 @@ std::vector<std::pair<std::string, std::string>> provenanceFiles();
 /// ("track", track.yaml): the file at `path` with `overrides` applied, the robot actually run
 /// (`plant.robot`, after the file's `model` key) as robot.yaml, CSV files it names copied
 /// beside it, and the defaults it leaves out written out from `plant` (the loaded file):
-/// name, output.dt, every integrator setting, initial.q and initial.qd; with `controller`
-/// (the loaded closed loop's), every module's gains and the controller's settings too (but
-/// output limits that are infinite). `extra` is appended to the rerun arguments (--workspace).
+/// name, output.dt, every integrator setting, initial.q and initial.qd, the tension profiles'
+/// optional numbers, the zero tensions of reference.equilibrium_of; with `controller` (the
+/// loaded closed loop's), every module's gains and every controller setting too (infinite
+/// output limits as .inf and -.inf). `extra` is appended to the rerun arguments (--workspace).
 ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::string& path, const std::vector<std::string>& overrides,
                                       const Scenario& plant, const std::vector<std::string>& extra = {},
                                       const ControllerSpec* controller = nullptr);
