@@ -57,6 +57,7 @@ add_executable(cdcr_tests
   io/provenance_test.cpp
   io/campaign_test.cpp
   cli/cli_campaign_test.cpp
+  cli/cli_inputs_defaults_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(CDCR_UNITY_BUILD)

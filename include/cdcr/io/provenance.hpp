@@ -15,6 +15,8 @@
 
 namespace cdcr::io {
 
+struct TrackFile;  // cdcr/io/track_file.hpp
+
 /// How this cdcr was built (the revision at build time: cmake/build_info.cmake).
 struct BuildInfo {
   std::string version;     ///< cdcr's version (project(VERSION))
@@ -64,19 +66,30 @@ std::vector<std::pair<std::string, std::string>> provenanceFiles();
 /// ("track", track.yaml): the file at `path` with `overrides` applied, the robot actually run
 /// (`plant.robot`, after the file's `model` key) as robot.yaml, CSV files it names copied
 /// beside it, and the defaults it leaves out written out from `plant` (the loaded file):
-/// name, output.dt, every integrator setting, initial.q and initial.qd; with `controller`
-/// (the loaded closed loop's), every module's gains and the controller's settings too (but
-/// output limits that are infinite). `extra` is appended to the rerun arguments (--workspace).
+/// name, output.dt, every integrator setting, initial.q and initial.qd, the tension profiles'
+/// optional numbers, the zero tensions of reference.equilibrium_of; with `controller` (the
+/// loaded closed loop's), every module's gains and every controller setting too (infinite
+/// output limits as .inf and -.inf). `extra` is appended to the rerun arguments (--workspace).
 ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::string& path, const std::vector<std::string>& overrides,
                                       const Scenario& plant, const std::vector<std::string>& extra = {},
                                       const ControllerSpec* controller = nullptr);
 
+/// inputs/ of `cdcr track`: track.yaml resolved as above from `loaded` (the file loaded with
+/// `overrides`), with the tracking file's own defaults written out too: duration, mode, every
+/// `ik` setting, a path's every setting, workspace.samples and the controller's (but
+/// `feedforward`, which tracking files do not take).
+ResolvedInputs resolvedTrackInputs(const std::string& path, const std::vector<std::string>& overrides, const TrackFile& loaded,
+                                   const std::vector<std::string>& extra = {});
+
 /// inputs/ of `cdcr compare`: comparison.yaml naming scenarios/<k>-<stem>.yaml, each resolved
-/// as above (with its robot as scenarios/<k>-<stem>.robot.yaml).
+/// as above (with its robot as scenarios/<k>-<stem>.robot.yaml), but for the defaults that a
+/// controller's `set` could change (docs/cli.md, "Provenance").
 ResolvedInputs resolvedComparisonInputs(const std::string& path);
 
-/// inputs/ of `cdcr tune`: tuning.yaml with `overrides` (--seed, --threads, --set) applied
-/// and its scenarios resolved as for compare.
+/// inputs/ of `cdcr tune`: tuning.yaml with `overrides` (--seed, --threads, --set) applied,
+/// its scenarios resolved as for compare (the tuning file's `set` in place of the
+/// controllers'); io::writeTuningDefaults (cdcr::tuning) then writes the tuning file's own
+/// defaults out.
 ResolvedInputs resolvedTuningInputs(const std::string& path, const std::vector<std::string>& overrides);
 
 /// inputs/ of a command whose inputs are a robot and options: robot.yaml, `copies`
