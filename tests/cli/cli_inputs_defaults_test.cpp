@@ -147,10 +147,11 @@ const NoDefault kComparisonNoDefault = {{"", {"description"}}};
 const NoDefault kTuningNoDefault = {{"", {"description"}}};
 // A robot file: its modules are given (module_defaults and uniform are other ways to give
 // them), angles in radians (plane_angle_deg), the bending stiffness as E I (youngs_modulus,
-// area_moment); `sheets` describes sheets where there are some, and their positions are
+// area_moment) and the three stiffnesses as numbers (backbone, the strip's geometry, is another
+// spelling of them); `sheets` describes sheets where there are some, and their positions are
 // evenly spaced unless listed.
 const NoDefault kRobotNoDefault = {{"", {"module_defaults", "uniform"}},
-                                   {"modules[]", {"plane_angle_deg", "youngs_modulus", "area_moment", "sheets"}},
+                                   {"modules[]", {"plane_angle_deg", "youngs_modulus", "area_moment", "backbone", "sheets"}},
                                    {"modules[].sheets", {"positions"}}};
 
 const Loader kLoadScenario = [](const std::string& f) { io::loadScenario(f); };

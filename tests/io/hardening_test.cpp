@@ -441,7 +441,9 @@ TEST(ModelRange, OpenLoopAndStaticRunsFlagNegativeCableLengths) {
     EXPECT_GT(cableLengths(robot, q).minCoeff(), 0.0);
     q[k] = -modelRange(robot, k);
     EXPECT_TRUE(contains(outsideModelRange(robot, q), fmt::format("theta{} = ", k + 1)));
-    if (k == 0) EXPECT_LE(cableLengths(robot, q).minCoeff(), 1e-15);  // module 1's inner cable: length 0
+    if (k == 0) {
+      EXPECT_LE(cableLengths(robot, q).minCoeff(), 1e-15);  // module 1's inner cable: length 0
+    }
   }
   // Open loop: a huge step folds module 1 beyond 2 l/d; the run ends there, not as ok.
   for (const char* value : {"200", "1000"}) {
