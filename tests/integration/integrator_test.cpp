@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace cdcr {
@@ -164,6 +166,21 @@ TEST(Integrator, BadOptionsNameTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "rtol: must be a finite number > 0, got -1");
   }
+  // A step budget must allow a step.
+  for (long steps : {0L, -1L}) {
+    IntegratorOptions o;
+    o.max_steps = steps;
+    try {
+      o.validate();
+      ADD_FAILURE() << "max_steps " << steps << " accepted";
+    } catch (const InvalidParameter& e) {
+      EXPECT_EQ(e.key(), "max_steps");
+      EXPECT_EQ(std::string(e.what()), fmt::format("max_steps: must be >= 1, got {}", steps));
+    }
+  }
+  IntegratorOptions one;
+  one.max_steps = 1;
+  EXPECT_NO_THROW(one.validate());
   EXPECT_THROW(parseIntegrationMethod("euler"), std::invalid_argument);
   EXPECT_EQ(parseIntegrationMethod("rosenbrock4"), IntegrationMethod::Rosenbrock4);
 }

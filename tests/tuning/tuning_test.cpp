@@ -62,6 +62,19 @@ TEST(Tuning, CostIsTheWeightedSumOfTheSimulatedMetrics) {
   EXPECT_EQ(evaluateCandidate(f.spec, x, /*parallel=*/true).cost, c.cost);  // scenario threads change nothing
 }
 
+TEST(Tuning, ARunThatNeverSettlesCostsItsWholeDurationOfSettling) {
+  // A weak controller does not reach the 2 % band in 0.3 s: its settling penalty is the run's
+  // duration, not nothing (docs/tuning-file.md).
+  const io::TuningFile f = io::loadTuningFile(writeTuningFile("unsettled", "cost: {penalties: {settling_time: 2.0}}\n"));
+  const CandidateOutcome c = evaluateCandidate(f.spec, {0.5, 0.0, 0.1});
+  for (std::size_t i = 0; i < 2; ++i) {
+    const ScenarioOutcome& o = c.scenarios[i];
+    ASSERT_EQ(o.status, RunStatus::Ok);
+    ASSERT_TRUE(std::isnan(o.metrics.settling_time)) << o.metrics.settling_time;
+    EXPECT_DOUBLE_EQ(o.cost, o.metrics.itae + 2.0 * 0.3) << i;
+  }
+}
+
 TEST(Tuning, UnstableAndInvalidCandidatesAreFiniteBadCosts) {
   const io::TuningFile f = io::loadTuningFile(writeTuningFile("unstable", ""));
   TuningSpec spec = f.spec;
