@@ -91,6 +91,13 @@ CosseratSection stripSection(const Module& m, double width, double thickness, do
   return {m.bending_stiffness * (width / thickness) * (width / thickness), G * J};
 }
 
+std::vector<CosseratSection> moduleSections(const Robot& robot) {
+  std::vector<CosseratSection> sections;
+  sections.reserve(robot.modules.size());
+  for (const Module& m : robot.modules) sections.push_back({m.bending_stiffness_out, m.torsional_stiffness});
+  return sections;
+}
+
 CosseratRod::CosseratRod(const Robot& robot, std::vector<CosseratSection> sections, CosseratOptions options)
     : robot_(robot), sections_(std::move(sections)), options_(options) {
   robot_.validate();

@@ -137,9 +137,7 @@ std::vector<SweepPoint> staticSweep(const Robot& robot, const std::vector<int>& 
   if (!tip_force.allFinite())
     throw InvalidParameter("tip force", fmt::format("must be finite [N], got ({}, {}, {})", tip_force.x(), tip_force.y(), tip_force.z()));
   if (robot.model.type == ModelType::cosserat) {
-    std::vector<CosseratSection> sections;
-    for (const Module& m : robot.modules) sections.push_back({m.bending_stiffness_out, m.torsional_stiffness});
-    const CosseratRod rod(robot, sections, CosseratOptions{robot.model.nodes, 1e-11, 60});
+    const CosseratRod rod(robot, moduleSections(robot), CosseratOptions{robot.model.nodes, 1e-11, 60});
     std::vector<SweepPoint> out;
     Eigen::Vector3d guess = Eigen::Vector3d::Zero();
     // With cable friction the sweep is a loading history: each point starts from the cables'

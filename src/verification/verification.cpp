@@ -301,11 +301,9 @@ void cosseratChecks(std::vector<Check>& out, bool quick) {
 void strainRodChecks(std::vector<Check>& out, bool quick) {
   Robot robot = presets::dcmCdcr();
   robot.model.type = ModelType::cosserat;
-  std::vector<CosseratSection> sections;
-  for (const Module& m : robot.modules) sections.push_back({m.bending_stiffness_out, m.torsional_stiffness});
   Eigen::VectorXd F = Eigen::VectorXd::Zero(4);
   F(2) = 6.0;
-  const CosseratStatics exact = CosseratRod(robot, sections, CosseratOptions{400, 1e-12, 60}).solve(F);
+  const CosseratStatics exact = CosseratRod(robot, moduleSections(robot), CosseratOptions{400, 1e-12, 60}).solve(F);
   const double L = robot.modules[0].length + robot.modules[1].length;
   const std::vector<int> ns = quick ? std::vector<int>{2, 4} : std::vector<int>{2, 4, 8};
   for (int n : ns) {

@@ -266,9 +266,7 @@ TEST(StrainRod, FreeMotionConservesTheEnergy) {
 TEST(StrainRod, ItsStaticsConvergeToTheCosseratRodsAtSecondOrder) {
   Robot robot = presets::dcmCdcr();
   robot.model.type = ModelType::cosserat;
-  std::vector<CosseratSection> sections;
-  for (const Module& m : robot.modules) sections.push_back({m.bending_stiffness_out, m.torsional_stiffness});
-  const CosseratRod rod(robot, sections, CosseratOptions{400, 1e-12, 60});
+  const CosseratRod rod(robot, moduleSections(robot), CosseratOptions{400, 1e-12, 60});
   for (int cable : {0, 2}) {
     VectorXd F = VectorXd::Zero(4);
     F(cable) = 6.0;

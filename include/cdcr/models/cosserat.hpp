@@ -31,6 +31,10 @@ struct CosseratSection {
 /// G = E / (2 (1 + poisson)), J = w t^3 (1 - 0.630 t/w) / 3 (Saint-Venant, thin rectangle).
 CosseratSection stripSection(const Module& module, double width, double thickness, double poisson);
 
+/// The sections the robot's modules give (Module::bending_stiffness_out, torsional_stiffness),
+/// one per module: the cosserat model's, as the robot file describes it.
+std::vector<CosseratSection> moduleSections(const Robot& robot);
+
 struct CosseratOptions {
   int steps_per_module = 60;  ///< Runge-Kutta 4 steps per module, at least one between two sheets [-]
   double tolerance = 1e-11;   ///< accept when |m(L) - M_tip| <= tolerance * max(1, |loads| L) [N m]
