@@ -175,13 +175,33 @@ struct Directional {
   Eigen::Vector3d tip_v = Eigen::Vector3d::Zero(), tip_a = Eigen::Vector3d::Zero();
 };
 
+}  // namespace strain_rod_detail
+
+// The workspace's chains and buffers: allocated once, with the data.
+struct StrainRodScratch {
+  explicit StrainRodScratch(const StrainRodModel& model)
+      : values(model), jets(model), qv(static_cast<std::size_t>(model.nq())), qj(qv.size()) {
+    const std::size_t B = model.pcc().bodies().size();
+    dir.v.assign(B, Eigen::Vector3d::Zero());
+    dir.a = dir.w = dir.al = dir.v;
+  }
+  strain_rod_detail::Chain<double> values;
+  strain_rod_detail::Chain<strain_rod_detail::Jet> jets;
+  std::vector<double> qv;
+  std::vector<strain_rod_detail::Jet> qj;
+  strain_rod_detail::Directional dir;
+};
+
+namespace strain_rod_detail {
+
 // Derivatives of everything distal of segment j0 along direction t (a vector of 3S values;
 // its entries proximal of j0 must be zero), at q.
-void directional(const StrainRodModel& model, const StrainRodData& d, Eigen::Ref<const Eigen::VectorXd> q, const Eigen::VectorXd& t, int j0,
-                 Chain<Jet>& scratch, Directional& out) {
-  const auto n = static_cast<std::size_t>(model.nq());
-  std::vector<Jet> q3(n);
-  for (std::size_t i = 0; i < n; ++i) q3[i] = Jet(q(static_cast<Eigen::Index>(i)), t(static_cast<Eigen::Index>(i)), 0.0);
+// Into d.scratch->dir, with d.scratch->jets.
+void directional(const StrainRodModel& model, StrainRodData& d, Eigen::Ref<const Eigen::VectorXd> q, const Eigen::VectorXd& t, int j0) {
+  Chain<Jet>& scratch = d.scratch->jets;
+  Directional& out = d.scratch->dir;
+  std::vector<Jet>& q3 = d.scratch->qj;
+  for (std::size_t i = 0; i < q3.size(); ++i) q3[i] = Jet(q(static_cast<Eigen::Index>(i)), t(static_cast<Eigen::Index>(i)), 0.0);
   chain(model, q3, j0, model.nsegments(), d.R[static_cast<std::size_t>(j0)], d.p[static_cast<std::size_t>(j0)], scratch);
   const PccModel& pcc = model.pcc();
   for (int b = pcc.bodyBegin(j0); b < static_cast<int>(pcc.bodies().size()); ++b) {
@@ -260,7 +280,9 @@ StrainRodModel::StrainRodModel(const Robot& robot) : pcc_(robot) {
   for (int j = 0; j < S; ++j) module_map_(pcc_.segments()[static_cast<std::size_t>(j)].module, 3 * j + 1) = 1.0;
 }
 
-StrainRodData::StrainRodData(const StrainRodModel& model) : llt(model.nq()) {
+StrainRodData::~StrainRodData() = default;
+
+StrainRodData::StrainRodData(const StrainRodModel& model) : llt(model.nq()), scratch(std::make_unique<StrainRodScratch>(model)) {
   const auto S = static_cast<std::size_t>(model.nsegments());
   const auto B = model.pcc().bodies().size();
   const auto n = static_cast<Eigen::Index>(model.nq());
@@ -280,9 +302,9 @@ StrainRodData::StrainRodData(const StrainRodModel& model) : llt(model.nq()) {
 
 void strainRodKinematics(const StrainRodModel& model, StrainRodData& d, Eigen::Ref<const Eigen::VectorXd> q) {
   assert(q.size() == model.nq());
-  Chain<double> c(model);
-  chain(model, std::vector<double>(q.data(), q.data() + q.size()), 0, model.nsegments(), Eigen::Matrix3d::Identity(),
-        Eigen::Vector3d::Zero(), c);
+  Chain<double>& c = d.scratch->values;
+  d.scratch->qv.assign(q.data(), q.data() + q.size());
+  chain(model, d.scratch->qv, 0, model.nsegments(), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), c);
   const auto toEigen = [](const M3<double>& A) {
     Eigen::Matrix3d m;
     m << A[0], A[1], A[2], A[3], A[4], A[5], A[6], A[7], A[8];
@@ -303,8 +325,8 @@ void strainRodJacobians(const StrainRodModel& model, StrainRodData& d, Eigen::Re
   const int n = model.nq();
   const PccModel& pcc = model.pcc();
   const int B = static_cast<int>(pcc.bodies().size());
-  Chain<Jet> scratch(model);
-  std::vector<Jet> q3(static_cast<std::size_t>(n));
+  Chain<Jet>& scratch = d.scratch->jets;
+  std::vector<Jet>& q3 = d.scratch->qj;
   for (int i = 0; i < n; ++i) q3[static_cast<std::size_t>(i)] = Jet(q(i));
   d.Jv.setZero();
   d.Jw.setZero();
@@ -360,10 +382,8 @@ const Eigen::MatrixXd& strainRodMassMatrix(const StrainRodModel& model, StrainRo
 const Eigen::VectorXd& strainRodCoriolis(const StrainRodModel& model, StrainRodData& d, Eigen::Ref<const Eigen::VectorXd> q,
                                          Eigen::Ref<const Eigen::VectorXd> qd) {
   const std::size_t B = model.pcc().bodies().size();
-  Chain<Jet> scratch(model);
-  Directional dir{std::vector<Eigen::Vector3d>(B, Eigen::Vector3d::Zero()), {}, {}, {}};
-  dir.a = dir.w = dir.al = dir.v;
-  directional(model, d, q, qd, 0, scratch, dir);
+  directional(model, d, q, qd, 0);
+  const Directional& dir = d.scratch->dir;
   d.c.setZero();
   const auto& bodies = model.pcc().bodies();
   for (std::size_t b = 0; b < B; ++b) {
@@ -402,12 +422,10 @@ const Eigen::MatrixXd& strainRodStiffnessMatrix(const StrainRodModel& model, Str
   const std::size_t B = model.pcc().bodies().size();
   const auto& bodies = model.pcc().bodies();
   const Eigen::Vector3d& g = model.gravity();
-  Chain<Jet> scratch(model);
-  Directional dir{std::vector<Eigen::Vector3d>(B, Eigen::Vector3d::Zero()), {}, {}, {}};
-  dir.a = dir.w = dir.al = dir.v;
+  const Directional& dir = d.scratch->dir;
   // Second derivative of the load potential U_g = -sum m g . x_b - f . p_tip along t.
   const auto second = [&](const Eigen::VectorXd& t, int j0) {
-    directional(model, d, q, t, j0, scratch, dir);
+    directional(model, d, q, t, j0);
     double s = -tip_force.dot(dir.tip_a);
     for (int b = model.pcc().bodyBegin(j0); b < static_cast<int>(B); ++b)
       s -= bodies[static_cast<std::size_t>(b)].mass * g.dot(dir.a[static_cast<std::size_t>(b)]);

@@ -31,6 +31,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "cdcr/model/robot.hpp"
@@ -70,9 +71,14 @@ class StrainRodModel {
   Eigen::MatrixXd cable_jacobian_, module_map_;
 };
 
-/// Workspace of the strain rod's algorithms. Vectors in the base frame, SI.
+struct StrainRodScratch;  // the jets' chains and buffers (src/models/strain_rod.cpp)
+
+/// Workspace of the strain rod's algorithms (allocated once). Vectors in the base frame, SI.
 struct StrainRodData {
   explicit StrainRodData(const StrainRodModel& model);
+  ~StrainRodData();
+  StrainRodData(const StrainRodData&) = delete;
+  StrainRodData& operator=(const StrainRodData&) = delete;
 
   std::vector<Eigen::Vector3d> p;   ///< base point of segment j; p[S] the tip [m]
   std::vector<Eigen::Matrix3d> R;   ///< base frame of segment j (pcc's convention); R[S] the tip's [-]
@@ -88,6 +94,7 @@ struct StrainRodData {
   Eigen::MatrixXd dK;   ///< d^2U/dq^2 [N m/rad]
   Eigen::VectorXd qdd;  ///< forward dynamics [rad/s^2]
   Eigen::LLT<Eigen::MatrixXd> llt;
+  std::unique_ptr<StrainRodScratch> scratch;
 };
 
 /// Segment and body frames at q (3S values) into data.p, R, x, Rb.
