@@ -2,6 +2,8 @@
 // stability, restarts at discontinuities, and divergence ending as a status.
 #include "cdcr/integration/integrator.hpp"
 
+#include "cdcr/errors.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
