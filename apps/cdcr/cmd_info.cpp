@@ -20,7 +20,7 @@ struct InfoOptions {
   bool json = false;
 };
 
-const char* modelText(const ModelSpec& m) { return m.type == ModelType::pcc ? "pcc" : "cc"; }
+const char* modelText(const ModelSpec& m) { return m.type == ModelType::pcc ? "pcc" : m.type == ModelType::cosserat ? "cosserat" : "cc"; }
 
 int runInfo(const InfoOptions& o) {
   const Robot robot = o.robot.load();
@@ -34,10 +34,11 @@ int runInfo(const InfoOptions& o) {
       modes.push_back({{"eigenvalue", m.omega_squared},
                        {"frequency_hz", m.omega_squared > 0 ? m.frequency : 0.0},
                        {"stable", m.omega_squared > 0},
-                       {"dominant_module", m.dominant_module + 1}});
+                       {"dominant_module", m.dominant_module + 1},
+                       {"deformation", deformationName(m.deformation)}});
     std::cout << nlohmann::json{{"robot", robot.name},
                                 {"model", modelText(robot.model)},
-                                {"segments", robot.model.type == ModelType::pcc ? robot.model.segments : 1},
+                                {"segments", robot.model.type == ModelType::cc ? 1 : robot.model.segments},
                                 {"modes", modes}}
                      .dump(2)
               << "\n";
@@ -54,14 +55,17 @@ int runInfo(const InfoOptions& o) {
                              m.length, m.plane_angle * 180.0 / std::numbers::pi, m.mass, m.inertia.x(), m.inertia.y(), m.inertia.z(),
                              m.bending_stiffness, m.damping, m.cable_distance);
   }
-  if (robot.model.type == ModelType::pcc) std::cout << fmt::format("\nmodel pcc: {} segments per module\n", robot.model.segments);
+  if (robot.model.type != ModelType::cc)
+    std::cout << fmt::format("\nmodel {}: {} segments per module\n", robot.model.type == ModelType::pcc ? "pcc" : "cosserat (strain rod)",
+                             robot.model.segments);
   std::cout << "\nlinearisation about the upright pose q = 0:\n";
   const std::vector<NaturalMode> modes = naturalModes(robot);
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const NaturalMode& m = modes[i];
     if (m.omega_squared > 0)
-      std::cout << fmt::format("  mode {}: {:10.4f} Hz ({:10.3f} rad/s), mostly module {}\n", i + 1, m.frequency, m.omega,
-                               m.dominant_module + 1);
+      std::cout << fmt::format("  mode {}: {:10.4f} Hz ({:10.3f} rad/s), mostly module {}{}\n", i + 1, m.frequency, m.omega,
+                               m.dominant_module + 1,
+                               m.deformation == Deformation::in_plane ? "" : fmt::format(", {}", deformationName(m.deformation)));
     else
       std::cout << fmt::format("  mode {}: unstable (w^2 = {:.4g} rad^2/s^2): gravity exceeds the stiffness\n", i + 1, m.omega_squared);
   }

@@ -235,6 +235,9 @@ void bindDynamics(py::module_& m) {
       .def_readonly("frequency", &NaturalMode::frequency, CDCR_DOC_NaturalMode_frequency)
       .def_readonly("shape", &NaturalMode::shape, CDCR_DOC_NaturalMode_shape)
       .def_readonly("dominant_module", &NaturalMode::dominant_module, CDCR_DOC_NaturalMode_dominant_module)
+      .def_property_readonly(
+          "deformation", [](const NaturalMode& mode) { return std::string(deformationName(mode.deformation)); },
+          CDCR_DOC_NaturalMode_deformation)
       .def("__repr__", [](const NaturalMode& mode) {
         return "NaturalMode(frequency=" + std::to_string(mode.frequency) + " Hz, module " + std::to_string(mode.dominant_module + 1) + ")";
       });

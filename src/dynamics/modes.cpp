@@ -36,6 +36,15 @@ std::vector<NaturalMode> naturalModes(const Robot& robot, const Eigen::VectorXd&
     Eigen::Index dominant = 0;
     m.shape.cwiseAbs().maxCoeff(&dominant);
     m.dominant_module = plant->moduleOf(static_cast<int>(dominant));
+    // Where the mode stores its strain energy: v_d^T K_dd v_d over the coordinates of each
+    // deformation d (the coordinates' own share; the coupling terms between kinds left out).
+    double share[3] = {0, 0, 0};
+    for (int j = 0; j < nq; ++j)
+      for (int l = 0; l < nq; ++l)
+        if (plant->deformationOf(j) == plant->deformationOf(l))
+          share[static_cast<int>(plant->deformationOf(j))] += m.shape(j) * Kq(j, l) * m.shape(l);
+    for (Deformation d : {Deformation::out_of_plane, Deformation::twist})
+      if (share[static_cast<int>(d)] > share[static_cast<int>(m.deformation)]) m.deformation = d;
     modes.push_back(m);
   }
   return modes;

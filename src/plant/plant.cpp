@@ -29,6 +29,15 @@ std::vector<std::string> Plant::stateColumns() const {
   return names;
 }
 
+const char* deformationName(Deformation d) {
+  switch (d) {
+    case Deformation::out_of_plane: return "out-of-plane";
+    case Deformation::twist: return "torsion";
+    case Deformation::in_plane: break;
+  }
+  return "in-plane";
+}
+
 bool Plant::damped() const {
   for (const Module& m : robot_.modules)
     if (m.damping > 0) return true;
@@ -204,6 +213,9 @@ class StrainRodPlant final : public Plant {
   int nq() const override { return model_.nq(); }
   const char* modelName() const override { return "cosserat"; }
   int moduleOf(int i) const override { return model_.pcc().segments()[static_cast<std::size_t>(i / 3)].module; }
+  Deformation deformationOf(int i) const override {
+    return i % 3 == 0 ? Deformation::out_of_plane : i % 3 == 1 ? Deformation::in_plane : Deformation::twist;
+  }
 
   void moduleAngles(Vec q, VecOut theta) const override { theta.noalias() = model_.moduleMap() * q; }
   void moduleRates(Vec, Vec qd, VecOut dtheta) const override { dtheta.noalias() = model_.moduleMap() * qd; }

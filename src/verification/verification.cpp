@@ -12,6 +12,7 @@
 #include "cdcr/dynamics/modes.hpp"
 #include "cdcr/models/cosserat.hpp"
 #include "cdcr/models/pcc.hpp"
+#include "cdcr/models/strain_rod.hpp"
 #include <memory>
 #include "cdcr/plant/plant.hpp"
 #include "cdcr/statics/equilibrium.hpp"
@@ -317,6 +318,70 @@ void strainRodChecks(std::vector<Check>& out, bool quick) {
   }
 }
 
+// 7. The strain rod's cantilever frequencies out of the strip's plane and in torsion, and its
+// Greenhill load: the uniform module of case 1 with the strip's three stiffnesses, no rotary
+// inertia about the bending axes (Euler-Bernoulli) and the module's polar one about the tangent,
+// I_z per length rho I_p = I_z / l (Saint-Venant torsion; a physical body has I_z <= I_x + I_y,
+// so the in-plane bending axis carries I_z too, which leaves the out-of-plane and torsion
+// families untouched). The continuum's modes:
+//   out of the plane  f_r = beta_r^2 / (2 pi l^2) sqrt(E I_out / mu),
+//   torsion           f_r = (2 r - 1) / (4 l) sqrt(G J / (rho I_p)).
+// At the straight pose without gravity the three families (alpha, theta, psi) decouple; each mode
+// is classified by the family that holds most of its shape.
+enum class Family { OutOfPlane = 0, InPlane = 1, Torsion = 2 };
+
+std::vector<double> familyFrequencies(const Robot& robot, Family family) {
+  std::vector<double> f;
+  for (const NaturalMode& m : naturalModes(robot)) {
+    Eigen::Vector3d share = Eigen::Vector3d::Zero();
+    for (Eigen::Index i = 0; i < m.shape.size(); ++i) share(i % 3) += m.shape(i) * m.shape(i);
+    Eigen::Index best = 0;
+    share.maxCoeff(&best);
+    if (best == static_cast<Eigen::Index>(family)) f.push_back(m.omega_squared > 0 ? m.frequency : 0.0);
+  }
+  return f;
+}
+
+Robot strainRodModule(int segments) {
+  Robot r = uniformModule(ModelType::cosserat, segments);
+  const Robot paper = presets::dcmCdcr();
+  const double Iz = paper.modules[0].inertia.z();
+  r.modules[0].inertia = Eigen::Vector3d(0, Iz, Iz);  // none about x (out of the plane); I_z <= I_x + I_y
+  return r;
+}
+
+void strainRodModeChecks(std::vector<Check>& out, bool quick) {
+  const Robot base = strainRodModule(1);
+  const Module& mod = base.modules[0];
+  const double l = mod.length, mu = mod.mass / l, EIo = mod.bending_stiffness_out, GJ = mod.torsional_stiffness;
+  const double rhoIp = mod.inertia.z() / l;
+  const double f_out = cantileverBeta(1) * cantileverBeta(1) / (2 * std::numbers::pi * l * l) * std::sqrt(EIo / mu);
+  const double f_tor = 1.0 / (4 * l) * std::sqrt(GJ / rhoIp);
+  const double lambda = greenhillCriticalLoad();
+  const std::vector<int> ns = quick ? std::vector<int>{8, 16} : std::vector<int>{4, 8, 16};
+  for (int n : ns) {
+    const Robot r = strainRodModule(n);
+    const bool finest = n == ns.back();
+    const std::vector<double> fo = familyFrequencies(r, Family::OutOfPlane), ft = familyFrequencies(r, Family::Torsion);
+    const double fo1 = fo.empty() ? 0.0 : fo[0], ft1 = ft.empty() ? 0.0 : ft[0];
+    out.push_back(
+        makeCheck("strain_rod.cantilever.f1_out", "cosserat", n, fo1, f_out, relativeError(fo1, f_out), finest ? 1e-3 : 0.0, "Hz"));
+    out.push_back(makeCheck("strain_rod.torsion.f1", "cosserat", n, ft1, f_tor, relativeError(ft1, f_tor), finest ? 1e-3 : 0.0, "Hz"));
+
+    // Greenhill: dK(g) = K_el + g G at the upright pose loses definiteness at the weak axis's load.
+    Robot rg = r;
+    rg.gravity = Eigen::Vector3d(0, 0, -1.0);
+    const StrainRodModel model(rg);
+    StrainRodData d(model);
+    const Eigen::MatrixXd dK1 = strainRodStiffnessMatrix(model, d, Eigen::VectorXd::Zero(model.nq()));
+    const Eigen::MatrixXd Kel = model.stiffness().asDiagonal();
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kel - dK1, Kel);
+    const double load = mu * (1.0 / es.eigenvalues().maxCoeff()) * l * l * l / mod.bending_stiffness;
+    out.push_back(
+        makeCheck("strain_rod.greenhill.load", "cosserat", n, load, lambda, relativeError(load, lambda), finest ? 5e-3 : 0.0, "-"));
+  }
+}
+
 }  // namespace
 
 std::vector<Check> runAll(bool quick) {
@@ -327,6 +392,7 @@ std::vector<Check> runAll(bool quick) {
   greenhillChecks(out, quick);
   cosseratChecks(out, quick);
   strainRodChecks(out, quick);
+  strainRodModeChecks(out, quick);
   return out;
 }
 

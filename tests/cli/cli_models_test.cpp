@@ -50,6 +50,37 @@ TEST(CliModels, InfoJsonGivesTheModesOfEachModel) {
   EXPECT_LT(jp["modes"][0]["frequency_hz"].get<double>(), jc["modes"][0]["frequency_hz"].get<double>());
 }
 
+// The strain rod's modes name what they deform: the paper's robot twists (its sheets' polar
+// inertia on the soft strip) below the second bending mode of the paper's lumped model.
+TEST(CliModels, InfoNamesTheDeformationOfTheCosseratModelsModes) {
+  const std::string rod = writeFile("rod_robot", slurp(kRobot) + "model: {type: cosserat, segments: 3}\n");
+  const auto r = runCli("info --robot " + rod + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["model"], "cosserat");
+  EXPECT_EQ(j["segments"], 3);
+  ASSERT_EQ(j["modes"].size(), 18u);
+  int count[3] = {0, 0, 0};
+  double first_torsion = 0;
+  for (const auto& m : j["modes"]) {
+    const std::string d = m["deformation"];
+    const int i = d == "in-plane" ? 0 : d == "out-of-plane" ? 1 : d == "torsion" ? 2 : -1;
+    ASSERT_GE(i, 0) << d;
+    ++count[i];
+    if (i == 2 && first_torsion == 0) first_torsion = m["frequency_hz"].get<double>();
+  }
+  EXPECT_EQ(j["modes"][0]["deformation"], "in-plane");
+  EXPECT_GT(count[0], 0);
+  EXPECT_GT(count[1], 0);
+  EXPECT_GT(count[2], 0);
+  EXPECT_GT(first_torsion, 20.0);
+  EXPECT_LT(first_torsion, 88.0);  // below the lumped model's second mode
+  const auto text = runCli("info --robot " + rod);
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("cosserat (strain rod): 3 segments per module"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find(", torsion"), std::string::npos) << text.out;
+}
+
 TEST(CliModels, VerifyPassesAndReportsEveryCheck) {
   const auto r = runCli("verify --quick --json");
   ASSERT_EQ(r.code, 0) << r.out << r.err;

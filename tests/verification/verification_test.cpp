@@ -7,7 +7,9 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <string>
 
+#include "cdcr/dynamics/modes.hpp"
 #include "cdcr/models/pcc.hpp"
 
 namespace cdcr::verification {
@@ -109,6 +111,48 @@ TEST(Verification, CantileverFrequenciesConvergeAtSecondOrder) {
     EXPECT_LT(order, 2.2) << "n = " << it->first;
   }
   EXPECT_LT(err3.rbegin()->second, err3.begin()->second / 50);
+}
+
+// The strain rod (the cosserat model's dynamics) out of the strip's plane (E I_out) and in
+// torsion (G J): its first frequencies and its Greenhill load converge to the continuum's at
+// second order in the segment length.
+TEST(Verification, StrainRodFrequenciesAndGreenhillLoadConvergeAtSecondOrder) {
+  std::map<std::string, std::map<int, double>> err;
+  for (const Check& c : runAll(false))
+    if (c.name.rfind("strain_rod.", 0) == 0 && c.name != "strain_rod.cable_2_1.tip_y") err[c.name][c.segments] = c.error;
+  ASSERT_EQ(err.size(), 3u);
+  for (const auto& [name, e] : err) {
+    ASSERT_GE(e.size(), 3u) << name;
+    for (auto it = std::next(e.begin()); it != e.end(); ++it) {
+      const double order = std::log2(std::prev(it)->second / it->second);
+      EXPECT_GT(order, 1.8) << name << " n = " << it->first;
+      EXPECT_LT(order, 2.2) << name << " n = " << it->first;
+    }
+  }
+}
+
+// At the straight pose the strain rod's in-plane modes are the pcc model's, and the others are
+// the strip's out-of-plane bending and torsion: the pcc model's spectrum is contained in it.
+TEST(Verification, StrainRodContainsThePccSpectrum) {
+  for (int n : {3, 6}) {
+    Robot pcc = uniformModule(ModelType::pcc, n);
+    Robot rod = uniformModule(ModelType::cosserat, n);
+    rod.modules[0].inertia = Eigen::Vector3d(1e-6, 0, 1e-6);  // none about y: in-plane bending as pcc's
+    const std::vector<NaturalMode> a = naturalModes(pcc), b = naturalModes(rod);
+    ASSERT_EQ(b.size(), 3 * a.size());
+    for (const NaturalMode& m : a) {
+      const NaturalMode* closest = &b[0];
+      for (const NaturalMode& r : b)
+        if (std::abs(r.frequency - m.frequency) < std::abs(closest->frequency - m.frequency)) closest = &r;
+      EXPECT_LT(std::abs(closest->frequency - m.frequency), 1e-9 * m.frequency) << "n = " << n << ", " << m.frequency << " Hz";
+      EXPECT_EQ(closest->deformation, Deformation::in_plane) << m.frequency << " Hz";
+    }
+    int count[3] = {0, 0, 0};
+    for (const NaturalMode& r : b) ++count[static_cast<int>(r.deformation)];
+    EXPECT_EQ(count[0], n);
+    EXPECT_EQ(count[1], n);
+    EXPECT_EQ(count[2], n);
+  }
 }
 
 TEST(Verification, ThePapersModelIsFarFromTheBeam) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cdcr/model/robot.hpp"
+#include "cdcr/plant/plant.hpp"
 
 namespace cdcr {
 
@@ -19,6 +20,10 @@ struct NaturalMode {
   Eigen::VectorXd shape;       ///< mode shape over the model's coordinates (the bending angles for cc,
                                ///< the segment angles for pcc), unit Euclidean norm [-]
   int dominant_module = 0;     ///< the module (0-based) with the largest |shape| entry
+  /// The deformation that stores the largest part of the mode's strain energy (v_d^T K_dd v_d
+  /// over its coordinates d): bending in the modules' planes for cc and pcc; for the strain rod
+  /// also bending out of them, or twist.
+  Deformation deformation = Deformation::in_plane;
 };
 
 /// The natural modes of the robot's model (plant/plant.hpp) about the pose q in the model's

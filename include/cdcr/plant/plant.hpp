@@ -20,6 +20,12 @@
 
 namespace cdcr {
 
+/// What a coordinate deforms: bending in its module's plane (cc, pcc and the strain rod's
+/// theta), bending out of it, or twist about the backbone (the strain rod's alpha and psi).
+enum class Deformation { in_plane, out_of_plane, twist };
+/// "in-plane", "out-of-plane", "torsion".
+const char* deformationName(Deformation d);
+
 class Plant {
  public:
   using Vec = Eigen::Ref<const Eigen::VectorXd>;
@@ -41,6 +47,8 @@ class Plant {
   virtual const char* modelName() const = 0;
   /// The module (0-based) that coordinate i belongs to.
   virtual int moduleOf(int i) const = 0;
+  /// What coordinate i deforms.
+  virtual Deformation deformationOf(int /*i*/) const { return Deformation::in_plane; }
   /// Column names of the coordinates in result tables: theta<k> when they are the module
   /// angles (cc), else q<k>_<j> (module k, its j-th coordinate, both 1-based) [rad].
   std::vector<std::string> stateColumns() const;
