@@ -37,9 +37,9 @@ echo "== Trajectory tracking (Sec. 5.2, Figs. 8-11): tip waypoints point-to-poin
 "$CDCR" track examples/paper/track_p2p.yaml --out "$OUT/track_p2p"
 "$CDCR" track examples/paper/track_spatial.yaml --out "$OUT/track_spatial" --workspace
 echo
-echo "== Beyond the paper: its model (cc) against the sheet-resolved pcc model, and cdcr verify =="
+echo "== Beyond the paper: its model (cc) against the sheet-resolved pcc model and the Cosserat rod, and cdcr verify =="
 "$CDCR" verify --quick
-"$PY" scripts/study_models.py "$CDCR" "$OUT/study_models" | sed -n '/Natural frequencies/,/^$/p;/Fig. 15 controllers/,$p'
+"$PY" scripts/study_models.py "$CDCR" "$OUT/study_models" | sed -n '/Natural frequencies/,/^## Fig. 7/p;/Fig. 15 controllers/,$p' | grep -v '^## Fig. 7'
 echo "(the whole study: $OUT/study_models/report.md)"
 echo
 echo "== Calibration on synthetic bench data (known answer: E I_b = 0.179953 N m^2, m = 0.023589 kg, offset (2, -1, 3) mm) =="
