@@ -69,10 +69,12 @@ TEST(CliModels, InfoNamesTheDeformationOfTheCosseratModelsModes) {
     ++count[i];
     if (i == 2 && first_torsion == 0) first_torsion = m["frequency_hz"].get<double>();
   }
+  // Three segments per module, two modules: each kind stores most of the strain energy of six
+  // modes (the strip's out-of-plane modes are kHz, each holding its energy in the stiff axis).
   EXPECT_EQ(j["modes"][0]["deformation"], "in-plane");
-  EXPECT_GT(count[0], 0);
-  EXPECT_GT(count[1], 0);
-  EXPECT_GT(count[2], 0);
+  EXPECT_EQ(count[0], 6);
+  EXPECT_EQ(count[1], 6);
+  EXPECT_EQ(count[2], 6);
   EXPECT_GT(first_torsion, 20.0);
   EXPECT_LT(first_torsion, 88.0);  // below the lumped model's second mode
   const auto text = runCli("info --robot " + rod);
