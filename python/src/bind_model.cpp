@@ -33,6 +33,10 @@ void bindModel(py::module_& m) {
       .def_readwrite("damping", &Module::damping, CDCR_DOC_Module_damping)
       .def_readwrite("cable_distance", &Module::cable_distance, CDCR_DOC_Module_cable_distance)
       .def_readwrite("sheets", &Module::sheets, "the rigid sheets the backbone carries (SheetSpec, bound with the plant)")
+      .def_readwrite("bending_stiffness_out", &Module::bending_stiffness_out, CDCR_DOC_Module_bending_stiffness_out)
+      .def_readwrite("torsional_stiffness", &Module::torsional_stiffness, CDCR_DOC_Module_torsional_stiffness)
+      .def_readwrite("friction_coefficient", &Module::friction_coefficient,
+                     "cosserat: Coulomb coefficient of every cable in the holes of this module's sheets (capstan friction) [-]; 0: none")
       .def("__repr__", &moduleRepr);
 
   // A list of modules that edits the robot in place: robot.modules[1].mass = 0.03.
@@ -52,7 +56,8 @@ void bindModel(py::module_& m) {
       .def_property(
           "gravity", [](py::object self) { return memberView(self, self.cast<Robot&>().gravity); },
           [](Robot& r, const Eigen::Vector3d& g) { r.gravity = g; }, CDCR_DOC_Robot_gravity " (a writable view)")
-      .def_readwrite("model", &Robot::model, "the mechanics model (ModelSpec: type cc or pcc, segments, mass_distribution)")
+      .def_readwrite("model", &Robot::model,
+                     "the mechanics model (ModelSpec: type cc, pcc or cosserat, segments, mass_distribution, nodes)")
       .def_property_readonly("nq", &Robot::nq, CDCR_DOC_Robot_nq)
       .def_property_readonly("ncables", &Robot::ncables, CDCR_DOC_Robot_ncables)
       .def(
@@ -91,7 +96,10 @@ void bindModel(py::module_& m) {
           lengths += fmt::format("{}{}", k ? ", " : "", r.modules[k].length);
         }
         return fmt::format("Robot('{}', {} modules (1..{}), lengths [{}] m, plane angles [{}] deg, model {})", r.name, r.modules.size(),
-                           r.modules.size(), lengths, angles, r.model.type == ModelType::pcc ? "pcc" : "cc");
+                           r.modules.size(), lengths, angles,
+                           r.model.type == ModelType::pcc        ? "pcc"
+                           : r.model.type == ModelType::cosserat ? "cosserat"
+                                                                 : "cc");
       });
 
   m.def("cable_name", &cableName, py::arg("index"), CDCR_DOC_cableName);

@@ -9,18 +9,28 @@
 namespace cdcr::python {
 
 void bindPlant(py::module_& m) {
-  py::enum_<ModelType>(m, "ModelType", "The mechanics model: cc (the paper's, one arc per module) or pcc (n arcs per module).")
+  py::enum_<ModelType>(m, "ModelType",
+                       "The mechanics model: cc (the paper's, one arc per module), pcc (n arcs per module) or cosserat (a "
+                       "Kirchhoff rod with the strip's three stiffnesses: statics by shooting, dynamics by the strain rod of n "
+                       "segments per module).")
       .value("cc", ModelType::cc)
-      .value("pcc", ModelType::pcc);
+      .value("pcc", ModelType::pcc)
+      .value("cosserat", ModelType::cosserat);
   py::enum_<MassDistribution>(m, "MassDistribution", "How the pcc model distributes a module's mass along its arc.")
       .value("automatic", MassDistribution::automatic)
       .value("uniform", MassDistribution::uniform)
       .value("sheets", MassDistribution::sheets);
   py::class_<ModelSpec>(m, "ModelSpec", "The model choice and its resolution (robot.model).")
       .def(py::init<>())
-      .def_readwrite("type", &ModelSpec::type, "cc or pcc")
-      .def_readwrite("segments", &ModelSpec::segments, "pcc: sub-segments per module, >= 1 [-]")
-      .def_readwrite("mass_distribution", &ModelSpec::mass_distribution, "pcc: uniform, sheets or automatic");
+      .def_readwrite("type", &ModelSpec::type, "cc, pcc or cosserat")
+      .def_readwrite("segments", &ModelSpec::segments, "pcc, and the cosserat model's strain rod: sub-segments per module, >= 1 [-]")
+      .def_readwrite("mass_distribution", &ModelSpec::mass_distribution, "pcc and strain rod: uniform, sheets or automatic")
+      .def_readwrite("nodes", &ModelSpec::nodes, CDCR_DOC_ModelSpec_nodes)
+      .def("__repr__", [](const ModelSpec& s) {
+        const char* type = s.type == ModelType::pcc ? "pcc" : s.type == ModelType::cosserat ? "cosserat" : "cc";
+        return std::string("ModelSpec(type=") + type + ", segments=" + std::to_string(s.segments) + ", nodes=" + std::to_string(s.nodes) +
+               ")";
+      });
   py::class_<SheetSpec>(m, "SheetSpec", "The rigid sheets a module's backbone carries (module.sheets).")
       .def(py::init<>())
       .def_readwrite("count", &SheetSpec::count, "number of sheets (0: none described) [-]")
@@ -33,14 +43,18 @@ void bindPlant(py::module_& m) {
 
   py::class_<Plant>(m, "Plant",
                     "A robot's mechanics under its model (make_plant). Coordinates q are the model's own (N for cc, "
-                    "N n for pcc); module angles theta = A q; cable tensions F act as Q = B F.")
+                    "N n for pcc, 3 N n for the cosserat model's strain rod: out-of-plane bending, in-plane bending and "
+                    "twist per segment); module angles theta = A q; cable tensions F act as Q = B F.")
       .def_property_readonly("nq", &Plant::nq, "number of coordinates q")
       .def_property_readonly("nmodules", &Plant::nmodules, "number of modules N")
-      .def_property_readonly("model_name", &Plant::modelName, "cc or pcc")
+      .def_property_readonly("model_name", &Plant::modelName, "cc, pcc or cosserat")
       .def_property_readonly("robot", &Plant::robot, "the robot (a copy)")
       .def_property_readonly("input_matrix", &Plant::inputMatrix, "B = -(dL/dq)^T (nq x 2N) [m/rad]")
       .def_property_readonly("angle_matrix", &Plant::angleMatrix, "A (N x nq): theta = A q")
       .def("module_of", &Plant::moduleOf, py::arg("i"), "the module (0-based) coordinate i belongs to")
+      .def(
+          "deformation_of", [](const Plant& p, int i) { return std::string(deformationName(p.deformationOf(i))); }, py::arg("i"),
+          "what coordinate i deforms: 'in-plane', 'out-of-plane' or 'torsion' (the last two: the cosserat model)")
       .def(
           "module_angles",
           [](const Plant& p, const Eigen::VectorXd& q) {

@@ -58,3 +58,41 @@ def test_a_closed_loop_runs_on_pcc_through_overrides(source_dir):
     assert run.status == "ok"
     assert np.all(np.isfinite(run["theta1"]))
     assert "u1" in run
+
+
+def cosserat_robot(n):
+    r = cdcr.preset("dcm-cdcr")
+    r.model.type = cdcr.ModelType.cosserat
+    r.model.segments = n
+    return r
+
+
+def test_the_cosserat_model_and_the_strips_stiffnesses_from_python():
+    r = cosserat_robot(3)
+    m = r.modules[0]
+    assert m.bending_stiffness_out > 1000 * m.bending_stiffness  # the strip's strong axis
+    assert 0 < m.torsional_stiffness < m.bending_stiffness
+    r.modules[1].friction_coefficient = 0.1
+    back = cdcr.parse_robot_yaml(r.to_yaml())
+    assert back.model.type == cdcr.ModelType.cosserat and back.model.segments == 3
+    assert back.modules[1].friction_coefficient == 0.1
+    assert back.modules[0].torsional_stiffness == m.torsional_stiffness
+    p = cdcr.make_plant(r)
+    assert p.nq == 18 and p.model_name == "cosserat"
+    assert [p.deformation_of(i) for i in range(3)] == ["out-of-plane", "in-plane", "torsion"]
+    # Module 1 twisting is the robot's third mode, between the bending modes.
+    modes = cdcr.natural_modes(r)
+    assert [md.deformation for md in modes[:3]] == ["in-plane", "in-plane", "torsion"]
+    assert modes[2].frequency == pytest.approx(67.66, abs=0.01)
+    r.modules[0].torsional_stiffness = 0.0
+    with pytest.raises(cdcr.InvalidParameter, match="torsional_stiffness"):
+        cdcr.make_plant(r)
+
+
+def test_a_closed_loop_runs_on_the_cosserat_model(source_dir):
+    run = cdcr.simulate(os.path.join(source_dir, "examples", "paper", "fig15a_module1.yaml"),
+                        overrides=["model.type=cosserat", "model.segments=2", "duration=0.02",
+                                   "integrator.method=generalized_alpha", "integrator.step=1e-3"])
+    assert run.status == "ok"
+    assert np.all(np.isfinite(run["theta1"]))
+    assert "q1_6" in run  # three coordinates per segment
