@@ -115,6 +115,26 @@ TEST(Tuning, PsoBeatsTableTwoAndIsBitIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(r1.run.best_x, r2.run.best_x);
 }
 
+// A `scale: log` parameter is searched on log10 of its value and reported in its own units:
+// every value the tuner reports lies within [min, max], and the best cost is that of the
+// reported value (the search coordinate, log10 ki in [1, 3], is never taken as a gain).
+TEST(Tuning, ALogScaleParameterIsSearchedOnItsLogarithmAndReportedInItsOwnUnits) {
+  const std::string path = writeTuningFile("logscale", "algorithm: {name: pso, population: 6}\nbudget: {generations: 2}\nseed: 3\n");
+  std::string text = slurp(path);
+  const std::string old = "  ki: [0, 120]\n";
+  ASSERT_NE(text.find(old), std::string::npos);
+  text.replace(text.find(old), old.size(), "  ki: {min: 10, max: 1000, scale: log}\n");
+  std::ofstream(path) << text;
+  const io::TuningFile f = io::loadTuningFile(path);
+  ASSERT_TRUE(f.spec.parameters[1].log_scale);
+  const TuningResult r = tune(f.spec);
+  ASSERT_EQ(r.run.best_x.size(), 3u);
+  EXPECT_GE(r.run.best_x[1], 10.0);
+  EXPECT_LE(r.run.best_x[1], 1000.0);
+  EXPECT_EQ(evaluateCandidate(f.spec, r.run.best_x).cost, r.best.cost);
+  EXPECT_EQ(r.best.cost, r.run.best_f[0]);
+}
+
 TEST(Tuning, Nsga2GivesAFrontOfCostAgainstEffort) {
   const io::TuningFile f = io::loadTuningFile(
       writeTuningFile("nsga2", "algorithm: {name: nsga2, population: 8}\nbudget: {generations: 3}\nobjectives: [cost, control_effort]\n"));
