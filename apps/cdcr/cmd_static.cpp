@@ -109,7 +109,7 @@ int runStatic(const StaticOptions& o) {
       std::cerr << fmt::format("cdcr: tension {} N: {}\n", p.tension, io::toString(p.status));
     }
   }
-  out.commit({{"static.csv", csv}, {"geometry.json", io::geometryJson(robot, cables)}});
+  out.commit({{"static.csv", csv}, {"geometry.json", io::geometryJson(robot, cables, false)}});
   std::cout << fmt::format("static: {} points, {} flagged -> {}/static.csv\n", sweep.size(), flagged, o.out);
   return kOk;
 }

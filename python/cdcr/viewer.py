@@ -38,7 +38,7 @@ from . import _cdcr
 
 FORMAT = "cdcr-geometry"
 VERSION = 1
-SHAPE_MODELS = ("constant-curvature", "piecewise-constant-curvature")
+SHAPE_MODELS = ("constant-curvature", "piecewise-constant-curvature", "cosserat")
 DEFAULT_MAX_FRAMES = 12000
 # Bounds of what a page holds (docs/viewer.md): --max-frames, the nodes of one geometry.json,
 # frames x nodes of one run (each a position and a rotation in memory: 96 bytes), and the
@@ -190,13 +190,34 @@ def read_geometry(path):
             setattr(mo, name, float(_field(m, name, f"{path}: {key}", "number")))
         mo.inertia = _vec3(_field(m, "inertia", f"{path}: {key}", "list"), path, key + ".inertia")
         robot.modules.append(mo)
-    if shape == "piecewise-constant-curvature":
+    if shape == "cosserat" and "model" not in r:
+        raise ViewError(f"{path}: a static sweep of the cosserat model: its table holds the module angles and twists of "
+                        "the shooting solution, not the rod's shape, so the viewer cannot draw it (it draws the cosserat "
+                        "model's dynamics runs: simulate, compare, track)")
+    if shape in ("piecewise-constant-curvature", "cosserat"):
         m = _field(r, "model", path, "dict")
         n = _field(m, "segments", f"{path}: robot.model", "number")
         if n != int(n):
             raise ViewError(f"{path}: robot.model.segments: {n} is not a whole number")
-        robot.model.type = _cdcr.ModelType.pcc
+        robot.model.type = _cdcr.ModelType.pcc if shape == "piecewise-constant-curvature" else _cdcr.ModelType.cosserat
         robot.model.segments = int(n)
+    if shape == "cosserat":
+        for k, m in enumerate(mods):
+            key = f"robot.modules[{k}]"
+            mo = robot.modules[k]
+            for name in ("bending_stiffness_out", "torsional_stiffness"):
+                setattr(mo, name, float(_field(m, name, f"{path}: {key}", "number")))
+            sh = _field(m, "sheets", f"{path}: {key}", "dict")
+            count = _field(sh, "count", f"{path}: {key}.sheets", "number")
+            if count != int(count):
+                raise ViewError(f"{path}: {key}.sheets.count: {count} is not a whole number")
+            mo.sheets.count = int(count)
+            mo.sheets.mass = float(_field(sh, "mass", f"{path}: {key}.sheets", "number"))
+            mo.sheets.inertia = _vec3(_field(sh, "inertia", f"{path}: {key}.sheets", "list"), path, key + ".sheets.inertia")
+            positions = _field(sh, "positions", f"{path}: {key}.sheets", "list")
+            if not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in positions):
+                raise ViewError(f"{path}: {key}.sheets.positions: expected numbers, got {json.dumps(positions)[:60]}")
+            mo.sheets.positions = [float(x) for x in positions]
     try:
         robot.validate()
     except ValueError as e:
@@ -214,7 +235,8 @@ def read_geometry(path):
     state = _field(g, "state", path, "list")
     if not all(isinstance(c, str) for c in state):
         raise ViewError(f"{path}: state: expected column names, got {json.dumps(state)[:60]}")
-    nstate = robot.nq * (robot.model.segments if shape == "piecewise-constant-curvature" else 1)
+    nstate = robot.nq * {"constant-curvature": 1, "piecewise-constant-curvature": robot.model.segments,
+                         "cosserat": 3 * robot.model.segments}[shape]
     if len(state) != nstate:
         raise ViewError(f"{path}: state: {len(state)} columns for a model of {nstate} coordinates")
 

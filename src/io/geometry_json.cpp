@@ -76,7 +76,7 @@ DrawingLayout drawingLayout(const Robot& robot, int sheets_per_module) {
   return d;
 }
 
-std::string geometryJson(const Robot& robot, const std::vector<int>& swept_cables) {
+std::string geometryJson(const Robot& robot, const std::vector<int>& swept_cables, bool rod_state) {
   const DrawingLayout d = drawingLayout(robot);
   json j;
   j["format"] = "cdcr-geometry";
@@ -84,7 +84,8 @@ std::string geometryJson(const Robot& robot, const std::vector<int>& swept_cable
   j["units"] = "SI: m, kg, s, N, rad";
   j["model"] = d.model;
   json mods = json::array();
-  for (const Module& m : robot.modules)
+  const bool rod = robot.model.type == ModelType::cosserat && rod_state;
+  for (const Module& m : robot.modules) {
     mods.push_back({{"length", m.length},
                     {"plane_angle", m.plane_angle},
                     {"mass", m.mass},
@@ -92,12 +93,20 @@ std::string geometryJson(const Robot& robot, const std::vector<int>& swept_cable
                     {"bending_stiffness", m.bending_stiffness},
                     {"damping", m.damping},
                     {"cable_distance", m.cable_distance}});
+    if (rod) {  // the strain rod's plant needs these to be built (and its sheets' rotary inertia)
+      mods.back()["bending_stiffness_out"] = m.bending_stiffness_out;
+      mods.back()["torsional_stiffness"] = m.torsional_stiffness;
+      mods.back()["sheets"] = {
+          {"count", m.sheets.count}, {"mass", m.sheets.mass}, {"inertia", vec3(m.sheets.inertia)}, {"positions", m.sheets.positions}};
+    }
+  }
   // A robot that carries a preset's name but differs from it is "<name> (modified)", as in summary.json.
   j["robot"] = {{"name", robotLabel(robot)}, {"gravity", vec3(robot.gravity)}, {"modules", mods}};
-  if (robot.model.type == ModelType::pcc)  // the shape's resolution (the mass distribution does not move the nodes)
-    j["robot"]["model"] = {{"type", "pcc"}, {"segments", robot.model.segments}};
+  // The shape's resolution (the masses do not move the nodes).
+  if (robot.model.type == ModelType::pcc) j["robot"]["model"] = {{"type", "pcc"}, {"segments", robot.model.segments}};
+  if (rod) j["robot"]["model"] = {{"type", "cosserat"}, {"segments", robot.model.segments}};
   json state = json::array();
-  if (robot.model.type == ModelType::cosserat)  // the module angles: the viewer draws cc and pcc shapes, not the rod
+  if (robot.model.type == ModelType::cosserat && !rod)  // a static sweep by shooting: module angles only, not drawn
     for (int k = 1; k <= robot.nq(); ++k) state.push_back("theta" + std::to_string(k));
   else
     for (const std::string& c : makePlant(robot)->stateColumns()) state.push_back(c);

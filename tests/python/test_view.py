@@ -160,3 +160,45 @@ def test_a_pcc_run_is_drawn_with_its_own_shape(tmp_path):
         v = subprocess.run([cli, "view", str(run), "--out", str(out)], capture_output=True, text=True)
         assert v.returncode == 0, v.stderr
         assert out.stat().st_size > 100_000
+
+
+def test_a_cosserat_run_is_drawn_with_the_rods_shape_and_a_static_sweep_is_refused(tmp_path):
+    # A dynamics run of the cosserat model lists the strain rod's coordinates (three per
+    # segment): the drawn tip is the table's, and module 1's node frames turn about the
+    # backbone by its twist, which the sheets and holes (attached to the frames) show.
+    import subprocess
+    cli = os.environ["CDCR_CLI"]
+    src = os.environ["CDCR_SOURCE_DIR"]
+    run = tmp_path / "rod"
+    r = subprocess.run([cli, "simulate", f"{src}/examples/paper/fig7c_step_both.yaml", "--duration", "0.02",
+                        "--set", "model.type=cosserat", "--set", "model.segments=2",
+                        "--set", "integrator.method=generalized_alpha", "--set", "integrator.step=1e-4",
+                        "--out", str(run)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    g, robot = viewer.read_geometry(str(run / "geometry.json"))
+    assert g["model"] == "cosserat" and robot.model.type == cdcr.ModelType.cosserat
+    assert len(g["state"]) == 12 and g["state"][:3] == ["q1_1", "q1_2", "q1_3"]
+    table = viewer._read_table(str(run / "timeseries.csv"))
+    Q = np.column_stack([table[c] for c in g["state"]])
+    P, R = viewer.node_frames(robot, g, Q)
+    f = len(Q) - 1
+    np.testing.assert_allclose(P[f, -1], [table["tip_x"][f], table["tip_y"][f], table["tip_z"][f]], atol=1e-12)
+    twist = Q[f][2] + Q[f][5]  # psi of module 1's two segments
+    assert abs(twist) > 1e-6
+    end1 = max(i for i, n in enumerate(g["nodes"]) if n["module"] == 1)
+    plant = cdcr.make_plant(robot)
+    p, rot = plant.backbone_points(Q[f], 0, [robot.modules[0].length])
+    np.testing.assert_allclose(R[f, end1], rot[0], atol=1e-12)
+    out = tmp_path / "rod.html"
+    v = subprocess.run([cli, "view", str(run), "--out", str(out)], capture_output=True, text=True)
+    assert v.returncode == 0, v.stderr
+    # A static sweep by shooting holds no rod shape: refused, naming why, nothing written.
+    (tmp_path / "rod.yaml").write_text(open(f"{src}/examples/robots/dcm_cdcr.yaml").read() + "model: {type: cosserat}\n")
+    st = tmp_path / "static"
+    r = subprocess.run([cli, "static", "--robot", str(tmp_path / "rod.yaml"), "--cables", "1_1", "--tension", "0:10:5",
+                        "--out", str(st)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "static.html"
+    v = subprocess.run([cli, "view", str(st), "--out", str(out)], capture_output=True, text=True)
+    assert v.returncode == 2 and "static sweep of the cosserat model" in v.stderr
+    assert not out.exists()

@@ -65,6 +65,9 @@ DrawingLayout drawingLayout(const Robot& robot, int sheets_per_module = kDefault
 /// `state` (the columns of the run's table that hold q: theta1..thetaN) and the layout.
 /// Written by every run writer next to its table (docs/viewer.md). A static sweep names the
 /// cables that carry its swept tension (0-based indices; `swept_cables`, by name).
-std::string geometryJson(const Robot& robot, const std::vector<int>& swept_cables = {});
+/// `rod_state`: for the cosserat model, whether the table holds the strain rod's coordinates
+/// (a dynamics run) or only the module angles and twists (a static sweep by shooting, which
+/// the viewer does not draw).
+std::string geometryJson(const Robot& robot, const std::vector<int>& swept_cables = {}, bool rod_state = true);
 
 }  // namespace cdcr::io
