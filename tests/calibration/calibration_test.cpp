@@ -91,9 +91,25 @@ TEST(Calibration, RejectsBadRequests) {
   EXPECT_THROW(calibrate(r, data, {"mass", "mass2"}), std::invalid_argument);
   EXPECT_THROW(calibrate(r, data, {"mass3"}), std::invalid_argument);
   EXPECT_THROW(calibrate(r, {data[0]}, {"bending_stiffness", "offset"}), std::invalid_argument);
+  EXPECT_THROW(calibrate(r, {data[0]}, {"offset"}), std::invalid_argument);  // 3 residuals, 3 parameters: no residual left
   auto bad = data;
   bad[0].tensions[0] = -1;
   EXPECT_THROW(calibrate(r, bad, {"mass"}), std::invalid_argument);
+}
+
+// The frame offset alone enters the tip linearly (J = I per measurement, J^T J = n I), so its
+// covariance is s^2 / n I with s^2 = |f|^2 / (m - p), m = 3 n residuals, p = 3: the reported
+// standard errors are the closed form's.
+TEST(Calibration, OffsetUncertaintyIsTheResidualVarianceOverTheDegreesOfFreedom) {
+  const Robot truth = truthRobot();
+  const auto data = bench(truth, Eigen::Vector3d(2e-3, -1e-3, 3e-3), 2e-4, 7);
+  const CalibrationResult r = calibrate(truth, data, {"offset"});
+  ASSERT_TRUE(r.converged) << r.message;
+  const double n = static_cast<double>(data.size()), m = 3 * n, p = 3;
+  const double s2 = r.residuals.squaredNorm() / (m - p);
+  ASSERT_EQ(r.std_errors.size(), 3);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.std_errors[i], std::sqrt(s2 / n), 1e-6 * std::sqrt(s2 / n)) << i;
+  EXPECT_NEAR(r.rms, std::sqrt(r.residuals.squaredNorm() / m), 1e-15);
 }
 
 TEST(Calibration, UndeterminedParametersAreReportedNotFitted) {
