@@ -35,13 +35,18 @@ BENCHMARK(BM_Fig7c_Dopri5_rtol1e8_coarse_output)->Unit(benchmark::kMillisecond);
 // A 2 s closed-loop run of the Fig. 15a task (module 1 to its 2 N equilibrium).
 void closedLoop(benchmark::State& state, const std::vector<std::string>& overrides) {
   const cdcr::io::ScenarioFile f = cdcr::io::loadScenario(std::string(CDCR_SOURCE_DIR) + "/examples/paper/fig15a_module1.yaml", overrides);
-  long evals = 0;
+  long evals = 0, steps = 0;
   for (auto _ : state) {
     const cdcr::ClosedLoopTrajectory tr = cdcr::simulateClosedLoop(*f.closed_loop);
     evals = tr.plant.integration.stats.rhs_evaluations;
+    steps = tr.plant.integration.stats.steps;
     benchmark::DoNotOptimize(tr.plant.q.data());
   }
   state.counters["rhs_evals"] = static_cast<double>(evals);
+  state.counters["steps"] = static_cast<double>(steps);
+  // Seconds simulated per CPU second (> 1: faster than real time on one core).
+  state.counters["real_time_factor"] =
+      benchmark::Counter(f.closed_loop->plant.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 void BM_Fig15a_PID_continuous(benchmark::State& s) { closedLoop(s, {}); }
 void BM_Fig15a_PID_sampled_0_1ms(benchmark::State& s) { closedLoop(s, {"controller.sample_time=1e-4"}); }
@@ -59,22 +64,10 @@ BENCHMARK(BM_Fig15a_FOPID_sampled_0_1ms_GL)->Unit(benchmark::kMillisecond);
 // The same closed loop (Table 2's PID, continuous) on the cosserat model's strain rod of the
 // paper's robot, with range(0) segments per module (2: the first natural frequency within 0.9 %
 // of its converged value, 3: within 0.4 %; docs/models.md), by generalized_alpha with a step of
-// range(1) microseconds. real_time_factor: seconds simulated per CPU second (> 1: faster than
-// real time on one core).
+// range(1) microseconds.
 void BM_Fig15a_PID_cosserat(benchmark::State& state) {
-  const std::string n = std::to_string(state.range(0)), h = std::to_string(static_cast<double>(state.range(1)) * 1e-6);
-  const cdcr::io::ScenarioFile f =
-      cdcr::io::loadScenario(std::string(CDCR_SOURCE_DIR) + "/examples/paper/fig15a_module1.yaml",
-                             {"model.type=cosserat", "model.segments=" + n, "integrator.method=generalized_alpha", "integrator.step=" + h});
-  long steps = 0;
-  for (auto _ : state) {
-    const cdcr::ClosedLoopTrajectory tr = cdcr::simulateClosedLoop(*f.closed_loop);
-    steps = tr.plant.integration.stats.steps;
-    benchmark::DoNotOptimize(tr.plant.q.data());
-  }
-  state.counters["steps"] = static_cast<double>(steps);
-  state.counters["real_time_factor"] =
-      benchmark::Counter(f.closed_loop->plant.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  closedLoop(state, {"model.type=cosserat", "model.segments=" + std::to_string(state.range(0)), "integrator.method=generalized_alpha",
+                     "integrator.step=" + std::to_string(static_cast<double>(state.range(1)) * 1e-6)});
 }
 BENCHMARK(BM_Fig15a_PID_cosserat)->Args({2, 1000})->Args({3, 1000})->Args({2, 100})->Args({3, 100})->Unit(benchmark::kMillisecond);
 

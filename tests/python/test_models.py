@@ -7,11 +7,16 @@ import pytest
 import cdcr
 
 
-def pcc_robot(n):
+def model_robot(model, n):
+    """The paper's robot with the model `model` (cdcr.ModelType) at n segments per module."""
     r = cdcr.preset("dcm-cdcr")
-    r.model.type = cdcr.ModelType.pcc
+    r.model.type = model
     r.model.segments = n
     return r
+
+
+def pcc_robot(n):
+    return model_robot(cdcr.ModelType.pcc, n)
 
 
 def test_the_model_is_part_of_the_robot_and_of_its_file():
@@ -60,15 +65,8 @@ def test_a_closed_loop_runs_on_pcc_through_overrides(source_dir):
     assert "u1" in run
 
 
-def cosserat_robot(n):
-    r = cdcr.preset("dcm-cdcr")
-    r.model.type = cdcr.ModelType.cosserat
-    r.model.segments = n
-    return r
-
-
 def test_the_cosserat_model_and_the_strips_stiffnesses_from_python():
-    r = cosserat_robot(3)
+    r = model_robot(cdcr.ModelType.cosserat, 3)
     m = r.modules[0]
     assert m.bending_stiffness_out > 1000 * m.bending_stiffness  # the strip's strong axis
     assert 0 < m.torsional_stiffness < m.bending_stiffness
