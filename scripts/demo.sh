@@ -31,6 +31,8 @@ for c in opid fopid; do
   "$CDCR" tune "examples/paper/tune_$c.yaml" --out "$OUT/tune_$c"
   "$CDCR" compare "$OUT/tune_$c/tuned_compare.yaml" --out "$OUT/tune_$c/compare" >/dev/null
 done
+echo "-- beyond the paper: how robust are these controllers? 20 perturbed robots each (the full study: 1000, docs/studies.md) --"
+"$PY" scripts/study_robustness.py "$CDCR" "$OUT/robustness" --n 20 --tuned-opid "$OUT/tune_opid" --tuned-fopid "$OUT/tune_fopid" | sed -n '/^| controller/,$p'
 echo "-- beyond the paper: ITAE against control effort for the OPID, a Pareto front by NSGA-II --"
 "$CDCR" tune examples/paper/tune_opid_pareto.yaml --out "$OUT/tune_opid_pareto"
 echo "== Trajectory tracking (Sec. 5.2, Figs. 8-11): tip waypoints point-to-point, and a figure-eight on the workspace =="

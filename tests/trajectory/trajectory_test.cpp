@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+#include <string>
+
 #include "cdcr/dynamics/dynamics.hpp"
 #include "cdcr/kinematics/kinematics.hpp"
 #include "cdcr/trajectory/tracking.hpp"
@@ -158,6 +162,43 @@ TEST(Trajectory, FigureEightAndSpiralStartAndEndAtRest) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("trajectory.shape"), std::string::npos) << e.what();
   }
+}
+
+// The built-in curves are their documented closed forms (trajectory.hpp), with velocity and
+// acceleration their time derivatives (central differences), for both timings.
+TEST(Trajectory, BuiltInPathsAreTheirClosedFormsAndTheirDerivatives) {
+  for (const char* timing : {"linear", "min_jerk"})
+    for (const char* name : {"circle", "figure_eight", "spiral"}) {
+      PathShape sh;
+      sh.shape = name;
+      sh.timing = timing;
+      sh.center = Eigen::Vector2d(0.01, -0.02);
+      sh.height = 0.17;
+      sh.radius = 0.03;
+      sh.radius_start = 0.01;
+      sh.turns = 1.5;
+      sh.phase = 0.3;
+      sh.duration = 2.0;
+      const TaskPath path = builtInPath(sh);
+      for (double t : {0.13, 0.71, 1.42, 1.9}) {
+        const double tau = t / sh.duration;
+        const double sigma = std::string(timing) == "linear" ? tau : tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+        const double u = 2 * std::numbers::pi * sh.turns * sigma + sh.phase;
+        Eigen::Vector2d x;
+        if (std::string(name) == "circle") x = sh.radius * Eigen::Vector2d(std::cos(u), std::sin(u));
+        if (std::string(name) == "figure_eight") x = sh.radius * Eigen::Vector2d(std::sin(u), std::sin(u) * std::cos(u));
+        if (std::string(name) == "spiral")
+          x = (sh.radius_start + (sh.radius - sh.radius_start) * sigma) * Eigen::Vector2d(std::cos(u), std::sin(u));
+        Eigen::Vector3d p, dp, ddp, pp, dpp, ddpp, pm, dpm, ddpm;
+        path.at(t, p, dp, ddp);
+        EXPECT_LT((p - Eigen::Vector3d(sh.center.x() + x.x(), sh.center.y() + x.y(), sh.height)).norm(), 1e-15) << name << " " << timing;
+        const double h = 1e-5;
+        path.at(t + h, pp, dpp, ddpp);
+        path.at(t - h, pm, dpm, ddpm);
+        EXPECT_LT((dp - (pp - pm) / (2 * h)).norm(), 1e-7 * std::max(1.0, dp.norm())) << name << " " << timing;
+        EXPECT_LT((ddp - (dpp - dpm) / (2 * h)).norm(), 1e-6 * std::max(1.0, ddp.norm())) << name << " " << timing;
+      }
+    }
 }
 
 TEST(Trajectory, TaskThatDoesNotDetermineTheAnglesIsRejected) {
