@@ -61,6 +61,23 @@ def campaign_file(path, n, sets):
         f.write(text)
 
 
+def run_campaign(args, path, folder, nominal, sets):
+    """The campaign of one controller and mode into folder, and its nominal robot into nominal."""
+    if os.path.isdir(folder) and os.listdir(folder):
+        if not os.path.exists(os.path.join(folder, "runs.csv")):
+            sys.exit(f"study_robustness: {folder} exists and is not a campaign folder of this study: not replaced")
+        shutil.rmtree(folder)  # an earlier run of this study: cdcr campaign starts in an empty folder
+    r = subprocess.run([args.cdcr, "campaign", path, "--out", folder, "--threads", str(args.threads)], capture_output=True, text=True)
+    if r.returncode not in (0, 1):  # 1: some points diverged, a finding
+        sys.exit(f"study_robustness: cdcr campaign {path} failed ({r.returncode}):\n{r.stderr}")
+    cmd = [args.cdcr, "simulate", os.path.join(STUDY, "fig15c_robust.yaml"), "--out", nominal]
+    for x in sets:
+        cmd += ["--set", x]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode not in (0, 1):
+        sys.exit(f"study_robustness: {' '.join(cmd)} failed ({r.returncode}):\n{r.stderr}")
+
+
 def number(v):
     try:
         x = float(v)
@@ -86,6 +103,7 @@ def main():
     ap.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--tuned-opid", help="a `cdcr tune` folder of the OPID (examples/paper/tune_opid.yaml)")
     ap.add_argument("--tuned-fopid", help="a `cdcr tune` folder of the FOPID (examples/paper/tune_fopid.yaml)")
+    ap.add_argument("--report-only", action="store_true", help="only the report and figure, from the folders of an earlier run")
     args = ap.parse_args()
     os.makedirs(os.path.join(args.out, "campaigns"), exist_ok=True)
 
@@ -96,24 +114,11 @@ def main():
             path = os.path.join(args.out, "campaigns", tag + ".yaml")
             campaign_file(path, args.n, sets)
             folder = os.path.join(args.out, tag)
-            if os.path.isdir(folder) and os.listdir(folder):
-                if not os.path.exists(os.path.join(folder, "runs.csv")):
-                    sys.exit(f"study_robustness: {folder} exists and is not a campaign folder of this study: not replaced")
-                shutil.rmtree(folder)  # an earlier run of this study: cdcr campaign starts in an empty folder
-            r = subprocess.run([args.cdcr, "campaign", path, "--out", folder, "--threads", str(args.threads)],
-                               capture_output=True, text=True)
-            if r.returncode not in (0, 1):  # 1: some points diverged, a finding
-                sys.exit(f"study_robustness: cdcr campaign {path} failed ({r.returncode}):\n{r.stderr}")
+            nominal = os.path.join(args.out, "nominal", tag)
+            if not args.report_only:
+                run_campaign(args, path, folder, nominal, sets)
             with open(os.path.join(folder, "runs.csv")) as f:
                 runs = list(csv.DictReader(f))
-            # The nominal robot with the same controller.
-            nominal = os.path.join(args.out, "nominal", tag)
-            cmd = [args.cdcr, "simulate", os.path.join(STUDY, "fig15c_robust.yaml"), "--out", nominal]
-            for x in sets:
-                cmd += ["--set", x]
-            r = subprocess.run(cmd, capture_output=True, text=True)
-            if r.returncode not in (0, 1):
-                sys.exit(f"study_robustness: {' '.join(cmd)} failed ({r.returncode}):\n{r.stderr}")
             with open(os.path.join(nominal, "summary.json")) as f:
                 nom = json.load(f)
             nominal_text = f"{nom['metrics']['ITAE']:.3g}" if nom["status"] == "ok" else nom["status"]
@@ -126,7 +131,7 @@ def main():
             settled = [s for s in settle if math.isfinite(s)]
             rows.append([label, mode, nominal_text, f"{100.0 * unstable / len(runs):.1f} %" + (f" ({failed} failed)" if failed else ""),
                          band(itae), band(over), f"{100.0 * len(settled) / max(1, len(ok)):.0f} %", band(settled)])
-            boxes.append((f"{label}\n{'cont.' if mode == 'continuous' else '0.1 ms'}", itae))
+            boxes.append((f"{label}\n{'cont.' if mode == 'continuous' else '0.1 ms'}", itae, 100.0 * unstable / len(runs)))
 
     head = ["controller", "mode", "nominal robot: ITAE", "unstable", "ITAE [rad s²]: median [5 %, 95 %]", "overshoot [%]",
             "settled (2 %) in 2 s", "settling time [s]"]
@@ -145,13 +150,17 @@ def main():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.9 * len(boxes)), 4.0))
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.9 * len(boxes)), 4.4))
     data = [[x for x in b[1] if math.isfinite(x) and x > 0] or [math.nan] for b in boxes]
     ax.boxplot(data, whis=(5, 95), showfliers=False)
+    for i, b in enumerate(boxes):
+        ax.annotate(f"unstable\n{b[2]:.1f} %", (i + 1, 1.0), xycoords=("data", "axes fraction"), xytext=(0, 2),
+                    textcoords="offset points", ha="center", va="bottom", fontsize=6.5,
+                    color="firebrick" if b[2] > 0 else "0.35")
     ax.set_xticks(range(1, len(boxes) + 1), [b[0] for b in boxes], fontsize=7)
     ax.set_yscale("log")
     ax.set_ylabel("ITAE over 2 s [rad s²] (stable points)")
-    ax.set_title(f"Fig. 15c, {args.n} perturbed robots: ±10 % E I, mass, inertia; ±1 mm cable offset", fontsize=9)
+    ax.set_title(f"Fig. 15c, {args.n} perturbed robots: ±10 % E I, mass, inertia; ±1 mm cable offset", fontsize=9, pad=26)
     ax.grid(True, which="both", axis="y", alpha=0.3)
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, "robustness.png"), dpi=120)
