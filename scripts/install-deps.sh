@@ -19,6 +19,7 @@ PACKAGES=(
   python3 python3-numpy             # the Python module's interpreter and arrays (/usr/bin/python3)
   python3-matplotlib python3-pil    # figures (PNG/PDF/SVG) and GIF animations
   python3-pytest                    # the Python tests
+  python3-dask python3-distributed  # campaigns on a Dask cluster (python3 -m cdcr.campaign)
   clang-14 libclang-rt-14-dev       # libFuzzer: the fuzz targets (make fuzz, the smoke run of make test)
   chromium                          # headless browser for the 3D viewer's tests
 )

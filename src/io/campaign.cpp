@@ -488,16 +488,14 @@ std::vector<std::string> headerColumns(const CampaignSpec& spec, const CampaignS
   return h;
 }
 
-/// One finished point: its row (without the newline) and its files under runs/<index>/.
-struct PointResult {
-  std::string row;
-  std::vector<std::pair<std::string, std::string>> files;
-  RunStatus status = RunStatus::Ok;
-};
+}  // namespace campaign_impl
+using namespace campaign_impl;
 
-PointResult runPoint(const CampaignSpec& spec, const CampaignShape& shape, const CampaignPoint& p, const std::atomic<bool>* stop) {
+CampaignPointResult runCampaignPoint(const CampaignSpec& spec, const CampaignShape& shape, long index, const std::atomic<bool>* stop) {
   const auto t0 = std::chrono::steady_clock::now();
-  PointResult out;
+  const CampaignPoint p = campaignPoint(spec, index);
+  CampaignPointResult out;
+  out.index = index;
   std::vector<std::string> cells = {std::to_string(p.index)};
   for (const std::string& v : p.values) cells.push_back(csvField(v));
   std::vector<std::string> metrics;
@@ -569,6 +567,16 @@ PointResult runPoint(const CampaignSpec& spec, const CampaignShape& shape, const
   }
   return out;
 }
+
+std::vector<CampaignPointResult> runCampaignPoints(const CampaignSpec& spec, const CampaignShape& shape, const std::vector<long>& indices,
+                                                   const std::atomic<bool>* stop) {
+  std::vector<CampaignPointResult> out;
+  out.reserve(indices.size());
+  for (const long i : indices) out.push_back(runCampaignPoint(spec, shape, i, stop));
+  return out;
+}
+
+namespace campaign_impl {
 
 /// Splits a CSV line into fields (RFC 4180 quotes).
 std::vector<std::string> splitCsv(const std::string& line) {
@@ -684,90 +692,158 @@ void sortTable(const std::string& csv) {
 
 }  // namespace campaign_impl
 
-CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& options) {
-  if (options.threads < 1) throw std::invalid_argument(fmt::format("runCampaign: threads must be >= 1, got {}", options.threads));
-  OutputDir::check("--out", options.out);
-  const CampaignShape shape = checkCampaignPoints(spec, options.threads);
-  const std::string header = campaignHeader(spec, shape);
-  const cfs::path dir(options.out);
-  const cfs::path csv = dir / "runs.csv";
-  CampaignResult result;
-  result.total = campaignSize(spec);
-  std::vector<char> done(static_cast<std::size_t>(result.total), 0);  // the points with a row
-  bool sorted = true;
-  std::error_code ec;
-  if (!options.resume) {
-    if (cfs::exists(dir, ec) && !cfs::is_empty(dir, ec))
-      throw InvalidParameter(fmt::format("--out {}: the folder is not empty{} (choose a new folder)", options.out,
-                                         cfs::exists(csv, ec) ? "; it holds a campaign: --resume completes it" : ""));
-    cfs::create_directories(dir, ec);
-    if (ec) throw InvalidParameter(fmt::format("--out {}: cannot create the folder: {}", options.out, ec.message()));
-    writeFilesAtomically({{csv.string(), header}});
-  } else {
-    if (!cfs::exists(csv, ec))
-      throw InvalidParameter(fmt::format("--resume: {} does not exist (run without --resume first)", csv.string()));
-    const std::size_t keep = readTable(spec, header, csv.string(), done, sorted);
-    // Checked: now the partial last line (a kill mid-write) goes, and the folder is no longer complete until this run ends.
-    if (keep < cfs::file_size(csv, ec)) {
-      cfs::resize_file(csv, keep, ec);
-      if (ec) throw std::runtime_error(fmt::format("{}: cannot drop its partial last line: {}", csv.string(), ec.message()));
-    }
-    cfs::remove(dir / kRunMarker, ec);
-  }
+struct CampaignTable::State {
+  const CampaignSpec* spec = nullptr;
+  CampaignShape shape;
+  std::string header;
+  cfs::path dir, csv;
   std::vector<long> todo;
+  std::vector<char> claimed;  ///< per position in todo: its result is being added or written
+  CampaignResult result;
+  bool sorted = true;
+  AppendFile out;
+  std::mutex mu;
+  std::map<std::size_t, CampaignPointResult> pending;  ///< position in todo -> finished, not yet written
+  std::size_t next_write = 0;
+  std::chrono::steady_clock::time_point start;
+  std::function<void(const CampaignProgress&)> progress;
+};
+
+CampaignTable::CampaignTable(const CampaignSpec& spec, const std::string& out_dir, bool resume, int threads)
+    : state_(std::make_unique<State>()) {
+  if (threads < 1) throw std::invalid_argument(fmt::format("CampaignTable: threads must be >= 1, got {}", threads));
+  State& s = *state_;
+  s.spec = &spec;
+  OutputDir::check("--out", out_dir);
+  s.shape = checkCampaignPoints(spec, threads);
+  s.header = campaignHeader(spec, s.shape);
+  s.dir = cfs::path(out_dir);
+  s.csv = s.dir / "runs.csv";
+  s.result.total = campaignSize(spec);
+  std::vector<char> done(static_cast<std::size_t>(s.result.total), 0);  // the points with a row
+  std::error_code ec;
+  if (!resume) {
+    if (cfs::exists(s.dir, ec) && !cfs::is_empty(s.dir, ec))
+      throw InvalidParameter(fmt::format("--out {}: the folder is not empty{} (choose a new folder)", out_dir,
+                                         cfs::exists(s.csv, ec) ? "; it holds a campaign: --resume completes it" : ""));
+    cfs::create_directories(s.dir, ec);
+    if (ec) throw InvalidParameter(fmt::format("--out {}: cannot create the folder: {}", out_dir, ec.message()));
+    writeFilesAtomically({{s.csv.string(), s.header}});
+  } else {
+    if (!cfs::exists(s.csv, ec))
+      throw InvalidParameter(fmt::format("--resume: {} does not exist (run without --resume first)", s.csv.string()));
+    const std::size_t keep = readTable(spec, s.header, s.csv.string(), done, s.sorted);
+    // Checked: now the partial last line (a kill mid-write) goes, and the folder is no longer complete until this run ends.
+    if (keep < cfs::file_size(s.csv, ec)) {
+      cfs::resize_file(s.csv, keep, ec);
+      if (ec) throw std::runtime_error(fmt::format("{}: cannot drop its partial last line: {}", s.csv.string(), ec.message()));
+    }
+    cfs::remove(s.dir / kRunMarker, ec);
+  }
   long last_done = -1;
-  for (long i = 0; i < result.total; ++i)
+  for (long i = 0; i < s.result.total; ++i)
     if (!done[static_cast<std::size_t>(i)])
-      todo.push_back(i);
+      s.todo.push_back(i);
     else
       last_done = i;
-  result.done_before = result.total - static_cast<long>(todo.size());
-  result.done = result.done_before;
-  sorted = sorted && (todo.empty() || todo.front() > last_done);  // appended rows follow the kept ones
+  s.claimed.assign(s.todo.size(), 0);
+  s.result.done_before = s.result.total - static_cast<long>(s.todo.size());
+  s.result.done = s.result.done_before;
+  s.sorted = s.sorted && (s.todo.empty() || s.todo.front() > last_done);  // appended rows follow the kept ones
+  s.out.fd = ::open(s.csv.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (s.out.fd < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", s.csv.string(), std::strerror(errno)));
+  s.start = std::chrono::steady_clock::now();
+}
 
-  AppendFile out;
-  out.fd = ::open(csv.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (out.fd < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", csv.string(), std::strerror(errno)));
+CampaignTable::~CampaignTable() = default;
 
+const CampaignShape& CampaignTable::shape() const { return state_->shape; }
+const std::string& CampaignTable::header() const { return state_->header; }
+const std::vector<long>& CampaignTable::todo() const { return state_->todo; }
+long CampaignTable::total() const { return state_->result.total; }
+
+void CampaignTable::setProgress(std::function<void(const CampaignProgress&)> progress) {
+  const std::lock_guard<std::mutex> lock(state_->mu);
+  state_->progress = std::move(progress);
+}
+
+bool CampaignTable::add(CampaignPointResult r) {
+  State& s = *state_;
+  const auto it = std::lower_bound(s.todo.begin(), s.todo.end(), r.index);
+  if (it == s.todo.end() || *it != r.index)
+    throw std::invalid_argument(fmt::format("{}: point {} is not one this run has to do", s.csv.string(), r.index));
+  const auto k = static_cast<std::size_t>(it - s.todo.begin());
+  // The row must be this point's: its index and its values, as campaignPoint gives them.
+  std::string prefix = std::to_string(r.index) + ",";
+  for (const std::string& v : campaignPoint(*s.spec, r.index).values) prefix += csvField(v) + ",";
+  if (r.row.compare(0, prefix.size(), prefix) != 0 || r.row.find_first_of("\r\n") != std::string::npos)
+    throw std::invalid_argument(
+        fmt::format("{}: the row given for point {} does not carry its index and values ({})", s.csv.string(), r.index, prefix));
+  {
+    const std::lock_guard<std::mutex> lock(s.mu);
+    if (s.claimed[k]) return false;  // a result of the same point came first
+    s.claimed[k] = 1;
+  }
+  if (!r.files.empty()) {
+    std::vector<std::pair<std::string, std::string>> files;
+    for (const auto& [name, content] : r.files) {
+      if (name.empty() || name.find('/') != std::string::npos || name[0] == '.')
+        throw std::invalid_argument(fmt::format("{}: point {}: '{}' is not a file name of its folder", s.csv.string(), r.index, name));
+      files.push_back({(s.dir / "runs" / std::to_string(r.index) / name).string(), content});
+    }
+    writeFilesAtomically(files);  // before the row: a row's folder is complete
+  }
+  const std::lock_guard<std::mutex> lock(s.mu);
+  s.pending.emplace(k, std::move(r));
+  while (!s.pending.empty() && s.pending.begin()->first == s.next_write) {
+    const CampaignPointResult& w = s.pending.begin()->second;
+    writeAll(s.out.fd, w.row + "\n", s.csv.string());  // one complete line, synced
+    s.result.diverged += w.status == RunStatus::Diverged;
+    s.result.failed += w.status == RunStatus::Failed;
+    ++s.result.done;
+    s.pending.erase(s.pending.begin());
+    ++s.next_write;
+    if (s.progress)
+      s.progress({s.result.done, s.result.total, static_cast<long>(s.next_write),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - s.start).count()});
+  }
+  return true;
+}
+
+CampaignResult CampaignTable::finish() {
+  State& s = *state_;
+  const std::lock_guard<std::mutex> lock(s.mu);
+  s.result.stopped = s.result.done < s.result.total;
+  if (!s.result.stopped && !s.sorted) {
+    sortTable(s.csv.string());  // rows resumed out of order
+    s.sorted = true;
+  }
+  return s.result;
+}
+
+CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& options) {
+  if (options.threads < 1) throw std::invalid_argument(fmt::format("runCampaign: threads must be >= 1, got {}", options.threads));
+  CampaignTable table(spec, options.out, options.resume, options.threads);
+  if (options.progress) table.setProgress(options.progress);
+  const std::vector<long>& todo = table.todo();
   std::mutex mu;
-  std::map<std::size_t, PointResult> pending;  // position in todo -> finished, not yet written
-  std::size_t next_write = 0;
   std::atomic<std::size_t> next_start{0};
   std::exception_ptr error;
-  const auto start = std::chrono::steady_clock::now();
   auto worker = [&] {
     while (true) {
       if (options.stop && options.stop->load()) return;
       {
-        std::lock_guard<std::mutex> lock(mu);
+        const std::lock_guard<std::mutex> lock(mu);
         if (error) return;
       }
       const std::size_t k = next_start.fetch_add(1);
       if (k >= todo.size()) return;
       try {
-        PointResult r = runPoint(spec, shape, campaignPoint(spec, todo[k]), options.stop);
+        CampaignPointResult r = runCampaignPoint(spec, table.shape(), todo[k], options.stop);
         if (r.status == RunStatus::Interrupted || (options.stop && options.stop->load())) return;  // not complete: --resume runs it
-        if (!r.files.empty()) {
-          std::vector<std::pair<std::string, std::string>> files;
-          for (const auto& [name, content] : r.files) files.push_back({(dir / "runs" / std::to_string(todo[k]) / name).string(), content});
-          writeFilesAtomically(files);  // before the row: a row's folder is complete
-        }
-        std::lock_guard<std::mutex> lock(mu);
-        pending.emplace(k, std::move(r));
-        while (!pending.empty() && pending.begin()->first == next_write) {
-          PointResult& w = pending.begin()->second;
-          writeAll(out.fd, w.row + "\n", csv.string());  // one complete line, synced
-          result.diverged += w.status == RunStatus::Diverged;
-          result.failed += w.status == RunStatus::Failed;
-          ++result.done;
-          pending.erase(pending.begin());
-          ++next_write;
-          if (options.progress)
-            options.progress({result.done, result.total, static_cast<long>(next_write),
-                              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
-        }
+        table.add(std::move(r));
       } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
+        const std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
         return;
       }
@@ -780,9 +856,7 @@ CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& opti
   for (int t = 0; t < nthreads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
-  result.stopped = result.done < result.total;
-  if (!result.stopped && !sorted) sortTable(csv.string());  // rows resumed out of order
-  return result;
+  return table.finish();
 }
 
 ResolvedInputs resolvedCampaignInputs(const std::string& path) {

@@ -6,11 +6,14 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cdcr/io/provenance.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
+#include "cdcr/simulation/metrics.hpp"
 
 namespace cdcr::io {
 
@@ -113,6 +116,67 @@ struct CampaignResult {
   long total = 0, done_before = 0, done = 0;  ///< done: rows in runs.csv at the end
   long diverged = 0, failed = 0;              ///< among the rows of this run
   bool stopped = false;                       ///< the stop request ended it before every point was done
+};
+
+/// One finished point: its row of runs.csv and the files of its folder DIR/runs/<index>/.
+struct CampaignPointResult {
+  long index = 0;
+  std::string row;  ///< the row of runs.csv, without its newline
+  std::vector<std::pair<std::string, std::string>> files;  ///< (name under runs/<index>/, content), per `keep`
+  RunStatus status = RunStatus::Ok;
+};
+
+/// Runs point `index` (0 <= index < campaignSize) of a campaign whose columns are `shape`
+/// (checkCampaignPoints): its row exactly as runs.csv gets it (17 significant digits, RFC 4180
+/// quotes) and its files per `keep`. A run that throws is a row with status failed. Once
+/// `stop` is true the run ends at its next integrator step with status interrupted (a point
+/// not to record). The one function that makes a row: runCampaign and runCampaignPoints call it.
+CampaignPointResult runCampaignPoint(const CampaignSpec& spec, const CampaignShape& shape, long index,
+                                     const std::atomic<bool>* stop = nullptr);
+
+/// Runs the points `indices` one after another on the calling thread (runCampaignPoint each):
+/// the unit of work a remote worker gets. Throws std::out_of_range for an index outside the campaign.
+std::vector<CampaignPointResult> runCampaignPoints(const CampaignSpec& spec, const CampaignShape& shape,
+                                                   const std::vector<long>& indices, const std::atomic<bool>* stop = nullptr);
+
+/// The results table of a campaign folder DIR, as runCampaign keeps it, for any runner of
+/// its points (the thread pool of runCampaign, or a driver whose workers return results):
+/// the constructor checks DIR and every point and prepares DIR (without `resume`: DIR must
+/// be missing or empty, it gets the header; with it: DIR/runs.csv must have this campaign's
+/// header and rows, a trailing partial line is dropped); `todo()` are the points without a
+/// row; add() takes a finished point in any order. Thread-safe.
+class CampaignTable {
+ public:
+  /// Throws InvalidParameter (a bad DIR, a point that does not load, a table that is not
+  /// this campaign's) before anything is written; `threads` check the points.
+  CampaignTable(const CampaignSpec& spec, const std::string& out, bool resume, int threads = 1);
+  ~CampaignTable();
+  CampaignTable(const CampaignTable&) = delete;
+  CampaignTable& operator=(const CampaignTable&) = delete;
+
+  const CampaignShape& shape() const;
+  const std::string& header() const;
+  /// The points without a row, ascending.
+  const std::vector<long>& todo() const;
+  long total() const;
+  /// Called after every row written (under the table's lock).
+  void setProgress(std::function<void(const CampaignProgress&)> progress);
+
+  /// Writes the point's files under runs/<index>/ (each atomically), then, once every point
+  /// of todo() before it has its row, its row as one complete line with one write, synced
+  /// (rows that come early wait in memory). Returns false, writing nothing, for a point that
+  /// already has a row or whose result is being added (a task run twice); throws
+  /// std::invalid_argument for an index outside todo() or a row that does not carry the
+  /// point's index and values, std::runtime_error on I/O failure.
+  bool add(CampaignPointResult result);
+
+  /// The counts so far; `stopped` is true while some point of todo() has no row. When every
+  /// point has its row and rows were resumed out of order, the table is rewritten sorted.
+  CampaignResult finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 /// Runs the campaign into DIR: DIR/runs.csv (one row per point, sorted by index, written as
