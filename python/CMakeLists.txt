@@ -34,6 +34,7 @@ pybind11_add_module(_cdcr
   src/bind_statics.cpp
   src/bind_trajectory.cpp
   src/bind_plant.cpp
+  src/bind_campaign.cpp
   ${doc_header})
 target_include_directories(_cdcr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(_cdcr PRIVATE cdcr_core cdcr_io)

@@ -36,6 +36,7 @@ void bindStatics(py::module_& m);
 void bindTuning(py::module_& m);
 void bindTrajectory(py::module_& m);
 void bindPlant(py::module_& m);
+void bindCampaign(py::module_& m);
 
 /// A Table (named columns on the output grid) as a dict name -> 1-D float64 array, in the
 /// column order of the CSV files the CLI writes.

@@ -35,4 +35,5 @@ PYBIND11_MODULE(_cdcr, m) {
   cdcr::python::bindStatics(m);
   cdcr::python::bindTrajectory(m);
   cdcr::python::bindPlant(m);
+  cdcr::python::bindCampaign(m);
 }

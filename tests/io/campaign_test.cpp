@@ -1,6 +1,7 @@
 // Campaign files: the points depend only on (seed, index), a Latin hypercube puts one value in
 // every stratum, grid points are the mixed-radix digits of the index, and bad files are refused
-// naming the key and the value.
+// naming the key and the value; the table takes points in any order and writes each row once,
+// in index order, as the thread pool does.
 #include "cdcr/io/campaign.hpp"
 
 #include <fmt/format.h>
@@ -175,6 +176,84 @@ TEST(Campaign, RobotKeysWriteOutAPresetRobot) {
   EXPECT_EQ(f.plant.robot.modules[0].damping, 0.0);
   EXPECT_EQ(f.plant.robot.modules[0].bending_stiffness, 0.163594);
   EXPECT_TRUE(parse("grid:\n  duration: [0.1]\n").robot_override.empty());
+}
+
+std::string slurpFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string tableDir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "cdcr_campaign_table_" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(CampaignTable, TakesPointsInAnyOrderAndWritesEachRowOnceInIndexOrder) {
+  const CampaignSpec spec = parse("set: [duration=0.01, output.dt=1e-3]\ngrid:\n  inputs[0].value: [1.0, 2.0, 3.0, 4.0]\n");
+  const std::string dir = tableDir("order");
+  io::CampaignTable table(spec, dir, false, 1);
+  ASSERT_EQ(table.todo(), (std::vector<long>{0, 1, 2, 3}));
+  EXPECT_EQ(slurpFile(dir + "/runs.csv"), table.header());
+  const std::vector<io::CampaignPointResult> r = io::runCampaignPoints(spec, table.shape(), {3, 1, 0, 2});
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_EQ(r[0].index, 3);
+  EXPECT_EQ(r[0].row.rfind("3,4.0,ok,", 0), 0u) << r[0].row;
+  EXPECT_EQ(r[0].files.size(), 1u);  // keep: summary
+  EXPECT_TRUE(table.add(r[0]));
+  EXPECT_TRUE(table.add(r[1]));
+  EXPECT_EQ(slurpFile(dir + "/runs.csv"), table.header());  // 3 and 1 wait for 0
+  EXPECT_TRUE(fs::exists(dir + "/runs/3/summary.json"));    // a point's files come first
+  EXPECT_FALSE(table.add(r[1]));                            // a point run twice: written once
+  EXPECT_TRUE(table.add(r[2]));
+  EXPECT_EQ(slurpFile(dir + "/runs.csv"), table.header() + r[2].row + "\n" + r[1].row + "\n");
+  EXPECT_FALSE(table.add(r[2]));
+  EXPECT_TRUE(table.finish().stopped);
+  EXPECT_TRUE(table.add(r[3]));
+  const io::CampaignResult done = table.finish();
+  EXPECT_FALSE(done.stopped);
+  EXPECT_EQ(done.done, 4);
+  EXPECT_EQ(slurpFile(dir + "/runs.csv"), table.header() + r[2].row + "\n" + r[1].row + "\n" + r[3].row + "\n" + r[0].row + "\n");
+  // The rows are those of runCampaign (but wall_time, the column after status).
+  const std::string local = tableDir("order_local");
+  io::CampaignOptions o;
+  o.out = local;
+  o.threads = 2;
+  io::runCampaign(spec, o);
+  auto cut = [](const std::string& csv) {
+    std::string out;
+    std::size_t pos = 0;
+    while (pos < csv.size()) {
+      const std::size_t nl = csv.find('\n', pos);
+      std::string line = csv.substr(pos, nl - pos);
+      const std::size_t status = line.find(",ok,");
+      if (status != std::string::npos) line.erase(status + 4, line.find(',', status + 4) - status - 4);
+      out += line + "\n";
+      pos = nl + 1;
+    }
+    return out;
+  };
+  EXPECT_EQ(cut(slurpFile(dir + "/runs.csv")), cut(slurpFile(local + "/runs.csv")));
+}
+
+TEST(CampaignTable, RefusesARowThatIsNotThePointsOrAPointNotToDo) {
+  const CampaignSpec spec = parse("set: [duration=0.01, output.dt=1e-3]\nkeep: none\ngrid:\n  inputs[0].value: [1.0, 2.0]\n");
+  const std::string dir = tableDir("refuse");
+  io::CampaignTable table(spec, dir, false, 1);
+  io::CampaignPointResult r = io::runCampaignPoint(spec, table.shape(), 1);
+  EXPECT_TRUE(r.files.empty());  // keep: none
+  io::CampaignPointResult wrong = r;
+  wrong.index = 0;  // point 1's row given as point 0's
+  EXPECT_THROW(table.add(wrong), std::invalid_argument);
+  io::CampaignPointResult outside = r;
+  outside.index = 2;
+  EXPECT_THROW(table.add(outside), std::invalid_argument);
+  io::CampaignPointResult two_lines = r;
+  two_lines.row += "\n1,2.0,ok";
+  EXPECT_THROW(table.add(two_lines), std::invalid_argument);
+  EXPECT_TRUE(table.add(r));
+  EXPECT_EQ(slurpFile(dir + "/runs.csv"), table.header());  // waits for point 0
+  EXPECT_THROW(io::runCampaignPoints(spec, table.shape(), {2}), std::out_of_range);
 }
 
 }  // namespace cdcr::campaign_test
