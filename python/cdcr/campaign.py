@@ -232,9 +232,7 @@ def _drive(client, table, bundle, chunk, threads, out, log):
             in_flight.discard(f)
             rows = f.result()
             f.release()
-            for index, row, status, files in rows:
-                if table.add(index, row, status, files):
-                    written += 1
+            written += table.add_all(rows)  # the rows this makes next: one write, one sync
             if progress is not None:
                 progress(done_before + written, table.total, written, time.monotonic() - start)
             submit()

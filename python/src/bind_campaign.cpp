@@ -5,6 +5,9 @@
 #include <fmt/format.h>
 
 #include <memory>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "bindings.hpp"
 #include "cdcr/io/campaign.hpp"
@@ -13,6 +16,8 @@
 
 namespace cdcr::python {
 namespace {
+
+using Files = std::vector<std::pair<std::string, std::string>>;
 
 /// A loaded campaign file, shared by the tables and runs made from it.
 struct CampaignHandle {
@@ -50,11 +55,15 @@ void bindCampaign(py::module_& parent) {
       "`cdcr campaign` (docs/campaigns.md).");
 
   py::class_<CampaignHandle>(m, "Campaign", "A loaded and checked campaign file (load).")
-      .def_property_readonly("size", [](const CampaignHandle& c) { return io::campaignSize(*c.spec); }, "The number of points.")
-      .def_property_readonly("source", [](const CampaignHandle& c) { return c.spec->source; }, "The campaign file.")
-      .def_property_readonly("base", [](const CampaignHandle& c) { return c.spec->base; }, "The base scenario file.")
       .def_property_readonly(
-          "seed", [](const CampaignHandle& c) -> py::object {
+          "size", [](const CampaignHandle& c) { return io::campaignSize(*c.spec); }, "The number of points.")
+      .def_property_readonly(
+          "source", [](const CampaignHandle& c) { return c.spec->source; }, "The campaign file.")
+      .def_property_readonly(
+          "base", [](const CampaignHandle& c) { return c.spec->base; }, "The base scenario file.")
+      .def_property_readonly(
+          "seed",
+          [](const CampaignHandle& c) -> py::object {
             return c.spec->design == io::CampaignDesign::Grid ? py::none() : py::object(py::int_(c.spec->seed));
           },
           "The seed of a random or latin_hypercube design; None for a grid.");
@@ -97,21 +106,27 @@ void bindCampaign(py::module_& parent) {
       "of (index, row, status, [(file name, bytes), ...]), each row exactly as runs.csv gets it.");
 
   py::class_<TableHandle>(m, "Table",
-                    "The results table of a campaign folder (io::CampaignTable): checks every point and the folder, then takes "
-                    "finished points in any order and writes their files and rows as `cdcr campaign` does.")
+                          "The results table of a campaign folder (io::CampaignTable): checks every point and the folder, then takes "
+                          "finished points in any order and writes their files and rows as `cdcr campaign` does.")
       .def(py::init([](const CampaignHandle& c, const std::string& out, bool resume, int threads) {
              return TableHandle{c.spec, std::make_unique<io::CampaignTable>(*c.spec, out, resume, threads)};
            }),
            py::arg("campaign"), py::arg("out"), py::arg("resume") = false, py::arg("threads") = 1)
-      .def_property_readonly("modules", [](const TableHandle& t) { return t.open().shape().modules; }, "Module columns of the table.")
-      .def_property_readonly("closed_loop", [](const TableHandle& t) { return t.open().shape().closed_loop; },
-                             "Whether the table has the control metrics' columns.")
-      .def_property_readonly("header", [](const TableHandle& t) { return t.open().header(); }, "The header line of runs.csv.")
-      .def_property_readonly("todo", [](const TableHandle& t) { return t.open().todo(); }, "The points without a row, ascending.")
-      .def_property_readonly("total", [](const TableHandle& t) { return t.open().total(); }, "The points of the campaign.")
+      .def_property_readonly(
+          "modules", [](const TableHandle& t) { return t.open().shape().modules; }, "Module columns of the table.")
+      .def_property_readonly(
+          "closed_loop", [](const TableHandle& t) { return t.open().shape().closed_loop; },
+          "Whether the table has the control metrics' columns.")
+      .def_property_readonly(
+          "header", [](const TableHandle& t) { return t.open().header(); }, "The header line of runs.csv.")
+      .def_property_readonly(
+          "todo", [](const TableHandle& t) { return t.open().todo(); }, "The points without a row, ascending.")
+      .def_property_readonly(
+          "total", [](const TableHandle& t) { return t.open().total(); }, "The points of the campaign.")
       .def(
           "add",
-          [](TableHandle& t, long index, std::string row, const std::string& status, std::vector<std::pair<std::string, std::string>> files) {
+          [](TableHandle& t, long index, std::string row, const std::string& status,
+             std::vector<std::pair<std::string, std::string>> files) {
             io::CampaignPointResult r{index, std::move(row), std::move(files), statusFromText(status)};
             py::gil_scoped_release release;
             return t.open().add(std::move(r));
@@ -119,6 +134,18 @@ void bindCampaign(py::module_& parent) {
           py::arg("index"), py::arg("row"), py::arg("status"), py::arg("files"),
           "Writes a finished point's files, then its row once every earlier point has one (rows that come early wait in "
           "memory); False, writing nothing, for a point already added (a task run twice).")
+      .def(
+          "add_all",
+          [](TableHandle& t, const std::vector<std::tuple<long, std::string, std::string, Files>>& results) {
+            std::vector<io::CampaignPointResult> rs;
+            rs.reserve(results.size());
+            for (const auto& [index, row, status, files] : results) rs.push_back({index, row, files, statusFromText(status)});
+            py::gil_scoped_release release;
+            return t.open().addAll(std::move(rs));
+          },
+          py::arg("results"),
+          "add() of a list of (index, row, status, files) as run_points returns them, the rows they make next written in "
+          "one write, synced once. Returns how many were taken (a point added before is not).")
       .def(
           "finish",
           [](TableHandle& t) {

@@ -707,6 +707,14 @@ struct CampaignTable::State {
   std::size_t next_write = 0;
   std::chrono::steady_clock::time_point start;
   std::function<void(const CampaignProgress&)> progress;
+
+  /// Checks a result (its point is to do, its row is the point's), claims its point and writes
+  /// its files; false when its point was claimed before.
+  bool accept(const CampaignPointResult& r);
+  /// Writes the rows that are next in todo order (under mu): each with its own write, or, with
+  /// `one_write`, all of them in one write, synced once.
+  void flush(bool one_write);
+  std::size_t position(long index) const;  ///< of a point of todo
 };
 
 CampaignTable::CampaignTable(const CampaignSpec& spec, const std::string& out_dir, bool resume, int threads)
@@ -767,47 +775,85 @@ void CampaignTable::setProgress(std::function<void(const CampaignProgress&)> pro
   state_->progress = std::move(progress);
 }
 
-bool CampaignTable::add(CampaignPointResult r) {
-  State& s = *state_;
-  const auto it = std::lower_bound(s.todo.begin(), s.todo.end(), r.index);
-  if (it == s.todo.end() || *it != r.index)
-    throw std::invalid_argument(fmt::format("{}: point {} is not one this run has to do", s.csv.string(), r.index));
-  const auto k = static_cast<std::size_t>(it - s.todo.begin());
+bool CampaignTable::State::accept(const CampaignPointResult& r) {
+  const auto it = std::lower_bound(todo.begin(), todo.end(), r.index);
+  if (it == todo.end() || *it != r.index)
+    throw std::invalid_argument(fmt::format("{}: point {} is not one this run has to do", csv.string(), r.index));
+  const auto k = static_cast<std::size_t>(it - todo.begin());
   // The row must be this point's: its index and its values, as campaignPoint gives them.
   std::string prefix = std::to_string(r.index) + ",";
-  for (const std::string& v : campaignPoint(*s.spec, r.index).values) prefix += csvField(v) + ",";
+  for (const std::string& v : campaignPoint(*spec, r.index).values) prefix += csvField(v) + ",";
   if (r.row.compare(0, prefix.size(), prefix) != 0 || r.row.find_first_of("\r\n") != std::string::npos)
     throw std::invalid_argument(
-        fmt::format("{}: the row given for point {} does not carry its index and values ({})", s.csv.string(), r.index, prefix));
+        fmt::format("{}: the row given for point {} does not carry its index and values ({})", csv.string(), r.index, prefix));
   {
-    const std::lock_guard<std::mutex> lock(s.mu);
-    if (s.claimed[k]) return false;  // a result of the same point came first
-    s.claimed[k] = 1;
+    const std::lock_guard<std::mutex> lock(mu);
+    if (claimed[k]) return false;  // a result of the same point came first
+    claimed[k] = 1;
   }
   if (!r.files.empty()) {
     std::vector<std::pair<std::string, std::string>> files;
     for (const auto& [name, content] : r.files) {
       if (name.empty() || name.find('/') != std::string::npos || name[0] == '.')
-        throw std::invalid_argument(fmt::format("{}: point {}: '{}' is not a file name of its folder", s.csv.string(), r.index, name));
-      files.push_back({(s.dir / "runs" / std::to_string(r.index) / name).string(), content});
+        throw std::invalid_argument(fmt::format("{}: point {}: '{}' is not a file name of its folder", csv.string(), r.index, name));
+      files.push_back({(dir / "runs" / std::to_string(r.index) / name).string(), content});
     }
     writeFilesAtomically(files);  // before the row: a row's folder is complete
   }
-  const std::lock_guard<std::mutex> lock(s.mu);
-  s.pending.emplace(k, std::move(r));
-  while (!s.pending.empty() && s.pending.begin()->first == s.next_write) {
-    const CampaignPointResult& w = s.pending.begin()->second;
-    writeAll(s.out.fd, w.row + "\n", s.csv.string());  // one complete line, synced
-    s.result.diverged += w.status == RunStatus::Diverged;
-    s.result.failed += w.status == RunStatus::Failed;
-    ++s.result.done;
-    s.pending.erase(s.pending.begin());
-    ++s.next_write;
-    if (s.progress)
-      s.progress({s.result.done, s.result.total, static_cast<long>(s.next_write),
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - s.start).count()});
-  }
   return true;
+}
+
+void CampaignTable::State::flush(bool one_write) {
+  std::string lines;
+  while (!pending.empty() && pending.begin()->first == next_write) {
+    const CampaignPointResult& w = pending.begin()->second;
+    if (one_write)
+      lines += w.row + "\n";
+    else
+      writeAll(out.fd, w.row + "\n", csv.string());  // one complete line, synced
+    result.diverged += w.status == RunStatus::Diverged;
+    result.failed += w.status == RunStatus::Failed;
+    ++result.done;
+    pending.erase(pending.begin());
+    ++next_write;
+    if (progress && !one_write)
+      progress({result.done, result.total, static_cast<long>(next_write),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  }
+  if (one_write && !lines.empty()) {
+    writeAll(out.fd, lines, csv.string());  // complete lines in one write, synced once
+    if (progress)
+      progress({result.done, result.total, static_cast<long>(next_write),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  }
+}
+
+std::size_t CampaignTable::State::position(long index) const {
+  return static_cast<std::size_t>(std::lower_bound(todo.begin(), todo.end(), index) - todo.begin());
+}
+
+bool CampaignTable::add(CampaignPointResult r) {
+  State& s = *state_;
+  if (!s.accept(r)) return false;
+  const std::lock_guard<std::mutex> lock(s.mu);
+  s.pending.emplace(s.position(r.index), std::move(r));
+  s.flush(false);
+  return true;
+}
+
+long CampaignTable::addAll(std::vector<CampaignPointResult> results) {
+  State& s = *state_;
+  std::vector<char> taken(results.size(), 0);
+  for (std::size_t i = 0; i < results.size(); ++i) taken[i] = s.accept(results[i]) ? 1 : 0;
+  const std::lock_guard<std::mutex> lock(s.mu);
+  long added = 0;
+  for (std::size_t i = 0; i < results.size(); ++i)
+    if (taken[i]) {
+      s.pending.emplace(s.position(results[i].index), std::move(results[i]));
+      ++added;
+    }
+  s.flush(true);
+  return added;
 }
 
 CampaignResult CampaignTable::finish() {

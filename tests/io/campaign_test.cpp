@@ -236,6 +236,22 @@ TEST(CampaignTable, TakesPointsInAnyOrderAndWritesEachRowOnceInIndexOrder) {
   EXPECT_EQ(cut(slurpFile(dir + "/runs.csv")), cut(slurpFile(local + "/runs.csv")));
 }
 
+TEST(CampaignTable, AddAllWritesTheRowsItMakesNextTogetherAndSkipsPointsAddedBefore) {
+  const CampaignSpec spec =
+      parse("set: [duration=0.01, output.dt=1e-3]\nkeep: none\ngrid:\n  inputs[0].value: [1.0, 2.0, 3.0, 4.0, 5.0]\n");
+  const std::string dir = tableDir("all");
+  io::CampaignTable table(spec, dir, false, 1);
+  const std::vector<io::CampaignPointResult> r = io::runCampaignPoints(spec, table.shape(), {0, 1, 2, 3, 4});
+  EXPECT_EQ(table.addAll({r[2], r[3]}), 2);
+  EXPECT_EQ(slurpFile(dir + "/runs.csv"), table.header());  // they wait for 0 and 1
+  EXPECT_EQ(table.addAll({r[1], r[0], r[3]}), 2);           // 3 came before
+  EXPECT_EQ(slurpFile(dir + "/runs.csv"), table.header() + r[0].row + "\n" + r[1].row + "\n" + r[2].row + "\n" + r[3].row + "\n");
+  EXPECT_EQ(table.addAll({r[4], r[4]}), 1);
+  EXPECT_FALSE(table.finish().stopped);
+  EXPECT_EQ(slurpFile(dir + "/runs.csv"),
+            table.header() + r[0].row + "\n" + r[1].row + "\n" + r[2].row + "\n" + r[3].row + "\n" + r[4].row + "\n");
+}
+
 TEST(CampaignTable, RefusesARowThatIsNotThePointsOrAPointNotToDo) {
   const CampaignSpec spec = parse("set: [duration=0.01, output.dt=1e-3]\nkeep: none\ngrid:\n  inputs[0].value: [1.0, 2.0]\n");
   const std::string dir = tableDir("refuse");

@@ -121,7 +121,7 @@ struct CampaignResult {
 /// One finished point: its row of runs.csv and the files of its folder DIR/runs/<index>/.
 struct CampaignPointResult {
   long index = 0;
-  std::string row;  ///< the row of runs.csv, without its newline
+  std::string row;                                         ///< the row of runs.csv, without its newline
   std::vector<std::pair<std::string, std::string>> files;  ///< (name under runs/<index>/, content), per `keep`
   RunStatus status = RunStatus::Ok;
 };
@@ -136,8 +136,8 @@ CampaignPointResult runCampaignPoint(const CampaignSpec& spec, const CampaignSha
 
 /// Runs the points `indices` one after another on the calling thread (runCampaignPoint each):
 /// the unit of work a remote worker gets. Throws std::out_of_range for an index outside the campaign.
-std::vector<CampaignPointResult> runCampaignPoints(const CampaignSpec& spec, const CampaignShape& shape,
-                                                   const std::vector<long>& indices, const std::atomic<bool>* stop = nullptr);
+std::vector<CampaignPointResult> runCampaignPoints(const CampaignSpec& spec, const CampaignShape& shape, const std::vector<long>& indices,
+                                                   const std::atomic<bool>* stop = nullptr);
 
 /// The results table of a campaign folder DIR, as runCampaign keeps it, for any runner of
 /// its points (the thread pool of runCampaign, or a driver whose workers return results):
@@ -169,6 +169,10 @@ class CampaignTable {
   /// std::invalid_argument for an index outside todo() or a row that does not carry the
   /// point's index and values, std::runtime_error on I/O failure.
   bool add(CampaignPointResult result);
+  /// add() of several results, the rows they make next written together: complete lines in
+  /// one write, synced once (a driver that receives a chunk of points at a time saves a sync
+  /// per row). Returns how many were taken.
+  long addAll(std::vector<CampaignPointResult> results);
 
   /// The counts so far; `stopped` is true while some point of todo() has no row. When every
   /// point has its row and rows were resumed out of order, the table is rewritten sorted.
