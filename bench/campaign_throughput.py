@@ -115,9 +115,20 @@ def main():
         line = (f"{name:<28} {med(walls[cfg]):7.3f} s  {n / med(walls[cfg]):7.1f} points/s  "
                 f"CPU {1e3 * med(cpus[cfg]) / n:6.2f} ms/point")
         if kind == "dask":
-            d = med(over[cfg])
-            line += f"  overhead {1e3 * d / n:+6.2f} ms/point, {1e3 * d / (n / chunk) * threads:+7.2f} ms/chunk"
+            line += f"  overhead {1e3 * med(over[cfg]) / n:+6.2f} ms/point"
         print(line)
+    # The cost of a task: the slope of the wall time over the number of tasks (the smallest
+    # chunk against the largest, the same points), and what is left, fixed per run.
+    k0, k1 = min(chunks), max(chunks)
+    tasks = lambda k: -(-n // k)  # noqa: E731
+    for workers in (1, 2):
+        if k0 == k1:
+            break
+        per_task = (med(walls[("dask", workers, k0)]) - med(walls[("dask", workers, k1)])) / (tasks(k0) - tasks(k1))
+        cpu_task = (med(cpus[("dask", workers, k0)]) - med(cpus[("dask", workers, k1)])) / (tasks(k0) - tasks(k1))
+        fixed = med(over[("dask", workers, k1)]) - tasks(k1) * per_task
+        print(f"dask {workers} worker(s): a task costs {1e3 * per_task:.2f} ms of the run's wall time, {1e3 * cpu_task:.2f} ms "
+              f"of CPU (chunk {k0} against {k1}); a run costs {1e3 * fixed:+.0f} ms beyond the local command besides")
 
     # An empty task's round trip, one at a time (no pipelining): the floor of a task's cost.
     rtt = []
@@ -126,6 +137,26 @@ def main():
         clients[1].submit(len, [0], pure=False).result()
         rtt.append(time.perf_counter() - t0)
     print(f"dask: an empty task's round trip {1e3 * med(rtt):.2f} ms (median of 200)")
+    # Throughput of empty tasks submitted together (the scheduler, the client and the workers'
+    # messages, pipelined): the most tasks per second this cluster would take.
+    for workers, client in clients.items():
+        rates = []
+        for _ in range(a.runs):
+            t0 = time.perf_counter()
+            client.gather(client.map(len, [[0]] * 1000, pure=False))
+            rates.append(1000 / (time.perf_counter() - t0))
+        print(f"dask {workers} worker(s): {med(rates):.0f} empty tasks/s submitted together (1000 tasks, median of {a.runs})")
+    # The cost of a synced row: one write and fdatasync of a 300-byte line, as runs.csv gets each row.
+    path = os.path.join(work, "sync.csv")
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
+    syncs = []
+    for _ in range(200):
+        t0 = time.perf_counter()
+        os.write(fd, b"x" * 299 + b"\n")
+        os.fdatasync(fd)
+        syncs.append(time.perf_counter() - t0)
+    os.close(fd)
+    print(f"a synced row (write + fdatasync, {work}): {1e3 * med(syncs):.2f} ms (median of 200)")
     # The result volume per point: a row, and the files of keep: summary and keep: all.
     t = lib.Table(c, fresh(), False, 1)
     sample = lib.run_points(c, t.modules, t.closed_loop, list(range(min(n, 4))))

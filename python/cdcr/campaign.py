@@ -30,9 +30,16 @@ import tempfile
 import threading
 import time
 
-# Points per task when ``chunk`` is not given: docs/campaigns.md, "On a Dask cluster", has the
-# measured overhead per task this keeps small.
-DEFAULT_CHUNK = 8
+# Points per task when ``chunk`` is not given: as many as give every worker thread at least
+# four tasks (the last ones even out), at most CHUNK_MAX. A task costs about 6 ms of
+# scheduling (docs/campaigns.md, "On a Dask cluster": measured), so 32 points of even the
+# shortest example runs (4.6 ms each) keep it near 4 % of the work.
+CHUNK_MAX = 32
+
+
+def default_chunk(points, threads):
+    """The chunk size run() takes for `points` points on `threads` worker threads."""
+    return max(1, min(CHUNK_MAX, points // (4 * max(1, threads))))
 
 _campaigns = {}  # in a worker: digest of the inputs -> the loaded campaign
 _campaigns_lock = threading.Lock()
@@ -142,7 +149,8 @@ def run(file, out, client=None, resume=False, chunk=None, workers=None, log=None
     client: a ``distributed.Client``; None starts a LocalCluster of ``workers`` processes (default:
     this machine's cores) with one thread each and closes it at the end. resume: complete the
     table in `out` (the rules of ``cdcr campaign --resume``). chunk: points per task (default
-    DEFAULT_CHUNK). log: a stream for the progress lines (None: none). argv: the command line
+    default_chunk(points to run, worker threads): at least four tasks per thread, at most
+    CHUNK_MAX). log: a stream for the progress lines (None: none). argv: the command line
     provenance.json records.
 
     A bad campaign file or folder raises cdcr.InvalidParameter (the message ``cdcr campaign``
@@ -150,9 +158,7 @@ def run(file, out, client=None, resume=False, chunk=None, workers=None, log=None
     provenance.json is written, the rows written stay (``resume=True`` completes them), and the
     KeyboardInterrupt is raised again.
     """
-    if chunk is None:
-        chunk = DEFAULT_CHUNK
-    if isinstance(chunk, bool) or not isinstance(chunk, int) or chunk < 1:
+    if chunk is not None and (isinstance(chunk, bool) or not isinstance(chunk, int) or chunk < 1):
         raise ValueError(f"chunk: expected a whole number >= 1 (points per task), got {chunk!r}")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ValueError(f"workers: expected a whole number >= 1 (worker processes), got {workers!r}")
@@ -182,9 +188,12 @@ def run(file, out, client=None, resume=False, chunk=None, workers=None, log=None
         if argv is None:
             argv = ["cdcr.campaign.run", file, "--out", out] + (["--resume"] if resume else [])
         lib.begin_record([str(a) for a in argv], file, threads)
+        if chunk is None:
+            chunk = default_chunk(len(table.todo), threads)
         if log is not None:
             where = "a local cluster" if own is not None else client.scheduler.address
-            log.write(f"cdcr campaign: {campaign.size} points of {campaign.base} ({threads} worker threads on {where}, "
+            plural = "s" if threads > 1 else ""
+            log.write(f"cdcr campaign: {campaign.size} points of {campaign.base} ({threads} worker thread{plural} on {where}, "
                       f"chunks of {chunk}){', resuming' if resume else ''}\n")
             log.flush()
         return _drive(client, table, bundle, chunk, threads, out, log)
@@ -268,7 +277,8 @@ def main(args=None):
     p.add_argument("--out", required=True, help="Output folder (created if missing; must be empty unless --resume)")
     p.add_argument("--scheduler", help="Address of a Dask scheduler (tcp://host:8786); default: a local cluster")
     p.add_argument("--workers", type=int, help="Worker processes of the local cluster (default: the cores); not with --scheduler")
-    p.add_argument("--chunk", type=int, help=f"Points per task (default {DEFAULT_CHUNK})")
+    p.add_argument("--chunk", type=int,
+                   help=f"Points per task (default: four tasks per worker thread at least, at most {CHUNK_MAX} points)")
     p.add_argument("--resume", action="store_true", help="Complete the campaign already in --out: run only the points runs.csv lacks")
     argv = sys.argv[1:] if args is None else args
     o = p.parse_args(argv)

@@ -129,25 +129,28 @@ def test_a_worker_killed_mid_campaign_changes_nothing(cli, tmp_path):
     try:
         pids = client.run(os.getpid)  # worker address -> pid of its process
         assert len(pids) == 2
-        victim = sorted(pids.values())[0]
+        address, victim = sorted(pids.items())[0]
         killed = {}
 
         def kill_when_started():
+            # Once rows are written and the victim is running a chunk: that chunk is lost with it.
             csv = os.path.join(remote, "runs.csv")
             deadline = time.monotonic() + 60
             while time.monotonic() < deadline:
                 rows = len(rows_of(csv)) - 2 if os.path.exists(csv) else -1
                 if rows >= 1:
-                    os.kill(victim, signal.SIGKILL)
-                    killed["rows"] = rows
-                    return
-                time.sleep(0.005)
+                    running = client.processing([address]).get(address, [])
+                    if running:
+                        os.kill(victim, signal.SIGKILL)
+                        killed["rows"], killed["running"] = rows, running
+                        return
+                time.sleep(0.002)
 
         t = threading.Thread(target=kill_when_started)
         t.start()
         r = cdcr.campaign.run(file, remote, client=client, chunk=1)
         t.join()
-        assert 1 <= killed["rows"] < 24, killed  # mid-campaign
+        assert 1 <= killed["rows"] < 24 and killed["running"], killed  # mid-campaign, a chunk on the victim
         assert victim not in client.run(os.getpid).values()  # that process is gone (its nanny started another)
     finally:
         client.close()
@@ -176,7 +179,7 @@ def test_resume_after_the_driver_is_killed_completes_each_point_once(cli, tmp_pa
     assert not os.path.exists(os.path.join(remote, ".cdcr-run"))
     with open(csv, "a") as f:
         f.write("17,partial")  # a row cut by the kill: --resume drops it
-    q = python_campaign(file, "--out", remote, "--workers", "2", "--resume")
+    q = python_campaign(file, "--out", remote, "--workers", "1", "--resume")
     out, err = q.communicate(timeout=120)
     assert q.returncode == 0, err
     assert f"run now, {len(before) - 2} before" in out, out
@@ -204,7 +207,7 @@ def test_sigint_stops_cleanly_and_resume_completes(cli, tmp_path):
     stopped = rows_of(csv)
     assert stopped[-1] == "" and len(stopped) - 2 < 30  # whole rows only
     assert os.path.exists(os.path.join(remote, "provenance.json")) and not os.path.exists(os.path.join(remote, ".cdcr-run"))
-    q = python_campaign(file, "--out", remote, "--workers", "2", "--resume")
+    q = python_campaign(file, "--out", remote, "--workers", "1", "--resume")
     out, err = q.communicate(timeout=120)
     assert q.returncode == 0, err
     assert without_wall_time(csv) == without_wall_time(os.path.join(local, "runs.csv"))
