@@ -2,7 +2,8 @@
 
 The compiled extension ``cdcr._cdcr`` binds the C++ library thinly (no physics here);
 this package re-exports it and adds result objects, figures (``cdcr.plot``), 3D drawings
-(``cdcr.robot3d``), the figures index (``cdcr.figures``) and the 3D viewer (``cdcr.view``).
+(``cdcr.robot3d``), the figures index (``cdcr.figures``), the 3D viewer (``cdcr.view``) and
+campaigns on a Dask cluster (``cdcr.campaign``, imported on its own).
 
     import cdcr, numpy as np
     robot = cdcr.preset("dcm-cdcr")                  # or cdcr.load_robot("robot.yaml")

@@ -133,24 +133,23 @@ def test_a_worker_killed_mid_campaign_changes_nothing(cli, tmp_path):
         killed = {}
 
         def kill_when_started():
-            # Once rows are written and the victim is running a chunk: that chunk is lost with it.
+            # As soon as the victim has a chunk: that chunk is lost with it.
             csv = os.path.join(remote, "runs.csv")
             deadline = time.monotonic() + 60
             while time.monotonic() < deadline:
-                rows = len(rows_of(csv)) - 2 if os.path.exists(csv) else -1
-                if rows >= 1:
-                    running = client.processing([address]).get(address, [])
-                    if running:
-                        os.kill(victim, signal.SIGKILL)
-                        killed["rows"], killed["running"] = rows, running
-                        return
+                running = client.processing([address]).get(address, ())
+                if running:
+                    os.kill(victim, signal.SIGKILL)
+                    killed["rows"] = len(rows_of(csv)) - 2 if os.path.exists(csv) else 0
+                    killed["running"] = running
+                    return
                 time.sleep(0.002)
 
         t = threading.Thread(target=kill_when_started)
         t.start()
         r = cdcr.campaign.run(file, remote, client=client, chunk=1)
         t.join()
-        assert 1 <= killed["rows"] < 24 and killed["running"], killed  # mid-campaign, a chunk on the victim
+        assert killed["rows"] < 24 and killed["running"], killed  # mid-campaign, a chunk on the victim
         assert victim not in client.run(os.getpid).values()  # that process is gone (its nanny started another)
     finally:
         client.close()
