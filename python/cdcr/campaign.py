@@ -200,7 +200,8 @@ def run(file, out, client=None, resume=False, chunk=None, workers=None, log=None
     finally:
         table.close()
         if own is not None:
-            client.close()
+            if client is not None:
+                client.close()
             own.close()
 
 
