@@ -1,5 +1,6 @@
 // cdcr tune: controller gains by PSO (or CMA-ES, DE, NSGA-II) over closed-loop scenarios.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -50,9 +51,10 @@ int runTune(const TuneOptions& o) {
   io::currentRun().threads = threads;
   io::currentRun().seeds = {{"seed", spec.seed}};
   const bool tty = isatty(STDERR_FILENO) == 1;
-  std::cerr << fmt::format("cdcr tune: {} ({}, population {}, {} generations, {} scenarios, {} parameters, seed {}, {} threads)\n",
+  std::cerr << fmt::format("cdcr tune: {} ({}, population {}, {} generations, {} scenarios, {} parameters, seed {}, {} threads{})\n",
                            spec.name, tuning::algorithmName(spec.algorithm.kind), spec.algorithm.population, spec.budget.generations,
-                           spec.scenarios.size(), spec.parameters.size(), spec.seed, threads);
+                           spec.scenarios.size(), spec.parameters.size(), spec.seed, threads,
+                           spec.islands > 1 ? fmt::format(", {} islands one after another", spec.islands) : "");
   // The first SIGINT or SIGTERM (caught since the start of main: signals.hpp) asks for a
   // clean stop after the current generation; a second one ends the process as usual.
   auto progress = [&](const tuning::GenerationRecord& r, double left) {
@@ -99,6 +101,12 @@ int runTune(const TuneOptions& o) {
     std::cout << fmt::format("  {:<8} = {:.6g}{}\n", result.parameter_names[i], result.run.best_x[i], note);
   }
   std::cout << fmt::format("  cost     = {:.6g} (the files' gains: {:.6g})\n", result.best.cost, result.start.cost);
+  if (spec.islands > 1) {
+    std::vector<std::string> costs;
+    for (const tuning::IslandOutcome& i : result.islands) costs.push_back(fmt::format("{:.6g}", i.best_cost));
+    std::cout << fmt::format("  islands: the best of {} is island {} (seed {}); their costs {}\n", result.islands.size(),
+                             result.best_island, result.islands[static_cast<std::size_t>(result.best_island)].seed, fmt::join(costs, ", "));
+  }
   for (const tuning::ScenarioOutcome& s : result.best.scenarios)
     std::cout << fmt::format("  {:<22} {:<8} cost {:.6g}\n", s.name, io::toString(s.status), s.cost);
   std::cout << fmt::format("-> {}\n", o.out);

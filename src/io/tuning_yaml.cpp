@@ -275,6 +275,7 @@ void writeDefaults(YAML::Node& root, const TuningFile& f) {
   root["budget"] = b;
   fillDefault(root, "seed", std::to_string(spec.seed));
   fillDefault(root, "threads", std::to_string(spec.threads));
+  fillDefault(root, "islands", std::to_string(spec.islands));
   fillDefault(root, "set", flowSequence(f.set));
 }
 
@@ -289,9 +290,9 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
   }
   const std::string base = fs::path(path).parent_path().string();
   return locatedYamlErrors(path, [&] {
-    rejectUnknownKeys(
-        ctx, root, "",
-        {"name", "description", "scenarios", "set", "parameters", "cost", "objectives", "algorithm", "budget", "seed", "threads"});
+    rejectUnknownKeys(ctx, root, "",
+                      {"name", "description", "scenarios", "set", "parameters", "cost", "objectives", "algorithm", "budget", "seed",
+                       "threads", "islands"});
     TuningFile f;
     f.source = path;
     tuning::TuningSpec& spec = f.spec;
@@ -315,6 +316,7 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
       spec.seed = static_cast<unsigned>(s);
     }
     if (root["threads"]) spec.threads = static_cast<int>(bounded(ctx, root["threads"], "threads", 0, 4096));
+    if (root["islands"]) spec.islands = static_cast<int>(bounded(ctx, root["islands"], "islands", 1, 1024));
     checkSpec(ctx, path, spec);
     return f;
   });
@@ -362,6 +364,15 @@ std::string tuningBestJson(const TuningFile& file, const tuning::TuningResult& r
   j["evaluations"] = r.run.evaluations;
   j["stopped_by"] = toString(r.run.stopped_by);
   if (!r.front.empty()) j["pareto_front_size"] = r.front.size();
+  if (file.spec.islands > 1) {
+    nlohmann::ordered_json islands = nlohmann::ordered_json::array();
+    for (const tuning::IslandOutcome& i : r.islands)
+      islands.push_back({{"seed", i.seed},
+                         {"cost", std::isfinite(i.best_cost) ? nlohmann::ordered_json(i.best_cost) : nullptr},
+                         {"evaluations", i.evaluations}});
+    j["islands"] = islands;
+    j["best_island"] = r.best_island;
+  }
   return j.dump(2) + "\n";
 }
 

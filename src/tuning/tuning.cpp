@@ -4,6 +4,8 @@
 
 #include <cassert>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
@@ -118,6 +120,11 @@ void TuningSpec::validate() const {
           fmt::format("scenarios[{}]", i),
           fmt::format("{} modules, scenarios[0] has {}", scenarios[i].scenario.plant.robot.nq(), scenarios[0].scenario.plant.robot.nq()));
   }
+  if (islands < 1 || islands > 1024) throw InvalidParameter("islands", fmt::format("must be in 1..1024, got {}", islands));
+  if (islands > 1 && (algorithm.kind == Algorithm::Nsga2 || !objectives.empty()))
+    throw InvalidParameter("islands", fmt::format("{}: islands keep the best of single-objective runs; a Pareto front is one "
+                                                  "population's (use islands: 1 with nsga2 or objectives)",
+                                                  islands));
   const int nq = scenarios[0].scenario.plant.robot.nq();
   if (parameters.empty()) throw InvalidParameter("parameters", "at least one free parameter is needed");
   for (std::size_t i = 0; i < parameters.size(); ++i) {
@@ -233,6 +240,17 @@ CandidateOutcome evaluateCandidate(const TuningSpec& spec, const std::vector<dou
   return out;
 }
 
+unsigned islandSeed(unsigned seed, int island) {
+  if (island <= 0) return seed;
+  auto mix = [](std::uint64_t x) {  // splitmix64's output function
+    x += 0x9E3779B97F4A7C15ULL;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+    return x ^ (x >> 31);
+  };
+  return static_cast<unsigned>(mix(mix(seed) ^ static_cast<std::uint64_t>(island)) >> 32);
+}
+
 TuningResult tune(const TuningSpec& spec_in, const std::function<void(const GenerationRecord&, double)>& on_generation,
                   const std::atomic<bool>* stop) {
   TuningSpec spec = spec_in;
@@ -261,14 +279,32 @@ TuningResult tune(const TuningSpec& spec_in, const std::function<void(const Gene
   OptimizeOptions o;
   o.algorithm = spec.algorithm;
   o.budget = spec.budget;
-  o.seed = spec.seed;
   o.threads = spec.threads;
   o.on_generation = on_generation;
   o.stop = stop;
   TuningResult r;
   r.start_x = parameterValues(spec.scenarios.front().scenario.controller, spec.parameters);
   r.start = evaluateCandidate(spec, r.start_x);
-  r.run = optimize(obj, o);
+  // The islands one after another (each evaluates its generations on every thread), the best
+  // kept: the lowest best cost, the lowest island on a tie. A stop request ends the island in
+  // progress and skips the rest.
+  long evaluations = 0;
+  double wall = 0;
+  for (int i = 0; i < spec.islands; ++i) {
+    if (i > 0 && stop && stop->load()) break;
+    o.seed = islandSeed(spec.seed, i);
+    OptimizeResult run = optimize(obj, o);
+    evaluations += run.evaluations;
+    wall += run.wall_time;
+    const double best = run.best_f.empty() ? std::numeric_limits<double>::infinity() : run.best_f[0];
+    r.islands.push_back({o.seed, best, run.evaluations});
+    if (i == 0 || best < r.islands[static_cast<std::size_t>(r.best_island)].best_cost) {
+      r.best_island = i;
+      r.run = std::move(run);
+    }
+  }
+  r.run.evaluations = evaluations;
+  r.run.wall_time = wall;
   for (const FreeParameter& p : spec.parameters) r.parameter_names.push_back(p.name);
   if (r.run.best_x.empty()) return r;
   r.run.best_x = toValues(r.run.best_x);

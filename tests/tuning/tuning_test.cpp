@@ -7,11 +7,13 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
 
 #include "cdcr/io/tuning_yaml.hpp"
 #include "cdcr/model/presets.hpp"
@@ -133,6 +135,61 @@ TEST(Tuning, ALogScaleParameterIsSearchedOnItsLogarithmAndReportedInItsOwnUnits)
   EXPECT_LE(r.run.best_x[1], 1000.0);
   EXPECT_EQ(evaluateCandidate(f.spec, r.run.best_x).cost, r.best.cost);
   EXPECT_EQ(r.best.cost, r.run.best_f[0]);
+}
+
+// Islands: k independent runs of the optimiser, the best kept. Island 0 is the run without
+// islands (the file's seed), the others have seeds of their own; the result is the lowest
+// island's, reproducible for a seed and k whatever the thread count.
+TEST(Tuning, IslandsKeepTheBestOfIndependentRunsReproducibly) {
+  io::TuningFile f =
+      io::loadTuningFile(writeTuningFile("islands", "algorithm: {name: pso, population: 6}\nbudget: {generations: 2}\nseed: 5\n"));
+  f.spec.threads = 2;
+  const TuningResult one = tune(f.spec);
+  ASSERT_EQ(one.islands.size(), 1u);
+  f.spec.islands = 3;
+  const TuningResult three = tune(f.spec);
+  ASSERT_EQ(three.islands.size(), 3u);
+  EXPECT_EQ(three.islands[0].seed, 5u);
+  EXPECT_EQ(three.islands[0].best_cost, one.best.cost);  // island 0 is the single run, bit for bit
+  EXPECT_NE(three.islands[1].seed, three.islands[2].seed);
+  EXPECT_NE(three.islands[1].seed, 5u);
+  double best = three.islands[0].best_cost;
+  long evaluations = 0;
+  for (const IslandOutcome& i : three.islands) {
+    best = std::min(best, i.best_cost);
+    evaluations += i.evaluations;
+    EXPECT_EQ(i.evaluations, one.run.evaluations);
+  }
+  EXPECT_EQ(three.best.cost, best);
+  EXPECT_EQ(three.islands[static_cast<std::size_t>(three.best_island)].best_cost, best);
+  EXPECT_EQ(three.run.evaluations, evaluations);
+  // The islands differ (their seeds do), so the best is at least as good as the single run.
+  EXPECT_NE(three.islands[1].best_cost, three.islands[2].best_cost);
+  EXPECT_LE(three.best.cost, one.best.cost);
+  f.spec.threads = 1;
+  const TuningResult again = tune(f.spec);
+  EXPECT_EQ(io::tuningBestJson(f, again), io::tuningBestJson(f, three));
+  EXPECT_NE(io::tuningBestJson(f, three).find("\"best_island\""), std::string::npos);
+}
+
+TEST(Tuning, IslandsAreRefusedWhereTheyCannotApply) {
+  io::TuningFile f = io::loadTuningFile(writeTuningFile("islands_bad", "algorithm: {name: nsga2, population: 8}\n"));
+  f.spec.islands = 2;
+  try {
+    tune(f.spec);
+    FAIL() << "islands with nsga2 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("islands"), std::string::npos) << e.what();
+  }
+  f.spec.islands = 0;
+  EXPECT_THROW(tune(f.spec), std::invalid_argument);
+  const std::string path = writeTuningFile("islands_zero", "islands: 0\n");
+  try {
+    io::loadTuningFile(path);
+    FAIL() << "islands: 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("islands"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Tuning, Nsga2GivesAFrontOfCostAgainstEffort) {

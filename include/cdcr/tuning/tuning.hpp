@@ -57,8 +57,22 @@ struct TuningSpec {
   Budget budget;
   unsigned seed = 1;
   int threads = 0;  ///< 0: every core
+  /// Independent runs of the optimiser ("islands"), the best kept: island 0 runs with `seed`,
+  /// island i > 0 with islandSeed(seed, i); 1..1024, single-objective algorithms only.
+  int islands = 1;
   /// Throws std::invalid_argument naming the field and value.
   void validate() const;
+};
+
+/// The seed of island i (i >= 1) of a run seeded `seed`: splitmix64 of (seed, i), 32 bits
+/// (Steele, Lea and Flood 2014); island 0 keeps `seed`.
+unsigned islandSeed(unsigned seed, int island);
+
+/// One island of a run: its seed, its best cost and the evaluations it made.
+struct IslandOutcome {
+  unsigned seed = 0;
+  double best_cost = 0;
+  long evaluations = 0;
 };
 
 /// One scenario's outcome for one candidate.
@@ -108,6 +122,10 @@ struct TuningResult {
   CandidateOutcome start;       ///< those values evaluated: the cost the tuning started from
   /// NSGA-II: every front member's outcome (same order as run.front_x).
   std::vector<CandidateOutcome> front;
+  /// Every island (one entry for islands = 1); `run` is the best island's, with the
+  /// evaluations and wall time of all of them. best_island: its index (ties: the lowest).
+  std::vector<IslandOutcome> islands;
+  int best_island = 0;
 };
 
 /// Runs the optimisation. `on_generation` and `stop` as in OptimizeOptions.
