@@ -160,17 +160,25 @@ def test_a_worker_killed_mid_campaign_changes_nothing(cli, tmp_path):
     assert [line.split(",")[0] for line in table[1:-1]] == [str(i) for i in range(24)]  # each point once, in order
 
 
+def start_until_rows(file, out, rows):
+    """The Dask driver (2 workers, chunks of 1) in a process group of its own, returned once
+    runs.csv holds `rows` complete rows (within 60 s)."""
+    csv = os.path.join(out, "runs.csv")
+    p = python_campaign(file, "--out", out, "--workers", "2", "--chunk", "1", start_new_session=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (os.path.exists(csv) and len(rows_of(csv)) - 2 >= rows):
+        assert p.poll() is None, p.communicate()
+        time.sleep(0.005)
+    return p
+
+
 def test_resume_after_the_driver_is_killed_completes_each_point_once(cli, tmp_path):
     file = write_campaign(tmp_path, "keep: summary\n" + RANDOM.format(n=30), duration=0.05)
     local, remote = str(tmp_path / "local"), str(tmp_path / "dask")
     run_cli(cli, "campaign", file, "--out", local, "--threads", "2")
     csv = os.path.join(remote, "runs.csv")
     # The driver and its local cluster in their own process group: SIGKILL to all of them, as a crash.
-    p = python_campaign(file, "--out", remote, "--workers", "2", "--chunk", "1", start_new_session=True)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (os.path.exists(csv) and len(rows_of(csv)) - 2 >= 3):
-        assert p.poll() is None, p.communicate()
-        time.sleep(0.005)
+    p = start_until_rows(file, remote, 3)
     os.killpg(p.pid, signal.SIGKILL)
     p.communicate()
     before = rows_of(csv)
@@ -194,11 +202,7 @@ def test_sigint_stops_cleanly_and_resume_completes(cli, tmp_path):
     local, remote = str(tmp_path / "local"), str(tmp_path / "dask")
     run_cli(cli, "campaign", file, "--out", local, "--threads", "2")
     csv = os.path.join(remote, "runs.csv")
-    p = python_campaign(file, "--out", remote, "--workers", "2", "--chunk", "1", start_new_session=True)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (os.path.exists(csv) and len(rows_of(csv)) - 2 >= 2):
-        assert p.poll() is None, p.communicate()
-        time.sleep(0.005)
+    p = start_until_rows(file, remote, 2)
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=60)
     assert p.returncode == 1, err
