@@ -309,7 +309,10 @@ std::string robotToYaml(const Robot& robot) {
     out += fmt::format("    mass: {}                # kg\n", m.mass);
     out += fmt::format("    inertia_x: {}           # kg m^2\n", m.inertia.x());
     out += fmt::format("    inertia_y: {}           # kg m^2\n", m.inertia.y());
-    out += fmt::format("    inertia_z: {}           # kg m^2\n", m.inertia.z());
+    // inertia_z only where it is not the thin-plate rule's I_x + I_y (the reader's default, the
+    // same double): written out, a derived value would stay fixed when I_x or I_y is changed
+    // later (--set, a campaign's perturbation) and break the rule it came from.
+    if (m.inertia.z() != m.inertia.x() + m.inertia.y()) out += fmt::format("    inertia_z: {}           # kg m^2\n", m.inertia.z());
     out += fmt::format("    bending_stiffness: {}   # E I_b, N m^2\n", m.bending_stiffness);
     out += fmt::format("    damping: {}             # N m s/rad\n", m.damping);
     out += fmt::format("    cable_distance: {}      # m\n", m.cable_distance);
@@ -318,8 +321,9 @@ std::string robotToYaml(const Robot& robot) {
     out += fmt::format("    torsional_stiffness: {}   # G J, N m^2 (0: not given; cosserat needs > 0)\n", m.torsional_stiffness);
     out += fmt::format("    friction_coefficient: {}   # cables in the sheets' holes (cosserat), -\n", m.friction_coefficient);
     if (m.sheets.count > 0) {
-      out += fmt::format("    sheets: {{count: {}, mass: {}, inertia_x: {}, inertia_y: {}, inertia_z: {}", m.sheets.count, m.sheets.mass,
-                         m.sheets.inertia.x(), m.sheets.inertia.y(), m.sheets.inertia.z());
+      out += fmt::format("    sheets: {{count: {}, mass: {}, inertia_x: {}, inertia_y: {}", m.sheets.count, m.sheets.mass,
+                         m.sheets.inertia.x(), m.sheets.inertia.y());
+      if (m.sheets.inertia.z() != m.sheets.inertia.x() + m.sheets.inertia.y()) out += fmt::format(", inertia_z: {}", m.sheets.inertia.z());
       if (!m.sheets.positions.empty()) out += fmt::format(", positions: [{}]", fmt::join(m.sheets.positions, ", "));
       out += "}   # kg, kg m^2, m\n";
     }

@@ -246,4 +246,23 @@ TEST(CliCampaign, GridOverARobotParameterChangesTheMetrics) {
   EXPECT_EQ(soft_json["robot"], "dcm-cdcr (modified)");
 }
 
+// The preset's I_z is the thin-plate rule's I_x + I_y. Perturbing I_x and I_y by 10 % must keep
+// the rule (a robot written out in full leaves a derived I_z implicit), in the campaign and in
+// cdcr rerun of its folder.
+TEST(CliCampaign, PerturbedInertiasKeepTheThinPlateRuleAndRerun) {
+  const std::string dir = campaignDir("inertia");
+  const CliRun r = runCli(fmt::format("campaign {} --out {} --threads 2",
+                                      writeCampaign("inertia",
+                                                    "keep: summary\nrandom:\n  n: 6\n  seed: 2\n  vary:\n"
+                                                    "    robot.modules[0].inertia_x: {relative: 0.10}\n"
+                                                    "    robot.modules[0].inertia_y: {relative: 0.10}\n"),
+                                      dir));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(table(slurp(dir + "/runs.csv")).size(), 7u);
+  const CliRun re = runCli("rerun " + dir + " --out " + dir + ".rerun");
+  EXPECT_EQ(re.code, 0) << re.out << re.err;
+  EXPECT_NE(re.out.find("rerun: equal"), std::string::npos) << re.out;
+  fs::remove_all(dir + ".rerun");
+}
+
 }  // namespace cdcr::cli_campaign_test

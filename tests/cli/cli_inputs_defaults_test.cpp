@@ -149,10 +149,11 @@ const NoDefault kTuningNoDefault = {{"", {"description"}}};
 // them), angles in radians (plane_angle_deg), the bending stiffness as E I (youngs_modulus,
 // area_moment) and the three stiffnesses as numbers (backbone, the strip's geometry, is another
 // spelling of them); `sheets` describes sheets where there are some, and their positions are
-// evenly spaced unless listed.
+// evenly spaced unless listed. inertia_z is left out where it is the thin-plate rule's
+// I_x + I_y: a derived default, which written out would stay fixed when I_x or I_y changes.
 const NoDefault kRobotNoDefault = {{"", {"module_defaults", "uniform"}},
-                                   {"modules[]", {"plane_angle_deg", "youngs_modulus", "area_moment", "backbone", "sheets"}},
-                                   {"modules[].sheets", {"positions"}}};
+                                   {"modules[]", {"plane_angle_deg", "youngs_modulus", "area_moment", "backbone", "sheets", "inertia_z"}},
+                                   {"modules[].sheets", {"positions", "inertia_z"}}};
 
 const Loader kLoadScenario = [](const std::string& f) { io::loadScenario(f); };
 const Loader kLoadTrack = [](const std::string& f) { io::loadTrackFile(f); };

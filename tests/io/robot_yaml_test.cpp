@@ -54,6 +54,24 @@ modules:
     cable_distance: 0.04
 )";
 
+// A robot written out (info --yaml, inputs/) leaves I_z implicit where it is the thin-plate
+// rule's I_x + I_y, so that a later change of I_x or I_y keeps the rule; any other I_z is
+// written; both read back to the same robot exactly.
+TEST(RobotYaml, InertiaZIsWrittenOnlyWhereItIsNotTheThinPlateRule) {
+  Robot r = presets::dcmCdcr();
+  r.modules[1].inertia.z() = 0.9 * (r.modules[1].inertia.x() + r.modules[1].inertia.y());
+  r.modules[1].sheets.inertia.z() = 0.5 * (r.modules[1].sheets.inertia.x() + r.modules[1].sheets.inertia.y());
+  const std::string text = io::robotToYaml(r);
+  std::size_t count = 0;
+  for (std::size_t at = text.find("inertia_z"); at != std::string::npos; at = text.find("inertia_z", at + 1)) ++count;
+  EXPECT_EQ(count, 2u) << text;  // module 2 and its sheets only
+  const Robot back = io::parseRobotYaml(text);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(back.modules[k].inertia, r.modules[k].inertia) << k;
+    EXPECT_EQ(back.modules[k].sheets.inertia, r.modules[k].sheets.inertia) << k;
+  }
+}
+
 TEST(RobotYaml, ShippedExampleIsExactlyThePreset) {
   const Robot file = io::loadRobotFile(std::string(CDCR_SOURCE_DIR) + "/examples/robots/dcm_cdcr.yaml");
   expectSameRobot(file, presets::dcmCdcr());
