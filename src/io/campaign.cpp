@@ -30,13 +30,6 @@ namespace cdcr::io {
 
 namespace campaign_detail {
 
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 double uniform01(std::uint64_t seed, std::uint64_t index, std::uint64_t stream) {
   const std::uint64_t h = splitmix64(splitmix64(splitmix64(seed) ^ index) ^ (stream * 0xD1B54A32D192ED03ULL));
   return (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53;  // the midpoints of 2^53 cells: never 0 or 1

@@ -10,6 +10,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "cdcr/splitmix.hpp"
+
 namespace cdcr::tuning {
 namespace {
 
@@ -242,13 +244,7 @@ CandidateOutcome evaluateCandidate(const TuningSpec& spec, const std::vector<dou
 
 unsigned islandSeed(unsigned seed, int island) {
   if (island <= 0) return seed;
-  auto mix = [](std::uint64_t x) {  // splitmix64's output function
-    x += 0x9E3779B97F4A7C15ULL;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-    return x ^ (x >> 31);
-  };
-  return static_cast<unsigned>(mix(mix(seed) ^ static_cast<std::uint64_t>(island)) >> 32);
+  return static_cast<unsigned>(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(island)) >> 32);
 }
 
 TuningResult tune(const TuningSpec& spec_in, const std::function<void(const GenerationRecord&, double)>& on_generation,

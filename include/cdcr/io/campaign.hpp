@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cdcr/io/provenance.hpp"
+#include "cdcr/splitmix.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "cdcr/simulation/metrics.hpp"
 
@@ -200,8 +201,8 @@ ResolvedInputs resolvedCampaignInputs(const std::string& path);
 void finishCampaignFolder(const std::string& dir, bool complete);
 
 namespace campaign_detail {
-/// splitmix64's output function of `x` (Steele, Lea and Flood 2014).
-std::uint64_t splitmix64(std::uint64_t x);
+/// splitmix64's output function of `x` (Steele, Lea and Flood 2014; cdcr/splitmix.hpp).
+using cdcr::splitmix64;
 /// A uniform number in (0, 1) from (seed, index, stream) alone: counter-based.
 double uniform01(std::uint64_t seed, std::uint64_t index, std::uint64_t stream);
 /// The standard normal quantile Phi^-1(p), 0 < p < 1 (Acklam's rational approximation,
