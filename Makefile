@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 MUTATE_BUILD ?= build-mutate
 # make fuzz: seconds per target (one after another); FUZZ_TARGETS: a subset.
 FUZZ_TIME    ?= 600
-FUZZ_TARGETS ?= robot scenario comparison tuning track csv set
+FUZZ_TARGETS ?= robot scenario comparison tuning track campaign csv set
 JOBS       ?= $(shell nproc)
 # ccache (when installed) shares compiled objects between checkouts at different paths.
 export CCACHE_BASEDIR ?= $(CURDIR)

@@ -1,4 +1,4 @@
-# Fuzz targets, one per loader: robot, scenario, comparison, tuning and tracking files, the
+# Fuzz targets, one per loader: robot, scenario, comparison, tuning, tracking and campaign files, the
 # CSV reader and --set assignments. Each is one LLVMFuzzerTestOneInput (fuzz_<target>.cpp).
 #
 # Two ways of building them:
@@ -12,13 +12,14 @@
 # In both, fuzz.replay.<target> gives every seed and every stored finding
 # (tests/fuzz_regressions/<target>/) to the harness once. Seeds: the examples, copied at
 # configure time into <build>/fuzz/seeds/<target>; dictionary: yaml.dict.
-set(CDCR_FUZZ_TARGETS robot scenario comparison tuning track csv set)
+set(CDCR_FUZZ_TARGETS robot scenario comparison tuning track campaign csv set)
 set(seeds_robot ${PROJECT_SOURCE_DIR}/examples/robots/*.yaml ${PROJECT_SOURCE_DIR}/examples/calibration/*.yaml
                 ${CMAKE_CURRENT_SOURCE_DIR}/seeds/robot/*.yaml)
 set(seeds_scenario ${PROJECT_SOURCE_DIR}/examples/paper/fig*.yaml ${CMAKE_CURRENT_SOURCE_DIR}/seeds/scenario/*.yaml)
 set(seeds_comparison ${PROJECT_SOURCE_DIR}/examples/paper/*compare*.yaml)
 set(seeds_tuning ${PROJECT_SOURCE_DIR}/examples/paper/tune_*.yaml)
 set(seeds_track ${PROJECT_SOURCE_DIR}/examples/paper/track_*.yaml)
+set(seeds_campaign ${PROJECT_SOURCE_DIR}/examples/campaigns/*.yaml)
 set(seeds_csv ${PROJECT_SOURCE_DIR}/examples/calibration/*.csv)
 set(seeds_set ${CMAKE_CURRENT_SOURCE_DIR}/seeds/set/*.txt)
 

@@ -19,14 +19,15 @@ namespace cdcr::fuzz {
 
 namespace fs = std::filesystem;
 
-/// A folder with copies of examples/paper, examples/robots and examples/calibration, made
+/// A folder with copies of examples/paper, examples/robots, examples/calibration and
+/// examples/campaigns, made
 /// once per process and removed at exit.
 inline const fs::path& workDir() {
   static const fs::path dir = [] {
     const fs::path d = fs::temp_directory_path() / ("cdcr_fuzz_" + std::to_string(::getpid()));
     fs::remove_all(d);
     fs::create_directories(d);
-    for (const char* sub : {"paper", "robots", "calibration"})
+    for (const char* sub : {"paper", "robots", "calibration", "campaigns"})
       fs::copy(fs::path(CDCR_SOURCE_DIR) / "examples" / sub, d / sub, fs::copy_options::recursive);
     std::atexit([] {
       std::error_code ec;
@@ -37,9 +38,9 @@ inline const fs::path& workDir() {
   return dir;
 }
 
-/// Writes the input as `name` inside workDir()/paper and returns its path.
-inline std::string writeInput(const uint8_t* data, size_t size, const char* name) {
-  const fs::path p = workDir() / "paper" / name;
+/// Writes the input as `name` inside workDir()/<folder> and returns its path.
+inline std::string writeInput(const uint8_t* data, size_t size, const char* name, const char* folder = "paper") {
+  const fs::path p = workDir() / folder / name;
   std::ofstream(p, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return p.string();
 }

@@ -308,6 +308,9 @@ CampaignSpec parseCampaignYaml(const std::string& text_in, const std::string& so
   spec.source = source;
   if (!root["base"]) ctx.fail(root, "base", "missing (the scenario file every point runs)");
   spec.base = resolvePath(base_dir, text(ctx, root["base"], "base"));
+  std::error_code same_ec;
+  if (cfs::equivalent(spec.base, source, same_ec))
+    ctx.fail(root["base"], "base", fmt::format("{} is this campaign file (the base is a scenario file)", quotedName(spec.base)));
   parseKeepAndSet(ctx, root, spec);
   std::string section;  // grid, random.vary or latin_hypercube.vary
   const std::vector<std::pair<YAML::Node, YAML::Node>> entries = parseDesign(ctx, root, spec, section);

@@ -144,6 +144,28 @@ TEST(Campaign, BadFilesNameTheKeyAndValue) {
   for (const auto& [yaml, message] : cases) EXPECT_NE(campaignError(yaml).find(message), std::string::npos) << yaml << campaignError(yaml);
 }
 
+TEST(Campaign, ABaseThatIsTheCampaignFileItselfIsRefusedOnce) {
+  // Named by its own name or by another spelling of the same path: one location, not the
+  // campaign's error quoted inside itself.
+  const std::string d = ::testing::TempDir() + "cdcr_campaign_self";
+  fs::remove_all(d);
+  fs::create_directories(d + "/sub");
+  for (const char* base : {"c.yaml", "./c.yaml", "sub/../c.yaml"}) {
+    const std::string path = d + "/c.yaml";
+    std::ofstream(path) << "base: " << base << "\ngrid:\n  duration: [0.1]\n";
+    try {
+      io::loadCampaignFile(path);
+      ADD_FAILURE() << base << ": accepted";
+    } catch (const InvalidParameter& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("c.yaml:1: base: "), std::string::npos) << m;
+      EXPECT_NE(m.find("is this campaign file"), std::string::npos) << m;
+      EXPECT_EQ(m.find("c.yaml:1: base: "), m.rfind("c.yaml:1: base: ")) << m;
+    }
+  }
+  fs::remove_all(d);
+}
+
 TEST(Campaign, PointsThatDoNotLoadNameThePointKeyAndValue) {
   const CampaignSpec unknown = parse("grid:\n  robot.modules[0].EI: [0.1, 0.2]\n");
   try {

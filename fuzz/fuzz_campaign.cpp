@@ -1,0 +1,20 @@
+// Campaign files: loadCampaignFile on any bytes written beside the example campaigns (so
+// that their bases, ../paper/*.yaml, resolve); an accepted file's first and last points,
+// and for a small campaign every point's scenario (checkCampaignPoints) and the header.
+#include <cstdint>
+
+#include "cdcr/io/campaign.hpp"
+#include "fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string path = cdcr::fuzz::writeInput(data, size, "campaign_input.yaml", "campaigns");
+  cdcr::fuzz::expectLoadOrReject([&] {
+    const cdcr::io::CampaignSpec spec = cdcr::io::loadCampaignFile(path);
+    const long n = cdcr::io::campaignSize(spec);
+    if (n < 1) __builtin_trap();  // the loader refuses an empty campaign
+    (void)cdcr::io::campaignPoint(spec, 0);
+    (void)cdcr::io::campaignPoint(spec, n - 1);
+    if (n <= 16) (void)cdcr::io::campaignHeader(spec, cdcr::io::checkCampaignPoints(spec));
+  });
+  return 0;
+}
