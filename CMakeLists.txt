@@ -70,6 +70,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/cdcr/ver
 # and fmt only.
 add_library(cdcr_core
   src/model/robot.cpp
+  src/model/cable_route.cpp
   src/model/data.cpp
   src/model/presets.cpp
   src/kinematics/kinematics.cpp

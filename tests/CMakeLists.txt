@@ -10,6 +10,7 @@ add_executable(cdcr_tests
   dynamics/paper_closed_forms_test.cpp
   models/pcc_test.cpp
   models/cosserat_test.cpp
+  models/cable_route_test.cpp
   models/strain_rod_test.cpp
   verification/verification_test.cpp
   plant/plant_test.cpp

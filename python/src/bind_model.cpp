@@ -37,6 +37,32 @@ void bindModel(py::module_& m) {
       .def_readwrite("torsional_stiffness", &Module::torsional_stiffness, CDCR_DOC_Module_torsional_stiffness)
       .def_readwrite("friction_coefficient", &Module::friction_coefficient,
                      "cosserat: Coulomb coefficient of every cable in the holes of this module's sheets (capstan friction) [-]; 0: none")
+      .def_property(
+          "routes",
+          [](const Module& mo) {
+            py::dict d;
+            for (const CableRoute& rt : mo.routes) {
+              Eigen::MatrixX2d holes(static_cast<Eigen::Index>(rt.holes.size()), 2);
+              for (std::size_t i = 0; i < rt.holes.size(); ++i) holes.row(static_cast<Eigen::Index>(i)) = rt.holes[i].transpose();
+              d[py::str(cableName(rt.cable))] = holes;
+            }
+            return d;
+          },
+          [](Module& mo, const py::dict& d) {
+            std::vector<CableRoute> routes;
+            for (const auto& [key, value] : d) {
+              const std::string name = py::str(key);
+              CableRoute rt;
+              rt.cable = cableIndexOf(name);
+              if (rt.cable < 0) throw InvalidParameter(fmt::format("routes: expected a cable name <module>_<1|2>, got '{}'", name));
+              const auto holes = value.cast<Eigen::MatrixX2d>();
+              for (Eigen::Index i = 0; i < holes.rows(); ++i) rt.holes.emplace_back(holes(i, 0), holes(i, 1));
+              routes.push_back(std::move(rt));
+            }
+            mo.routes = std::move(routes);
+          },
+          "cosserat: the holes of cables in this module's sheets, {cable name: (sheets.count x 2) array of [x, y]} in the "
+          "backbone's frame [m] (a copy: assign a new dict to change it); checked with the robot")
       .def("__repr__", &moduleRepr);
 
   // A list of modules that edits the robot in place: robot.modules[1].mass = 0.03.

@@ -59,7 +59,11 @@ void bindStatics(py::module_& m) {
           d[py::str(name)] = a;
         };
         column("tension", [](const SweepPoint& p) { return p.tension; });
-        for (int k = 0; k < nq; ++k) column("theta" + std::to_string(k + 1), [k](const SweepPoint& p) { return p.equilibrium.q[k]; });
+        // The module angles (pcc: the sum of each module's segment angles; cosserat: from the
+        // rod's frames, which has no q), and the cosserat model's twists, as static.csv has them.
+        for (int k = 0; k < nq; ++k) column("theta" + std::to_string(k + 1), [k](const SweepPoint& p) { return p.theta[k]; });
+        if (robot.model.type == ModelType::cosserat)
+          for (int k = 0; k < nq; ++k) column("twist" + std::to_string(k + 1), [k](const SweepPoint& p) { return p.twist[k]; });
         column("tip_x", [](const SweepPoint& p) { return p.tip.x(); });
         column("tip_y", [](const SweepPoint& p) { return p.tip.y(); });
         column("tip_z", [](const SweepPoint& p) { return p.tip.z(); });
@@ -74,8 +78,8 @@ void bindStatics(py::module_& m) {
       py::arg("robot"), py::arg("cables"), py::arg("tensions"), py::arg("options") = EquilibriumOptions{},
       CDCR_DOC_staticSweep
       "\n\ncables: 0-based cable indices (cable (k, j) is 2(k-1) + (j-1)); tensions [N]. Returns the columns of "
-      "`cdcr static`'s static.csv: tension [N], theta<k> [rad], tip_x/y/z [m], residual [N m], iterations, stable "
-      "(1/0), status (strings).");
+      "`cdcr static`'s static.csv: tension [N], theta<k> [rad] (module k's bending angle), twist<k> [rad] (cosserat), "
+      "tip_x/y/z [m], residual [N m], iterations, stable (1/0), status (strings).");
 }
 
 }  // namespace cdcr::python

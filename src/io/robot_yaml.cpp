@@ -44,7 +44,8 @@ const std::vector<std::string> kModuleKeys = {"length",
                                               "bending_stiffness_out",
                                               "torsional_stiffness",
                                               "backbone",
-                                              "friction_coefficient"};
+                                              "friction_coefficient",
+                                              "routes"};
 const std::vector<std::string> kBackboneKeys = {"width", "thickness", "youngs_modulus", "poisson_ratio", "shear_modulus"};
 const std::vector<std::string> kSheetKeys = {"count", "mass", "inertia_x", "inertia_y", "inertia_z", "positions"};
 
@@ -163,6 +164,33 @@ Module parseModule(const ModuleView& view) {
   m.bending_stiffness_out = strip ? strip->out_of_plane : view.optional("bending_stiffness_out").value_or(0.0);
   m.torsional_stiffness = strip ? strip->torsion : view.optional("torsional_stiffness").value_or(0.0);
   m.friction_coefficient = view.optional("friction_coefficient").value_or(0.0);
+  if (const YAML::Node rn = view.own["routes"]) {
+    // cable name -> one [x, y] per sheet [m]; which cables may pass, and the counts, are the
+    // robot's checks (Robot::validate)
+    const Ctx& ctx = view.ctx;
+    const std::string rp = view.own_path + ".routes";
+    if (!rn.IsMap())
+      ctx.fail(rn, rp, fmt::format("expected a mapping of cable names (1_1, 2_2, ...) to lists of holes [x, y] [m], got {}", describe(rn)));
+    for (const auto& kv : rn) {
+      const std::string name = detail::text(ctx, kv.first, rp);
+      CableRoute route;
+      route.cable = cableIndexOf(name);
+      if (route.cable < 0) ctx.fail(kv.first, rp, fmt::format("expected a cable name <module>_<1|2>, got {}", quotedName(name)));
+      const std::string hp = fmt::format("{}.{}", rp, name);
+      const YAML::Node holes = kv.second;
+      if (!holes.IsSequence())
+        ctx.fail(holes, hp, fmt::format("expected a list of holes [x, y] [m], one per sheet, got {}", describe(holes)));
+      for (std::size_t i = 0; i < holes.size(); ++i) {
+        const std::string ip = fmt::format("{}[{}]", hp, i);
+        if (!holes[i].IsSequence() || holes[i].size() != 2)
+          ctx.fail(holes[i], ip, fmt::format("expected [x, y] [m], got {}", describe(holes[i])));
+        route.holes.emplace_back(number(ctx, holes[i][0], ip + "[0]"), number(ctx, holes[i][1], ip + "[1]"));
+      }
+      for (const CableRoute& other : m.routes)
+        if (other.cable == route.cable) ctx.fail(kv.first, hp, "given twice");
+      m.routes.push_back(std::move(route));
+    }
+  }
   if (const auto sh = view.find("sheets")) {
     const Ctx& ctx = view.ctx;
     rejectUnknownKeys(ctx, sh->node, sh->path, kSheetKeys);
@@ -266,6 +294,8 @@ Robot robotFromYaml(const YAML::Node& node, const std::string& source, const std
   }
   const YAML::Node defaults = node["module_defaults"];
   if (defaults) rejectUnknownKeys(ctx, defaults, prefix + "module_defaults", kModuleKeys);
+  if (defaults && defaults["routes"])
+    ctx.fail(defaults["routes"], prefix + "module_defaults.routes", "routes name the holes of one module's sheets: give them per module");
   const YAML::Node mods = node["modules"];
   if (!mods) ctx.fail(node, prefix + "modules", "missing (a list of modules, base to tip)");
   if (!mods.IsSequence() || mods.size() == 0)
@@ -326,6 +356,15 @@ std::string robotToYaml(const Robot& robot) {
       if (m.sheets.inertia.z() != m.sheets.inertia.x() + m.sheets.inertia.y()) out += fmt::format(", inertia_z: {}", m.sheets.inertia.z());
       if (!m.sheets.positions.empty()) out += fmt::format(", positions: [{}]", fmt::join(m.sheets.positions, ", "));
       out += "}   # kg, kg m^2, m\n";
+    }
+    if (!m.routes.empty()) {
+      out += "    routes:                   # cosserat: the cables' holes in these sheets, [x, y] in m\n";
+      for (const CableRoute& rt : m.routes) {
+        std::vector<std::string> holes;
+        holes.reserve(rt.holes.size());
+        for (const Eigen::Vector2d& h : rt.holes) holes.push_back(fmt::format("[{}, {}]", h.x(), h.y()));
+        out += fmt::format("      {}: [{}]\n", cableName(rt.cable), fmt::join(holes, ", "));
+      }
     }
   }
   return out;

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <optional>
 #include <fstream>
-#include <sstream>
 
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/input_file.hpp"
@@ -28,12 +27,10 @@ const std::vector<std::string> kGainKeys = {"kp", "ki", "kd", "lambda", "mu"};
 
 int cableIndex(const Ctx& ctx, const YAML::Node& n, const std::string& path, int ncables) {
   const std::string s = text(ctx, n, path);
-  int k = 0, j = 0;
-  char sep = 0;
-  std::istringstream in(s);
-  if (!(in >> k >> sep >> j) || sep != '_' || !in.eof() || k < 1 || k > ncables / 2 || (j != 1 && j != 2))
+  const int c = cableIndexOf(s);
+  if (c < 0 || c >= ncables)
     ctx.fail(n, path, fmt::format("expected a cable name <module>_<1|2> between 1_1 and {}_2, got '{}'", ncables / 2, s));
-  return 2 * (k - 1) + (j - 1);
+  return c;
 }
 
 std::vector<TensionProfile> parseInput(const Ctx& ctx, const YAML::Node& n, const std::string& path, int ncables,

@@ -25,6 +25,19 @@ void requireNonNegative(const std::string& field, double v, const char* unit) {
 
 std::string cableName(int index) { return fmt::format("{}_{}", index / 2 + 1, index % 2 + 1); }
 
+int cableIndexOf(std::string_view name) {
+  const std::size_t sep = name.find('_');
+  if (sep == 0 || sep == std::string_view::npos || sep > 6 || name.size() != sep + 2) return -1;
+  long k = 0;
+  for (std::size_t i = 0; i < sep; ++i) {
+    if (name[i] < '0' || name[i] > '9') return -1;
+    k = 10 * k + (name[i] - '0');
+  }
+  const char j = name[sep + 1];
+  if (k < 1 || (j != '1' && j != '2')) return -1;
+  return static_cast<int>(2 * (k - 1) + (j - '1'));
+}
+
 void Robot::validate() const {
   if (modules.empty()) throw InvalidParameter("modules: a robot needs at least one module, got 0");
   limits::require("modules", static_cast<double>(modules.size()), limits::kModules, "the number of modules");
@@ -84,6 +97,37 @@ void Robot::validate() const {
     const double mu = modules[k].friction_coefficient;
     if (!std::isfinite(mu) || mu < 0 || mu > 10)
       fail(fmt::format("modules[{}].friction_coefficient", k), mu, "must be a number in [0, 10] [-]");
+  }
+  for (std::size_t k = 0; k < modules.size(); ++k) {
+    const Module& m = modules[k];
+    if (m.routes.empty()) continue;
+    const std::string p = fmt::format("modules[{}].routes", k);
+    if (model.type != ModelType::cosserat)
+      throw InvalidParameter(
+          fmt::format("{}: cable routes need model: {{type: cosserat}} (the cc and pcc models take every cable straight "
+                      "at +-cable_distance/2 of its module)",
+                      p));
+    if (m.sheets.count == 0)
+      throw InvalidParameter(fmt::format("{}: the holes are in the module's sheets, and it has none (sheets.count)", p));
+    for (std::size_t i = 0; i < m.routes.size(); ++i) {
+      const CableRoute& rt = m.routes[i];
+      const int ncab = 2 * static_cast<int>(modules.size());
+      if (rt.cable < 2 * static_cast<int>(k) || rt.cable >= ncab)
+        throw InvalidParameter(fmt::format("{}: cable {} does not pass through module {} (its cables are those of modules {}..{})", p,
+                                           rt.cable >= 0 ? cableName(rt.cable) : fmt::format("index {}", rt.cable), k + 1, k + 1,
+                                           modules.size()));
+      const std::string pc = fmt::format("{}.{}", p, cableName(rt.cable));
+      for (std::size_t j = 0; j < i; ++j)
+        if (m.routes[j].cable == rt.cable) throw InvalidParameter(fmt::format("{}: given twice", pc));
+      if (static_cast<int>(rt.holes.size()) != m.sheets.count)
+        throw InvalidParameter(
+            fmt::format("{}: expected {} holes (one per sheet, sheets.count), got {}", pc, m.sheets.count, rt.holes.size()));
+      for (std::size_t h = 0; h < rt.holes.size(); ++h)
+        for (int a = 0; a < 2; ++a) {
+          const double v = rt.holes[h][a];
+          if (!std::isfinite(v)) fail(fmt::format("{}[{}][{}]", pc, h, a), v, "must be finite [m]");
+        }
+    }
   }
   if (model.type == ModelType::cosserat) {
     if (model.nodes < 1 || model.nodes > 100000) fail("model.nodes", model.nodes, "must be an integer in 1..100000");

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cdcr/model/cable_route.hpp"
+
 namespace cdcr {
 
 namespace {
@@ -46,20 +48,20 @@ struct State {
   }
 };
 
-// One classical Runge-Kutta step of length h from y; the rates are evaluated at the grid
-// points row (the start), row + 1 (the half step) and row + 2 (the end).
+// One classical Runge-Kutta step of length h from y at arc length s on interval iv; the rates
+// are evaluated at the grid points row (the start), row + 1 (the half step) and row + 2 (the end).
 template <class Rates>
-void rk4Step(const Rates& rates, int module, State& y, double h, int row) {
-  const State k1 = rates(module, y, row);
+void rk4Step(const Rates& rates, int iv, double s, State& y, double h, int row) {
+  const State k1 = rates(iv, s, y, row);
   State y2 = y;
   y2 += k1.scaled(0.5 * h);
-  const State k2 = rates(module, y2, row + 1);
+  const State k2 = rates(iv, s + 0.5 * h, y2, row + 1);
   State y3 = y;
   y3 += k2.scaled(0.5 * h);
-  const State k3 = rates(module, y3, row + 1);
+  const State k3 = rates(iv, s + 0.5 * h, y3, row + 1);
   State y4 = y;
   y4 += k3.scaled(h);
-  const State k4 = rates(module, y4, row + 2);
+  const State k4 = rates(iv, s + h, y4, row + 2);
   State inc = k1;
   inc += k2.scaled(2.0);
   inc += k3.scaled(2.0);
@@ -116,19 +118,13 @@ CosseratRod::CosseratRod(const Robot& robot, std::vector<CosseratSection> sectio
     const Matrix3d Rp = rz(mk.plane_angle);
     K_.push_back(Rp * Vector3d(sec.bending_stiffness_out, mk.bending_stiffness, sec.torsional_stiffness).asDiagonal() * Rp.transpose());
     Kinv_.push_back(K_.back().inverse());
-    const Vector3d e = Rp.col(0);
-    offsets_.push_back(0.5 * mk.cable_distance * e);   // cable (k, 1)
-    offsets_.push_back(-0.5 * mk.cable_distance * e);  // cable (k, 2)
     friction_.push_back(mk.friction_coefficient);
     has_friction_ = has_friction_ || mk.friction_coefficient > 0;
     // The strip's mass spread along the module, the sheets at their arc positions.
     const SheetSpec& sh = mk.sheets;
     const double sheets_mass = sh.count * sh.mass;
     mu_.push_back((mk.mass - sheets_mass) / mk.length);
-    std::vector<double> at;
-    at.reserve(static_cast<std::size_t>(sh.count));
-    for (int i = 0; i < sh.count; ++i)
-      at.push_back(sh.positions.empty() ? mk.length * (i + 1) / sh.count : sh.positions[static_cast<std::size_t>(i)]);
+    const std::vector<double> at = sheetPositions(mk);
     double s = 0.0;
     std::size_t next = 0;
     while (s < mk.length) {
@@ -145,13 +141,74 @@ CosseratRod::CosseratRod(const Robot& robot, std::vector<CosseratSection> sectio
     }
     total_length_ += mk.length;
   }
+  // The routes: every hole is at a sheet, i.e. at an interval's end, so each cable's r(s) is
+  // linear on every interval (routeOn).
+  ncables_ = 2 * N;
+  for (int c = 0; c < ncables_; ++c) {
+    paths_.push_back(cablePath(robot_, c));
+    max_offset_.push_back(0.0);
+    for (const Vector3d& r : paths_.back().r) max_offset_.back() = std::max(max_offset_.back(), r.norm());
+  }
+}
+
+void CosseratRod::routeOn(int iv, std::vector<Vector3d>& r0, std::vector<Vector3d>& dr) const {
+  const Interval& in = intervals_[static_cast<std::size_t>(iv)];
+  const double mid = 0.5 * (in.s0 + in.s1);
+  for (int c = 2 * in.module; c < ncables_; ++c) {
+    const CablePath& path = paths_[static_cast<std::size_t>(c)];
+    const auto cs = static_cast<std::size_t>(c);
+    if (!path.routed) {
+      r0[cs] = path.r.front();
+      dr[cs].setZero();
+    } else {
+      dr[cs] = path.slope(mid);
+      r0[cs] = path.at(mid) - (mid - in.s0) * dr[cs];
+    }
+  }
+}
+
+Vector3d CosseratRod::curvatureAt(int k, const Vector3d& b, const Eigen::VectorXd& tau, const std::vector<Vector3d>& r,
+                                  const std::vector<Vector3d>& dr, const Vector3d* start) const {
+  const Vector3d e3 = Vector3d::UnitZ();
+  const Matrix3d& K = K_[static_cast<std::size_t>(k)];
+  Vector3d u;
+  if (start) {
+    u = *start;
+  } else {
+    u = b;
+    for (int c = 2 * k; c < ncables_; ++c) {
+      const Vector3d a0 = e3 + dr[static_cast<std::size_t>(c)];
+      u -= tau[c] * r[static_cast<std::size_t>(c)].cross(a0 / a0.norm());
+    }
+    u = Kinv_[static_cast<std::size_t>(k)] * u;
+  }
+  for (int it = 0; it < 30; ++it) {
+    Vector3d res = K * u - b;
+    Matrix3d J = K;
+    bool active = false;
+    for (int c = 2 * k; c < ncables_; ++c) {
+      if (tau[c] == 0.0) continue;
+      const Vector3d& rc = r[static_cast<std::size_t>(c)];
+      const Vector3d a = e3 + u.cross(rc) + dr[static_cast<std::size_t>(c)];
+      const double na = a.norm();
+      const Vector3d t = a / na;
+      res += tau[c] * rc.cross(t);
+      // d t / d u = -(I - t t^T) [r]x / |a|
+      J -= tau[c] * hat(rc) * (Matrix3d::Identity() - t * t.transpose()) * hat(rc) / na;
+      active = true;
+    }
+    const Vector3d du = active ? Vector3d(J.inverse() * res) : Vector3d(Kinv_[static_cast<std::size_t>(k)] * res);
+    u -= du;
+    if (du.norm() <= 1e-14 * (1.0 + u.norm())) break;
+  }
+  return u;
 }
 
 Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const Vector3d& n0, const Eigen::MatrixXd* previous,
                             CosseratStatics* out) const {
   const Vector3d e3 = Vector3d::UnitZ();
   const Vector3d& g = robot_.gravity;
-  const int ncables = static_cast<int>(offsets_.size());
+  const int ncables = ncables_;
   // The tension of cable c at grid point `row` (the half steps): without friction the pull F_c
   // all along; with it, the previous tension where that lies within the capstan band
   // [F e^-lambda, F e^lambda] (the cable sticks), else the band's nearer edge (it slips).
@@ -174,40 +231,24 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
   // The iteration starts from the last point's curvature (the first: the tendons' moment on
   // the straight rod); the result does not depend on the start beyond the iteration's tolerance.
   Vector3d u_last = Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  int k_last = -1;
-  const auto rates = [&](int k, const State& y, int row) {
+  int iv_last = -1;
+  std::vector<Vector3d> r(static_cast<std::size_t>(ncables));  // the routes' offsets at the current point
+  // every cable's route on the current interval: r(s) = r0 + (s - s0) dr (body frame) [m, -]
+  std::vector<Vector3d> r0(r.size()), dr(r.size()), dr_next(r.size()), scratch(r.size());
+  // The curvature at a state at arc length s of interval iv, with the tensions tau.
+  const auto curvature = [&](int iv, double s, const State& y) {
+    const Interval& in = intervals_[static_cast<std::size_t>(iv)];
+    const int k = in.module;
+    for (int c = 2 * k; c < ncables; ++c)
+      r[static_cast<std::size_t>(c)] = r0[static_cast<std::size_t>(c)] + (s - in.s0) * dr[static_cast<std::size_t>(c)];
+    u_last = curvatureAt(k, y.R.transpose() * y.m, tau, r, dr, iv == iv_last ? &u_last : nullptr);
+    iv_last = iv;
+    return u_last;
+  };
+  const auto rates = [&](int iv, double s, const State& y, int row) {
+    const int k = intervals_[static_cast<std::size_t>(iv)].module;
     tensions(k, y, row);
-    const Vector3d b = y.R.transpose() * y.m;
-    const Matrix3d& K = K_[static_cast<std::size_t>(k)];
-    Vector3d u;
-    if (k == k_last) {
-      u = u_last;
-    } else {
-      u = b;
-      for (int c = 2 * k; c < ncables; ++c) u -= tau[c] * offsets_[static_cast<std::size_t>(c)].cross(e3);
-      u = Kinv_[static_cast<std::size_t>(k)] * u;
-    }
-    for (int it = 0; it < 30; ++it) {
-      Vector3d res = K * u - b;
-      Matrix3d J = K;
-      bool active = false;
-      for (int c = 2 * k; c < ncables; ++c) {
-        if (tau[c] == 0.0) continue;
-        const Vector3d& r = offsets_[static_cast<std::size_t>(c)];
-        const Vector3d a = e3 + u.cross(r);
-        const double na = a.norm();
-        const Vector3d t = a / na;
-        res += tau[c] * r.cross(t);
-        // d t / d u = -(I - t t^T) [r]x / |a|
-        J -= tau[c] * hat(r) * (Matrix3d::Identity() - t * t.transpose()) * hat(r) / na;
-        active = true;
-      }
-      const Vector3d du = active ? Vector3d(J.inverse() * res) : Vector3d(Kinv_[static_cast<std::size_t>(k)] * res);
-      u -= du;
-      if (du.norm() <= 1e-14 * (1.0 + u.norm())) break;
-    }
-    u_last = u;
-    k_last = k;
+    const Vector3d u = curvature(iv, s, y);
     State d;
     d.p = y.R * e3;
     d.R = y.R * hat(u);
@@ -223,7 +264,7 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
       if (mu > 0)
         for (int c = 2 * k; c < ncables; ++c) {
           if (F[c] == 0.0) continue;
-          const Vector3d a = e3 + u.cross(offsets_[static_cast<std::size_t>(c)]);
+          const Vector3d a = e3 + u.cross(r[static_cast<std::size_t>(c)]) + dr[static_cast<std::size_t>(c)];
           d.lambda[c] = mu * u.cross(a).norm() / a.norm();
         }
     }
@@ -242,16 +283,36 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
     out->p.assign(1, y.p);
     out->R.assign(1, y.R);
   }
-  for (const Interval& iv : intervals_) {
+  for (std::size_t ivi = 0; ivi < intervals_.size(); ++ivi) {
+    const Interval& iv = intervals_[ivi];
+    routeOn(static_cast<int>(ivi), r0, dr);
     const double h = (iv.s1 - iv.s0) / iv.steps;
     for (int i = 0; i < iv.steps; ++i) {
-      rk4Step(rates, iv.module, y, h, row);
+      rk4Step(rates, static_cast<int>(ivi), iv.s0 + i * h, y, h, row);
       row += 2;
       if (out) {
         out->s.push_back(iv.s0 + (i + 1) * h);
         out->module.push_back(iv.module);
         out->p.push_back(y.p);
         out->R.push_back(y.R);
+      }
+    }
+    // At a hole where the route bends, the cable turns by the angle between its directions on
+    // the two sides (the same curvature: the kink of the route): the capstan's exponent grows
+    // by the module's mu times that angle.
+    if (has_friction_ && iv.weight_at_end > 0 && ivi + 1 < intervals_.size()) {
+      const Interval& next = intervals_[ivi + 1];
+      const double mu = friction_[static_cast<std::size_t>(iv.module)];
+      if (mu > 0) {
+        const Vector3d u = curvature(static_cast<int>(ivi), iv.s1, y);
+        routeOn(static_cast<int>(ivi) + 1, scratch, dr_next);
+        for (int c = 2 * next.module; c < ncables; ++c) {
+          const auto cs = static_cast<std::size_t>(c);
+          if (F[c] == 0.0 || dr[cs] == dr_next[cs]) continue;
+          const Vector3d base = e3 + u.cross(r[cs]);
+          const Vector3d before = (base + dr[cs]).normalized(), after = (base + dr_next[cs]).normalized();
+          y.lambda[c] += mu * std::atan2(before.cross(after).norm(), before.dot(after));
+        }
       }
     }
     // Past a sheet its weight is no longer distal.
@@ -266,9 +327,9 @@ Vector3d CosseratRod::shoot(const Vector3d& m0, const Eigen::VectorXd& F, const 
 
 CosseratStatics CosseratRod::solve(const Eigen::VectorXd& F, const Vector3d& tip_force, const Vector3d& tip_moment, const Vector3d& guess,
                                    const Eigen::MatrixXd* previous) const {
-  if (previous && (previous->rows() != tensionPoints() || previous->cols() != static_cast<Eigen::Index>(offsets_.size())))
+  if (previous && (previous->rows() != tensionPoints() || previous->cols() != ncables_))
     throw InvalidParameter(fmt::format("previous tension profile: expected {} x {} (points x cables), got {} x {}", tensionPoints(),
-                                       offsets_.size(), previous->rows(), previous->cols()));
+                                       ncables_, previous->rows(), previous->cols()));
   if (previous && !previous->allFinite()) throw InvalidParameter("previous tension profile: must be finite [N]");
   if (!has_friction_) previous = nullptr;  // without friction the history does not matter
   CosseratStatics st = solveFrom(F, tip_force, tip_moment, guess, previous);
@@ -301,7 +362,7 @@ CosseratStatics CosseratRod::solveFrom(const Eigen::VectorXd& F, const Vector3d&
   for (const Module& m : robot_.modules) mass += m.mass;
   const Vector3d n0 = tip_force + mass * robot_.gravity;
   double scale = std::max({1.0, tip_force.norm() * total_length_, tip_moment.norm(), mass * robot_.gravity.norm() * total_length_});
-  for (int c = 0; c < 2 * N; ++c) scale = std::max(scale, F[c] * offsets_[static_cast<std::size_t>(c)].norm());
+  for (int c = 0; c < 2 * N; ++c) scale = std::max(scale, F[c] * max_offset_[static_cast<std::size_t>(c)]);
   const double tol = options_.tolerance * scale;
 
   CosseratStatics st;

@@ -1,6 +1,8 @@
 // The strain rod: see include/cdcr/models/strain_rod.hpp and docs/models.md ("The strain rod").
 #include "cdcr/models/strain_rod.hpp"
 
+#include "cdcr/model/cable_route.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -274,6 +276,41 @@ StrainRodModel::StrainRodModel(const Robot& robot) : pcc_(robot) {
       cable_jacobian_(2 * k, 3 * j + 1) = -rx;
       cable_jacobian_(2 * k + 1, 3 * j) = -ry;
       cable_jacobian_(2 * k + 1, 3 * j + 1) = rx;
+    }
+  }
+  // A routed cable (model/cable_route.hpp): its length is the integral of |e3 + u x r + r'|, to
+  // first order in u the integral of |e3 + r'| + u . (r x t0), t0 = (e3 + r') / |e3 + r'|; with
+  // u = phi_j / h_j on segment j, dL/dphi_j = (1/h_j) * integral over the segment of r x t0, in
+  // the strip frame. r is linear and t0 constant between two holes: the midpoint rule is exact.
+  rest_lengths_ = pcc_.cableRestLengths();
+  for (int c = 0; c < 2 * N; ++c) {
+    const CablePath path = cablePath(robot, c);
+    if (!path.routed) continue;
+    std::vector<double> cuts = path.s;  // the holes and the segments' ends split the pieces
+    double a = 0.0;
+    for (int j = 0; j < pcc_.firstSegment(c / 2 + 1); ++j) {
+      a += pcc_.segments()[static_cast<std::size_t>(j)].length;
+      cuts.push_back(a);
+    }
+    cuts.push_back(0.0);
+    std::sort(cuts.begin(), cuts.end());
+    cable_jacobian_.row(c).setZero();
+    rest_lengths_[c] = 0.0;
+    int j = 0;
+    double seg_end = pcc_.segments()[0].length;
+    for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+      const double x0 = cuts[i], x1 = std::min(cuts[i + 1], path.end);
+      if (!(x1 > x0)) continue;
+      const double mid = 0.5 * (x0 + x1);
+      while (mid > seg_end && j + 1 < S) seg_end += pcc_.segments()[static_cast<std::size_t>(++j)].length;
+      const PccSegment& sg = pcc_.segments()[static_cast<std::size_t>(j)];
+      const Eigen::Vector3d a0 = Eigen::Vector3d::UnitZ() + path.slope(mid);
+      const Eigen::Vector3d m = (x1 - x0) * path.at(mid).cross(a0 / a0.norm());
+      const detail::PlaneSinCos sc = detail::planeSinCos(sg.plane_angle);
+      cable_jacobian_(c, 3 * j) += (sc.c * m.x() + sc.s * m.y()) / sg.length;  // Rz(-phi_j) m
+      cable_jacobian_(c, 3 * j + 1) += (-sc.s * m.x() + sc.c * m.y()) / sg.length;
+      cable_jacobian_(c, 3 * j + 2) += m.z() / sg.length;
+      rest_lengths_[c] += (x1 - x0) * a0.norm();
     }
   }
   module_map_ = Eigen::MatrixXd::Zero(N, 3 * S);

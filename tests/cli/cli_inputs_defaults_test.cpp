@@ -151,9 +151,12 @@ const NoDefault kTuningNoDefault = {{"", {"description"}}};
 // spelling of them); `sheets` describes sheets where there are some, and their positions are
 // evenly spaced unless listed. inertia_z is left out where it is the thin-plate rule's
 // I_x + I_y: a derived default, which written out would stay fixed when I_x or I_y changes.
-const NoDefault kRobotNoDefault = {{"", {"module_defaults", "uniform"}},
-                                   {"modules[]", {"plane_angle_deg", "youngs_modulus", "area_moment", "backbone", "sheets", "inertia_z"}},
-                                   {"modules[].sheets", {"positions", "inertia_z"}}};
+// `routes` (the cosserat model's cable routes) are written where a module has some; none is
+// every cable straight.
+const NoDefault kRobotNoDefault = {
+    {"", {"module_defaults", "uniform"}},
+    {"modules[]", {"plane_angle_deg", "youngs_modulus", "area_moment", "backbone", "sheets", "inertia_z", "routes"}},
+    {"modules[].sheets", {"positions", "inertia_z"}}};
 
 const Loader kLoadScenario = [](const std::string& f) { io::loadScenario(f); };
 const Loader kLoadTrack = [](const std::string& f) { io::loadTrackFile(f); };

@@ -28,6 +28,11 @@ void expectSameRobot(const Robot& a, const Robot& b) {
     EXPECT_EQ(x.bending_stiffness_out, y.bending_stiffness_out);
     EXPECT_EQ(x.torsional_stiffness, y.torsional_stiffness);
     EXPECT_EQ(x.friction_coefficient, y.friction_coefficient);
+    ASSERT_EQ(x.routes.size(), y.routes.size());
+    for (std::size_t i = 0; i < x.routes.size(); ++i) {
+      EXPECT_EQ(x.routes[i].cable, y.routes[i].cable);
+      EXPECT_EQ(x.routes[i].holes, y.routes[i].holes);
+    }
   }
   EXPECT_EQ(a.model.type, b.model.type);
   EXPECT_EQ(a.model.segments, b.model.segments);
@@ -117,12 +122,50 @@ TEST(RobotYaml, ModelAndSheetsAreReadWithTheirKeys) {
             std::string::npos);  // beyond the module's length
 }
 
+TEST(RobotYaml, CableRoutesAreReadCheckedAndWrittenBack) {
+  const std::string sheets = "    sheets: {count: 3, mass: 0.001, inertia_x: 1e-8, inertia_y: 2e-8}\n";
+  const std::string head =
+      std::string("model: {type: cosserat}\n") + kMinimal + "    bending_stiffness_out: 2.0\n    torsional_stiffness: 0.1\n" + sheets;
+  const Robot r = io::parseRobotYaml(head + "    routes:\n      1_2: [[-0.02, 0], [-0.015, 0.001], [-0.01, 0.002]]\n");
+  ASSERT_EQ(r.modules[0].routes.size(), 1u);
+  EXPECT_EQ(r.modules[0].routes[0].cable, 1);
+  EXPECT_EQ(r.modules[0].routes[0].holes[1], Eigen::Vector2d(-0.015, 0.001));
+  expectSameRobot(io::parseRobotYaml(io::robotToYaml(r)), r);
+  // A helix written out: shortest round-trip numbers, read back bit for bit.
+  Robot h = r;
+  for (int i = 0; i < 3; ++i)
+    h.modules[0].routes[0].holes[static_cast<std::size_t>(i)] = 0.017 * Eigen::Vector2d(std::cos(0.3 * i), std::sin(0.3 * i));
+  expectSameRobot(io::parseRobotYaml(io::robotToYaml(h)), h);
+  const auto err = [&](const std::string& routes) { return errorOf(head + "    routes:" + routes); };
+  EXPECT_NE(err(" [1, 2]\n").find("robot.yaml:14: modules[0].routes: expected a mapping of cable names"), std::string::npos)
+      << err(" [1, 2]\n");
+  EXPECT_NE(err("\n      cable1: [[0, 0]]\n").find("modules[0].routes: expected a cable name <module>_<1|2>, got cable1"),
+            std::string::npos);
+  EXPECT_NE(err("\n      1_3: [[0, 0]]\n").find("expected a cable name <module>_<1|2>, got 1_3"), std::string::npos);
+  EXPECT_NE(err("\n      1_1: [[0, 0], [0], [0, 0]]\n").find("modules[0].routes.1_1[1]: expected [x, y] [m], got a list"),
+            std::string::npos)
+      << err("\n      1_1: [[0, 0], [0], [0, 0]]\n");
+  EXPECT_NE(err("\n      1_1: [[0, 0], [0, x], [0, 0]]\n").find("modules[0].routes.1_1[1][1]"), std::string::npos);
+  EXPECT_NE(err("\n      1_1: [[0, 0]]\n").find("modules[0].routes.1_1: expected 3 holes (one per sheet, sheets.count), got 1"),
+            std::string::npos)
+      << err("\n      1_1: [[0, 0]]\n");
+  EXPECT_NE(err("\n      2_1: [[0, 0], [0, 0], [0, 0]]\n").find("cable 2_1 does not pass through module 1"), std::string::npos)
+      << err("\n      2_1: [[0, 0], [0, 0], [0, 0]]\n");
+  // Only the cosserat model follows routes; module_defaults cannot hold them.
+  EXPECT_NE(errorOf(std::string(kMinimal) + sheets + "    routes: {1_1: [[0, 0], [0, 0], [0, 0]]}\n")
+                .find("modules[0].routes: cable routes need model: {type: cosserat}"),
+            std::string::npos);
+  EXPECT_NE(errorOf("module_defaults: {routes: {1_1: [[0, 0]]}}\n" + head).find("module_defaults.routes: routes name the holes"),
+            std::string::npos)
+      << errorOf("module_defaults: {routes: {1_1: [[0, 0]]}}\n" + head);
+}
+
 TEST(RobotYaml, UnknownKeyIsAnErrorWithLineAndPath) {
   const std::string yaml = std::string(kMinimal) + "    lenght: 0.1\n";
   EXPECT_EQ(errorOf(yaml),
             "robot.yaml:10: modules[0].lenght: unknown key (expected one of: length, plane_angle, plane_angle_deg, mass, "
             "inertia_x, inertia_y, inertia_z, damping, bending_stiffness, youngs_modulus, area_moment, cable_distance, sheets, "
-            "bending_stiffness_out, torsional_stiffness, backbone, friction_coefficient)");
+            "bending_stiffness_out, torsional_stiffness, backbone, friction_coefficient, routes)");
   EXPECT_EQ(errorOf(std::string(kMinimal) + "colour: red\n"),
             "robot.yaml:10: colour: unknown key (expected one of: name, gravity, model, module_defaults, modules, uniform)");
 }

@@ -87,6 +87,49 @@ def test_the_cosserat_model_and_the_strips_stiffnesses_from_python():
         cdcr.make_plant(r)
 
 
+def test_a_static_sweep_reports_module_angles_on_every_model():
+    # pcc's coordinates are segment angles: theta<k> is module k's sum of them, as on cc.
+    cc = cdcr.preset("dcm-cdcr")
+    pcc = cc.copy()
+    pcc.model.type = cdcr.ModelType.pcc
+    pcc.model.segments = 4
+    ros = cc.copy()
+    ros.model.type = cdcr.ModelType.cosserat
+    sweeps = [cdcr.static_sweep(r, [0], [2.0, 4.0]) for r in (cc, pcc, ros)]
+    for s in sweeps[1:]:
+        assert np.allclose(s["theta1"], sweeps[0]["theta1"], rtol=2e-2)
+        assert np.allclose(s["theta2"], sweeps[0]["theta2"], atol=1e-3)
+    assert sweeps[0]["theta1"][1] > 0.03
+
+
+def test_cable_routes_from_python():
+    r = cdcr.preset("dcm-cdcr")
+    r.model.type = cdcr.ModelType.cosserat
+    n = r.modules[0].sheets.count
+    s = np.arange(1, n + 1) / n
+    converging = np.column_stack([0.023 - 0.010 * s, np.zeros(n)])  # cable 1_1 from 23 mm to 13 mm
+    r.modules[0].routes = {"1_1": converging}
+    assert list(r.modules[0].routes) == ["1_1"]
+    assert np.array_equal(r.modules[0].routes["1_1"], converging)
+    back = cdcr.parse_robot_yaml(r.to_yaml())
+    assert np.array_equal(back.modules[0].routes["1_1"], converging)
+    straight = cdcr.preset("dcm-cdcr")
+    straight.model.type = cdcr.ModelType.cosserat
+    routed = cdcr.static_sweep(r, [0], [5.0])
+    plain = cdcr.static_sweep(straight, [0], [5.0])
+    assert 0 < routed["theta1"][0] < plain["theta1"][0]  # closer to the backbone towards the tip: less moment
+    assert "twist1" in routed and "twist1" not in cdcr.static_sweep(cdcr.preset("dcm-cdcr"), [0], [5.0])
+    with pytest.raises(cdcr.InvalidParameter, match="expected a cable name"):
+        r.modules[0].routes = {"one": converging}
+    r.modules[0].routes = {"1_1": converging[:3]}
+    with pytest.raises(cdcr.InvalidParameter, match=r"routes.1_1: expected 15 holes"):
+        r.validate()
+    r.modules[0].routes = {"1_1": converging}
+    r.model.type = cdcr.ModelType.pcc
+    with pytest.raises(cdcr.InvalidParameter, match="cable routes need model"):
+        cdcr.make_plant(r)
+
+
 def test_a_closed_loop_runs_on_the_cosserat_model(source_dir):
     run = cdcr.simulate(os.path.join(source_dir, "examples", "paper", "fig15a_module1.yaml"),
                         overrides=["model.type=cosserat", "model.segments=2", "duration=0.02",

@@ -13,6 +13,7 @@
 #include "cdcr/eigen_abi.hpp"  // the Eigen configuration check (before any other Eigen header)
 #include <Eigen/Core>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cdcr/errors.hpp"
@@ -29,6 +30,16 @@ struct SheetSpec {
   /// Arc positions of the sheets from the module's base, ascending, in (0, length] [m].
   /// Empty: evenly spaced, s_i = i length / count, i = 1..count (the last at the module's tip).
   std::vector<double> positions;
+};
+
+/// A cable's holes in one module's sheets (the cosserat model's cable routes): the cable passes
+/// through the hole of every sheet of the module at an offset from the backbone. Straight,
+/// helical or converging routes are lists of offsets (model/cable_route.hpp).
+struct CableRoute {
+  int cable = 0;  ///< the cable (0-based, 2(k-1) + (j-1) for cable k_j), of this module or of a distal one [-]
+  /// (x, y) of the hole in every sheet of the module, base to tip, in the backbone's frame (the
+  /// base frame's x and y carried along the strip, as the plane angles are measured) [m]
+  std::vector<Eigen::Vector2d> holes;
 };
 
 /// One constant-curvature module: a bendable backbone with its movable mass and one
@@ -48,6 +59,10 @@ struct Module {
   double torsional_stiffness = 0.0;    ///< cosserat: G J about the tangent [N m^2]; 0: not given
   double friction_coefficient =
       0.0;  ///< cosserat: Coulomb coefficient of every cable in the holes of this module's sheets (capstan friction) [-]; 0: none
+  /// cosserat: the holes of cables in this module's sheets, for the cables that do not run
+  /// straight; a cable without a route here passes this module's sheets at its straight offset
+  /// (+-cable_distance/2 of its own module, in that module's plane). Needs sheets.count > 0.
+  std::vector<CableRoute> routes;
 };
 
 /// Which model of the robot's mechanics the simulation, statics and controllers use.
@@ -91,5 +106,9 @@ struct Robot {
 
 /// Name of cable `index` (0-based) as "<k>_<j>", k the 1-based module, j = 1 or 2.
 std::string cableName(int index);
+/// The 0-based index of the cable named "<k>_<j>" (k >= 1 a module's number, j = 1 or 2, in
+/// decimal digits), or -1 if the text is not such a name; whether the robot has that module is
+/// the caller's check.
+int cableIndexOf(std::string_view name);
 
 }  // namespace cdcr

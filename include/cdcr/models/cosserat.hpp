@@ -9,13 +9,17 @@
 // with point weights at the sheets (n jumps by -m_i g across s_i). The tendons are internal
 // to (n, m), so n(0) is the resultant of the external loads, known in advance; their tension
 // enters the constitutive law of the rod's own moment, m = R K u + sum_i (R r_i) x tau_i t_i(u),
-// t_i = R (e3 + u x r_i) / |e3 + u x r_i| the tendon's direction, solved for u at every point.
+// t_i = R (e3 + u x r_i + r_i') / |e3 + u x r_i + r_i'| the tendon's direction, solved for u at
+// every point; r_i(s) is the cable's route through the sheets' holes (model/cable_route.hpp),
+// linear between two sheets, so that r_i' jumps at a hole where the route bends: there the
+// cable pulls on the sheet, and u jumps.
 // The unknown m(0) (3 values) is found by shooting: Newton's method on m(L) = M_tip.
 #pragma once
 
 #include <Eigen/Core>
 #include <vector>
 
+#include "cdcr/model/cable_route.hpp"
 #include "cdcr/model/robot.hpp"
 
 namespace cdcr {
@@ -60,7 +64,7 @@ struct CosseratStatics {
 };
 
 /// The rod of a robot: its modules' lengths, planes, masses (strip and sheets), in-plane E I and
-/// cable offsets, and one CosseratSection per module.
+/// cable routes, and one CosseratSection per module.
 class CosseratRod {
  public:
   CosseratRod(const Robot& robot, std::vector<CosseratSection> sections, CosseratOptions options = {});
@@ -93,6 +97,15 @@ class CosseratRod {
     int steps;
     double weight_at_end;  // sheet mass at s1 [kg]
   };
+  // Every cable's route on interval iv: r(s) = r0 + (s - s0) dr (body frame) [m, -], for the
+  // cables that pass it (the others are left as they are).
+  void routeOn(int iv, std::vector<Eigen::Vector3d>& r0, std::vector<Eigen::Vector3d>& dr) const;
+  // The curvature u in module k where the rod's own moment in the body frame is b, the
+  // tensions tau and the cables at offsets r with slopes dr: Newton's method on
+  // K u + sum tau r x t(u) = b (t = (e3 + u x r + r') / |...|), from `start`, or without one
+  // from the tendons' moment on the straight rod.
+  Eigen::Vector3d curvatureAt(int k, const Eigen::Vector3d& b, const Eigen::VectorXd& tau, const std::vector<Eigen::Vector3d>& r,
+                              const std::vector<Eigen::Vector3d>& dr, const Eigen::Vector3d* start) const;
   CosseratStatics solveFrom(const Eigen::VectorXd& F, const Eigen::Vector3d& tip_force, const Eigen::Vector3d& tip_moment,
                             const Eigen::Vector3d& guess, const Eigen::MatrixXd* previous) const;
   // Integrates from the base with m(0) = m0; fills `out` (if not null) and returns m(L).
@@ -104,10 +117,11 @@ class CosseratRod {
   CosseratOptions options_;
   std::vector<Eigen::Matrix3d> K_, Kinv_;  // body-frame stiffness of every module
   std::vector<double> mu_;                 // strip mass per length of every module [kg/m]
-  std::vector<Eigen::Vector3d> offsets_;   // body-frame offset of every cable [m]
+  int ncables_ = 0;
+  std::vector<CablePath> paths_;    // every cable's route
+  std::vector<double> max_offset_;  // the largest |r| of every cable's route [m]
   std::vector<Interval> intervals_;
   double total_length_ = 0.0;
-  double tip_sheet_mass_ = 0.0;   // a sheet at the tip itself [kg]
   std::vector<double> friction_;  // friction coefficient of every module [-]
   bool has_friction_ = false;
   int total_steps_ = 0;

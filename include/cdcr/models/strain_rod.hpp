@@ -21,7 +21,10 @@
 // h_j |e3 + u_j x r| along segment j (Rucker & Webster 2011); the model keeps its first
 // order, h_j + (r x e3) . phi_j, which is exact for every bending (in and out of the plane)
 // and misses only the second-order lengthening of a tendon wound into a helix by the twist
-// psi (relative (psi r / h)^2 / 2). The cable map is then constant, as for cc and pcc.
+// psi (relative (psi r / h)^2 / 2). The cable map is then constant, as for cc and pcc. A
+// routed cable (offsets r(s) changing from sheet to sheet, model/cable_route.hpp) keeps the
+// same first order of h_j |e3 + u_j x r + r'|: its map has a torsion entry where the route
+// winds about the backbone.
 //
 // Derivatives are exact: the kinematics is evaluated on second-order jets (value, first and
 // second derivative along one direction of q), which give the Jacobians (one direction per
@@ -60,7 +63,7 @@ class StrainRodModel {
   /// dL/dq: 2N x 3S, constant [m/rad].
   const Eigen::MatrixXd& cableJacobian() const { return cable_jacobian_; }
   /// Cable lengths at the straight pose, 2N [m].
-  const Eigen::VectorXd& cableRestLengths() const { return pcc_.cableRestLengths(); }
+  const Eigen::VectorXd& cableRestLengths() const { return rest_lengths_; }
   /// theta_k = sum of module k's in-plane angles theta_j: N x 3S, 0/1 entries.
   const Eigen::MatrixXd& moduleMap() const { return module_map_; }
   const Eigen::Vector3d& gravity() const { return pcc_.gravity(); }
@@ -69,6 +72,7 @@ class StrainRodModel {
   PccModel pcc_;
   Eigen::VectorXd stiffness_, damping_;
   Eigen::MatrixXd cable_jacobian_, module_map_;
+  Eigen::VectorXd rest_lengths_;
 };
 
 struct StrainRodScratch;  // the jets' chains and buffers (src/models/strain_rod.cpp)
