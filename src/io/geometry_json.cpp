@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cdcr/io/provenance.hpp"
+#include "cdcr/model/cable_route.hpp"
 #include "cdcr/plant/plant.hpp"
 
 namespace cdcr::io {
@@ -60,19 +61,21 @@ DrawingLayout drawingLayout(const Robot& robot, int sheets_per_module) {
   }
   d.base = sheetAt(0, 0);
   d.backbone_radius = kBackboneRadiusPerCableDistance * d_max;
-  for (int k = 0; k < robot.nq(); ++k) {
-    const Module& m = robot.modules[k];
-    const Eigen::Vector3d dir(std::cos(m.plane_angle), std::sin(m.plane_angle), 0.0);
+  // Every cable at its route's offset at each drawn sheet (model/cable_route.hpp: the straight
+  // +-d/2 unless the robot routes it; the drawn sheets need not be the robot's).
+  for (int k = 0; k < robot.nq(); ++k)
     for (int j = 0; j < 2; ++j) {
       CableDrawing c;
       c.name = cableName(2 * k + j);
-      const Eigen::Vector3d offset = (j == 0 ? 0.5 : -0.5) * m.cable_distance * dir;
-      c.holes.push_back({0, offset});  // the base plate
-      for (int mod = 0; mod <= k; ++mod)
-        for (int i = 1; i <= S; ++i) c.holes.push_back({first[mod] + i, offset});
+      const CablePath path = cablePath(robot, 2 * k + j);
+      c.holes.push_back({0, path.at(0.0)});  // the base plate
+      double base = 0.0;
+      for (int mod = 0; mod <= k; ++mod) {
+        for (int i = 1; i <= S; ++i) c.holes.push_back({first[mod] + i, path.at(base + d.nodes[first[mod] + i].s)});
+        base += robot.modules[mod].length;
+      }
       d.cables.push_back(std::move(c));
     }
-  }
   return d;
 }
 

@@ -98,6 +98,26 @@ TEST(DrawingLayout, CableHolesLieOnTheModelsCables) {
   }
 }
 
+TEST(DrawingLayout, RoutedCablesAreDrawnThroughTheirHoles) {
+  // A converging route on module 1's cable 1_1: drawn at the robot's own 15 sheets, every hole
+  // is the route's; the base plate takes the first hole's offset; the unrouted cables keep +-d/2.
+  Robot robot = presets::dcmCdcr();
+  robot.model.type = ModelType::cosserat;
+  CableRoute rt;
+  rt.cable = 0;
+  for (int i = 1; i <= 15; ++i) rt.holes.emplace_back(0.023 - 0.01 * i / 15.0, 0.001 * i);
+  robot.modules[0].routes = {rt};
+  const io::DrawingLayout d = io::drawingLayout(robot, 15);
+  const auto& holes = d.cables[0].holes;
+  ASSERT_EQ(holes.size(), 16u);
+  EXPECT_EQ(holes[0].offset, Eigen::Vector3d(rt.holes[0].x(), rt.holes[0].y(), 0.0));
+  for (int i = 1; i <= 15; ++i) {
+    const Eigen::Vector2d& h = rt.holes[static_cast<std::size_t>(i - 1)];
+    EXPECT_NEAR((holes[static_cast<std::size_t>(i)].offset - Eigen::Vector3d(h.x(), h.y(), 0.0)).norm(), 0.0, 1e-17) << i;
+  }
+  for (const auto& hole : d.cables[1].holes) EXPECT_EQ(hole.offset, Eigen::Vector3d(-0.023, 0, 0));
+}
+
 TEST(GeometryJson, WritesTheRobotExactlyAndTheLayout) {
   Robot robot = presets::byName("dcm-cdcr");
   robot.modules[1].mass = 0.0312345678901234;
