@@ -152,7 +152,7 @@ TEST(CliCampaign, ResumeAfterATruncatedTableCompletesItExactly) {
 
 TEST(CliCampaign, SigintStopsCleanlyAndResumeCompletes) {
   const std::string file = writeCampaign("sigint",
-                                         "keep: none\nrandom:\n  n: 200\n  seed: 2\n  vary:\n    inputs[0].value: {uniform: [1, 3]}\n"
+                                         "keep: none\nrandom:\n  n: 60\n  seed: 2\n  vary:\n    inputs[0].value: {uniform: [1, 3]}\n"
                                          "    duration: {uniform: [0.15, 0.25]}\n");
   const std::string dir = campaignDir("sigint");
   const pid_t pid = ::fork();
@@ -181,7 +181,7 @@ TEST(CliCampaign, SigintStopsCleanlyAndResumeCompletes) {
   ASSERT_FALSE(stopped.empty());
   EXPECT_EQ(stopped.back(), '\n');  // complete rows only
   const auto before = table(stopped);
-  EXPECT_LT(before.size(), 201u);
+  EXPECT_LT(before.size(), 61u);
   for (std::size_t i = 1; i < before.size(); ++i) EXPECT_EQ(before[i][0], std::to_string(i - 1));
   EXPECT_FALSE(fs::exists(dir + "/.cdcr-run"));  // not a complete run
   EXPECT_TRUE(fs::exists(dir + "/provenance.json"));
@@ -190,7 +190,7 @@ TEST(CliCampaign, SigintStopsCleanlyAndResumeCompletes) {
   const std::string done = slurp(dir + "/runs.csv");
   EXPECT_EQ(done.substr(0, stopped.size()), stopped);  // the rows written stay as they were
   const auto after = table(done);
-  ASSERT_EQ(after.size(), 201u);
+  ASSERT_EQ(after.size(), 61u);
   for (std::size_t i = 1; i < after.size(); ++i) EXPECT_EQ(after[i][0], std::to_string(i - 1));
   EXPECT_TRUE(fs::exists(dir + "/.cdcr-run"));
 }

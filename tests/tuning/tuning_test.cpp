@@ -141,8 +141,10 @@ TEST(Tuning, ALogScaleParameterIsSearchedOnItsLogarithmAndReportedInItsOwnUnits)
 // islands (the file's seed), the others have seeds of their own; the result is the lowest
 // island's, reproducible for a seed and k whatever the thread count.
 TEST(Tuning, IslandsKeepTheBestOfIndependentRunsReproducibly) {
-  io::TuningFile f =
-      io::loadTuningFile(writeTuningFile("islands", "algorithm: {name: pso, population: 6}\nbudget: {generations: 2}\nseed: 5\n"));
+  // PID (no fractional filter: the cheapest loop to simulate) and a small budget: the islands'
+  // bookkeeping does not depend on the controller.
+  io::TuningFile f = io::loadTuningFile(
+      writeTuningFile("islands", "algorithm: {name: pso, population: 6}\nbudget: {generations: 2}\nseed: 5\n", "controller.preset=PID"));
   f.spec.threads = 2;
   const TuningResult one = tune(f.spec);
   ASSERT_EQ(one.islands.size(), 1u);
