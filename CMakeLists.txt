@@ -213,7 +213,7 @@ target_link_libraries(cdcr_cli PRIVATE cdcr_core cdcr_io CLI11::CLI11 nlohmann_j
 # `cdcr tune` runs cdcr-tune next to it: only that executable loads pagmo2 and TBB (whose
 # start-up costs every other command tens of milliseconds and tens of MiB).
 add_executable(cdcr_tune_cli apps/cdcr/tune_main.cpp apps/cdcr/app.cpp apps/cdcr/cli_util.cpp apps/cdcr/signals.cpp
-  apps/cdcr/cmd_tune.cpp)
+  apps/cdcr/cmd_tune.cpp apps/cdcr/cmd_campaign.cpp)
 set_target_properties(cdcr_tune_cli PROPERTIES OUTPUT_NAME cdcr-tune)
 target_link_libraries(cdcr_tune_cli PRIVATE cdcr_tuning CLI11::CLI11)
 add_dependencies(cdcr_cli cdcr_tune_cli)

@@ -1,10 +1,12 @@
 #include "cli_util.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <charconv>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <cmath>
 #include <vector>
 
@@ -12,6 +14,8 @@
 #include "cdcr/io/number.hpp"
 #include "cdcr/io/robot_yaml.hpp"
 #include "cdcr/model/presets.hpp"
+#include "commands.hpp"
+#include "signals.hpp"
 
 namespace cdcr::cli {
 
@@ -112,5 +116,22 @@ void useBuildTreePythonPackage() {
   }
 #endif
 }
+
+int runTuner(const std::string& command, std::vector<std::string> args) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path tuner = fs::read_symlink("/proc/self/exe", ec).parent_path() / "cdcr-tune";
+  std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  holdStopSignalsForExec();  // a Ctrl-C from here on reaches cdcr-tune's handler
+  if (!ec) ::execv(tuner.c_str(), argv.data());
+  releaseStopSignals();
+  std::cerr << fmt::format("cdcr: {}: cannot run {} (it is installed next to cdcr)\n", command, tuner.string());
+  return static_cast<int>(kFailure);
+}
+
 
 }  // namespace cdcr::cli

@@ -31,7 +31,15 @@ std::string elapsedText(double s) {
   return t >= 3600 ? fmt::format("{}h{:02}m", t / 3600, t / 60 % 60) : fmt::format("{}m{:02}s", t / 60, t % 60);
 }
 
-int runCampaignCommand(const CampaignCliOptions& o) {
+int runCampaignCommand(const CampaignCliOptions& o, const std::string& program) {
+  // A campaign of tuning files runs in cdcr-tune, the one executable with the tuning component
+  // (pagmo2, TBB), as `cdcr tune` does; it has this command too.
+  if (!io::campaignTuningEnabled() && io::campaignCommandOf(o.file) == io::CampaignCommand::Tune) {
+    std::vector<std::string> args = {program, "campaign", o.file, "--out", o.out};
+    if (o.threads > 0) args.insert(args.end(), {"--threads", std::to_string(o.threads)});
+    if (o.resume) args.emplace_back("--resume");
+    return runTuner("campaign", std::move(args));
+  }
   io::CampaignSpec spec;
   try {
     spec = io::loadCampaignFile(o.file);
@@ -86,12 +94,13 @@ int runCampaignCommand(const CampaignCliOptions& o) {
 
 Command addCampaignCommand(CLI::App& app) {
   auto o = std::make_shared<CampaignCliOptions>();
-  CLI::App* sub = app.add_subcommand("campaign", "Run a parameter sweep or Monte-Carlo campaign over a scenario file; write runs.csv");
+  CLI::App* sub = app.add_subcommand(
+      "campaign", "Run a parameter sweep or Monte-Carlo campaign over a scenario, comparison, tracking or tuning file; write runs.csv");
   sub->add_option("campaign", o->file, "Campaign file (YAML, see docs/campaigns.md)")->required();
   sub->add_option("--out", o->out, "Output folder (created if missing; must be empty unless --resume)")->required();
   sub->add_option("--threads", o->threads, "Worker threads (default: the hardware threads)")->check(wholeNumberAtLeast(1));
   sub->add_flag("--resume", o->resume, "Complete the campaign already in --out: run only the points runs.csv lacks");
-  return {sub, [o] { return runCampaignCommand(*o); }};
+  return {sub, [o, &app] { return runCampaignCommand(*o, app.get_name()); }};
 }
 
 }  // namespace cdcr::cli

@@ -20,31 +20,20 @@ namespace {
 
 struct CompareOptions {
   std::string file, out;
+  std::vector<std::string> sets;
 };
 
 int runCompare(const CompareOptions& o) {
   ComparisonStudy study;
   try {
-    study = io::loadComparisonFile(o.file);
-    io::currentRun().inputs = io::resolvedComparisonInputs(o.file);
+    study = io::loadComparisonFile(o.file, o.sets);
+    io::currentRun().inputs = io::resolvedComparisonInputs(o.file, o.sets);
   } catch (const InvalidParameter& e) {
     throw UsageError(e.what());
   }
   io::OutputDir out("--out", o.out);  // checked and prepared before the runs
   const std::vector<ComparisonRow> rows = runComparison(study, &stopRequested());
-  std::vector<std::pair<std::string, std::string>> files;
-  for (const ComparisonRow& r : rows) {  // every run's time series, for plots
-    const std::string dir = fmt::format("runs/{}/{}", r.controller, r.scenario);
-    const Table series = closedLoopSeries(r.setup, r.run);
-    const RunSummary s = summarize(r.setup, series);
-    files.push_back({dir + "/timeseries.csv", io::formatCsv(series)});
-    files.push_back({dir + "/geometry.json", io::geometryJson(r.setup.plant.robot)});
-    files.push_back({dir + "/summary.json", io::simulationSummaryJson(r.setup, r.run, s)});
-  }
-  files.push_back({"comparison.csv", io::comparisonCsv(rows)});
-  files.push_back({"comparison.md", io::comparisonMarkdown(study, rows)});
-  files.push_back({"comparison.json", io::comparisonJson(study, rows)});
-  out.commit(files);
+  out.commit(io::comparisonFiles(study, rows));
   std::cout << io::comparisonMarkdown(study, rows);
   const std::size_t planned = study.cases.size();
   if (stopRequested()) {
@@ -70,6 +59,7 @@ Command addCompareCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("compare", "Run several controllers on closed-loop scenarios; write a table of metrics");
   sub->add_option("file", o->file, "Comparison file (YAML, see docs/scenario-file.md)")->required();
   sub->add_option("--out", o->out, "Output folder: comparison.csv/.md/.json and runs/")->required();
+  sub->add_option("--set", o->sets, "Override a key of the comparison file: key.path=value (YAML value); repeatable");
   return {sub, [o] { return runCompare(*o); }};
 }
 

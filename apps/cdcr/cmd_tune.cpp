@@ -73,16 +73,7 @@ int runTune(const TuneOptions& o) {
                              stopSignalName().empty() ? "a signal" : stopSignalName());
     return kFailure;
   }
-  std::vector<std::pair<std::string, std::string>> files;
-  files.push_back({"best.json", io::tuningBestJson(file, result)});
-  files.push_back({"run.json", io::tuningRunJson(file, result, threads)});
-  files.push_back({"history.csv", io::tuningHistoryCsv(result)});
-  if (spec.algorithm.kind == tuning::Algorithm::Nsga2) files.push_back({"pareto.csv", io::tuningParetoCsv(file, result)});
-  const ControllerSpec tuned = tuning::withParameters(spec.scenarios[0].scenario.controller, spec.parameters, result.run.best_x);
-  for (std::size_t i = 0; i < spec.scenarios.size(); ++i)
-    files.push_back({fmt::format("tuned/{}.yaml", spec.scenarios[i].name), io::tunedScenarioYaml(file, i, tuned)});
-  files.push_back({"tuned_compare.yaml", io::tunedComparisonYaml(file, tuned)});
-  out.commit(files);
+  out.commit(io::tuningFiles(file, result, threads));
   if (result.run.stopped_by == tuning::StopReason::Interrupted)
     std::cerr << fmt::format("cdcr tune: stopped by {} after {} generations; the best so far is in {}\n",
                              stopSignalName().empty() ? "a signal" : stopSignalName(), result.run.generations, o.out);

@@ -22,6 +22,9 @@ Command addCalibrateCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addTuneCommand(CLI::App& app);   // in cdcr-tune (tune_main.cpp)
 Command addTuneLauncher(CLI::App& app);  // in cdcr: `cdcr tune` runs cdcr-tune
+/// In cdcr: replaces this process by cdcr-tune (next to it) with `args` (argv[0] first); returns
+/// only when that fails (exit 1, saying so for `command`).
+int runTuner(const std::string& command, std::vector<std::string> args);
 inline constexpr const char* kTuneDescription = "Tune controller gains by PSO, CMA-ES, DE or NSGA-II (pagmo2) on closed-loop scenarios";
 Command addPlotCommand(CLI::App& app);
 Command addTrackCommand(CLI::App& app);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cdcr/io/tuning_yaml.hpp"
 #include "cdcr/version.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -23,7 +24,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("cdcr ") + cdcr::kVersion);
     app.option_defaults()->disable_flag_override();  // a flag takes no value: --json=3 is an error
-    const std::vector<Command> commands = {addTuneCommand(app)};
+    cdcr::io::enableTuningCampaigns();  // `cdcr campaign` of tuning files runs here
+    const std::vector<Command> commands = {addTuneCommand(app), addCampaignCommand(app)};
     return runApp(app, commands, argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cdcr: internal error: %s\n", e.what());

@@ -1,6 +1,9 @@
 // Campaigns: the file loader, the point generator and the in-process runner (docs/campaigns.md).
 #include "cdcr/io/campaign.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -17,16 +20,28 @@
 #include <set>
 #include <thread>
 
+#include "cdcr/io/comparison.hpp"
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/geometry_json.hpp"
 #include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/results.hpp"
 #include "cdcr/io/robot_yaml.hpp"
 #include "cdcr/io/status.hpp"
+#include "cdcr/io/track_file.hpp"
 #include "cdcr/simulation/metrics.hpp"
 #include "yaml_util.hpp"
 
 namespace cdcr::io {
+
+const char* toString(CampaignCommand command) {
+  switch (command) {
+    case CampaignCommand::Simulate: return "simulate";
+    case CampaignCommand::Compare: return "compare";
+    case CampaignCommand::Track: return "track";
+    case CampaignCommand::Tune: return "tune";
+  }
+  return "?";
+}
 
 namespace campaign_detail {
 
@@ -85,7 +100,29 @@ namespace cfs = std::filesystem;
 using campaign_detail::normalQuantile;
 using campaign_detail::uniform01;
 
-const std::vector<std::string> kCampaignKeys = {"base", "keep", "set", "grid", "random", "latin_hypercube"};
+const std::vector<std::string> kCampaignKeys = {"command", "base", "keep", "set", "grid", "random", "latin_hypercube"};
+
+/// What the base of a campaign of `command` is.
+const char* baseKind(CampaignCommand command) {
+  switch (command) {
+    case CampaignCommand::Simulate: return "scenario file";
+    case CampaignCommand::Compare: return "comparison file";
+    case CampaignCommand::Track: return "tracking file";
+    case CampaignCommand::Tune: return "tuning file";
+  }
+  return "?";
+}
+
+/// The file under inputs/base/ that the base is resolved to.
+const char* baseStem(CampaignCommand command) {
+  switch (command) {
+    case CampaignCommand::Simulate: return "scenario";
+    case CampaignCommand::Compare: return "comparison";
+    case CampaignCommand::Track: return "track";
+    case CampaignCommand::Tune: return "tuning";
+  }
+  return "?";
+}
 constexpr long kMaxPoints = 10000000;  // 1e7 points: beyond any study on local cores; the strata of a Latin hypercube stay in memory
 
 /// The YAML text of a grid value, as --set reads it back (a quoted scalar stays text).
@@ -192,7 +229,7 @@ CampaignDistribution parseDistribution(const Ctx& ctx, const YAML::Node& n, cons
 /// The base file's tree as the points see it before their own values: robot written out
 /// when needed, then `set`.
 YAML::Node baseTree(const CampaignSpec& spec) {
-  YAML::Node root = loadDocument(readTextFile(spec.base, "scenario file"), spec.base, "scenario file");
+  YAML::Node root = loadDocument(readTextFile(spec.base, baseKind(spec.command)), spec.base, baseKind(spec.command));
   if (!spec.robot_override.empty()) applyOverride(root, spec.robot_override);
   for (const std::string& s : spec.set) applyOverride(root, s);
   return root;
@@ -203,6 +240,56 @@ std::vector<std::string> fixedOverrides(const CampaignSpec& spec) {
   std::vector<std::string> out;
   if (!spec.robot_override.empty()) out.push_back(spec.robot_override);
   out.insert(out.end(), spec.set.begin(), spec.set.end());
+  return out;
+}
+
+CampaignTuning& tuningHooks() {
+  static CampaignTuning hooks;
+  return hooks;
+}
+
+const CampaignTuning& tuningPart() {
+  const CampaignTuning& t = tuningHooks();
+  if (!t.parameters || !t.run || !t.inputs)
+    throw InvalidParameter(
+        "command: tune needs the tuning component (cdcr::tuning), which this program does not have: run it with cdcr campaign "
+        "(or call cdcr::io::enableTuningCampaigns() first)");
+  return t;
+}
+
+/// `overrides` with what every point of the command gets last: a tuning point runs on one
+/// thread (its result does not depend on it; the campaign's pool runs the points in parallel).
+std::vector<std::string> withPointSettings(const CampaignSpec& spec, std::vector<std::string> overrides) {
+  if (spec.command == CampaignCommand::Tune) overrides.emplace_back("threads=1");
+  return overrides;
+}
+
+/// What a point's base decides of the table: its modules, whether it is a closed loop, and
+/// its cells (compare) or tuned parameters (tune).
+struct PointShape {
+  int modules = 0;
+  bool closed_loop = false;
+  std::vector<std::string> labels;
+};
+
+/// The base with `overrides` (withPointSettings applied), loaded as its command's file.
+PointShape loadPointBase(const CampaignSpec& spec, const std::vector<std::string>& overrides) {
+  PointShape out;
+  switch (spec.command) {
+    case CampaignCommand::Simulate: {
+      const ScenarioFile f = loadScenario(spec.base, overrides);
+      out.modules = f.plant.robot.nq();
+      out.closed_loop = f.closed_loop.has_value();
+      break;
+    }
+    case CampaignCommand::Compare: {
+      const ComparisonStudy study = loadComparisonFile(spec.base, overrides);
+      for (const ComparisonCase& c : study.cases) out.labels.push_back(c.controller + "/" + c.scenario.plant.name);
+      break;
+    }
+    case CampaignCommand::Track: out.modules = loadTrackFile(spec.base, overrides).scenario.plant.robot.nq(); break;
+    case CampaignCommand::Tune: out.labels = tuningPart().parameters(spec.base, overrides); break;
+  }
   return out;
 }
 
@@ -306,21 +393,40 @@ CampaignSpec parseCampaignYaml(const std::string& text_in, const std::string& so
   rejectUnknownKeys(ctx, root, "", kCampaignKeys);
   CampaignSpec spec;
   spec.source = source;
-  if (!root["base"]) ctx.fail(root, "base", "missing (the scenario file every point runs)");
+  if (const YAML::Node c = root["command"]) {
+    const std::string command = text(ctx, c, "command");
+    if (command == "simulate")
+      spec.command = CampaignCommand::Simulate;
+    else if (command == "compare")
+      spec.command = CampaignCommand::Compare;
+    else if (command == "track")
+      spec.command = CampaignCommand::Track;
+    else if (command == "tune")
+      spec.command = CampaignCommand::Tune;
+    else
+      ctx.fail(c, "command", fmt::format("expected simulate, compare, track or tune, got {}", quotedName(command)));
+    if (spec.command == CampaignCommand::Tune && !campaignTuningEnabled())
+      ctx.fail(c, "command",
+               "tune needs the tuning component (cdcr::tuning), which this program does not have: run it with cdcr campaign "
+               "(or call cdcr::io::enableTuningCampaigns() first)");
+  }
+  const char* kind = baseKind(spec.command);
+  if (!root["base"]) ctx.fail(root, "base", fmt::format("missing (the {} every point runs)", kind));
   spec.base = resolvePath(base_dir, text(ctx, root["base"], "base"));
   std::error_code same_ec;
   if (cfs::equivalent(spec.base, source, same_ec))
-    ctx.fail(root["base"], "base", fmt::format("{} is this campaign file (the base is a scenario file)", quotedName(spec.base)));
+    ctx.fail(root["base"], "base", fmt::format("{} is this campaign file (the base is a {})", quotedName(spec.base), kind));
   parseKeepAndSet(ctx, root, spec);
   std::string section;  // grid, random.vary or latin_hypercube.vary
   const std::vector<std::pair<YAML::Node, YAML::Node>> entries = parseDesign(ctx, root, spec, section);
   bool robot_keys = false;
   for (const CampaignKey& k : spec.keys) robot_keys = robot_keys || underRobot(k.path);
   for (const std::string& s : spec.set) robot_keys = robot_keys || underRobot(s.substr(0, s.find('=')));
-  if (robot_keys) {
+  if (robot_keys && (spec.command == CampaignCommand::Simulate || spec.command == CampaignCommand::Track)) {
     // A preset name or a robot file has no keys to set: the points get the robot written out.
+    // (Comparison and tuning files hold no robot: such a key is not one of theirs.)
     try {
-      const YAML::Node base_root = loadDocument(readTextFile(spec.base, "scenario file"), spec.base, "scenario file");
+      const YAML::Node base_root = loadDocument(readTextFile(spec.base, kind), spec.base, kind);
       const YAML::Node rb = base_root["robot"];
       if (rb && (rb.IsScalar() || (rb.IsMap() && (rb["preset"] || rb["file"]))))
         spec.robot_override =
@@ -329,11 +435,13 @@ CampaignSpec parseCampaignYaml(const std::string& text_in, const std::string& so
       ctx.fail(root["base"], "base", e.what());
     }
   }
-  // The base must load with the fixed overrides (its own errors are its own, not a point's).
+  // The base must load as the command's file with the fixed overrides (its own errors are
+  // its own, not a point's).
   try {
-    (void)loadScenario(spec.base, fixedOverrides(spec));
+    spec.labels = loadPointBase(spec, withPointSettings(spec, fixedOverrides(spec))).labels;
   } catch (const InvalidParameter& e) {
-    ctx.fail(root["base"], "base", e.what());
+    ctx.fail(root["base"], "base",
+             fmt::format("{} does not load as a {} (command: {}): {}", quotedName(spec.base), kind, toString(spec.command), e.what()));
   }
   const YAML::Node tree = baseTree(spec);
   for (std::size_t i = 0; i < spec.keys.size(); ++i) {
@@ -360,6 +468,25 @@ CampaignSpec parseCampaignYaml(const std::string& text_in, const std::string& so
     }
   }
   return spec;
+}
+
+void setCampaignTuning(const CampaignTuning& tuning) { tuningHooks() = tuning; }
+bool campaignTuningEnabled() {
+  const CampaignTuning& t = tuningHooks();
+  return t.parameters && t.run && t.inputs;
+}
+
+CampaignCommand campaignCommandOf(const std::string& path) {
+  try {
+    const YAML::Node root = YAML::Load(readTextFile(path, "campaign file"));
+    const YAML::Node c = root.IsMap() ? root["command"] : YAML::Node();
+    if (c && c.IsScalar()) {
+      for (const CampaignCommand k : {CampaignCommand::Compare, CampaignCommand::Track, CampaignCommand::Tune})
+        if (c.Scalar() == toString(k)) return k;
+    }
+  } catch (const std::exception&) {  // loadCampaignFile says what is wrong
+  }
+  return CampaignCommand::Simulate;
 }
 
 CampaignSpec loadCampaignFile(const std::string& path) {
@@ -411,7 +538,7 @@ CampaignPoint campaignPoint(const CampaignSpec& spec, long index) {
 std::vector<std::string> campaignOverrides(const CampaignSpec& spec, const CampaignPoint& point) {
   std::vector<std::string> out = fixedOverrides(spec);
   for (std::size_t j = 0; j < spec.keys.size(); ++j) out.push_back(spec.keys[j].path + "=" + point.values[j]);
-  return out;
+  return withPointSettings(spec, std::move(out));
 }
 
 ScenarioFile campaignScenario(const CampaignSpec& spec, const CampaignPoint& point) {
@@ -436,9 +563,13 @@ CampaignShape checkCampaignPoints(const CampaignSpec& spec, int threads) {
   auto check = [&](int t) {
     for (long i = t; i < total; i += n) {
       try {
-        const ScenarioFile f = campaignScenario(spec, campaignPoint(spec, i));
-        shapes[t].modules = std::max(shapes[t].modules, f.plant.robot.nq());
-        shapes[t].closed_loop = shapes[t].closed_loop || f.closed_loop.has_value();
+        const PointShape f = loadPointBase(spec, campaignOverrides(spec, campaignPoint(spec, i)));
+        if (f.labels != spec.labels)
+          throw InvalidParameter(fmt::format("its {} ({}) are not the base's ({}): they name the columns of runs.csv",
+                                             spec.command == CampaignCommand::Compare ? "cells controller/scenario" : "tuned parameters",
+                                             fmt::join(f.labels, ", "), fmt::join(spec.labels, ", ")));
+        shapes[t].modules = std::max(shapes[t].modules, f.modules);
+        shapes[t].closed_loop = shapes[t].closed_loop || f.closed_loop;
       } catch (const InvalidParameter& e) {
         bad[t] = i;
         why[t] = e.what();
@@ -473,15 +604,161 @@ namespace campaign_impl {
 const char* const kControlColumns[] = {
     "IAE", "ISE", "ITAE", "ITSE", "overshoot", "rise_time", "settling_time", "steady_state_error", "peak_tension", "control_effort"};
 
+const char* const kTrackColumns[] = {"tip_rms_error", "tip_max_error", "tip_final_error"};
+
 std::vector<std::string> headerColumns(const CampaignSpec& spec, const CampaignShape& shape) {
   std::vector<std::string> h = {"index"};
   for (const CampaignKey& k : spec.keys) h.push_back(k.path);
-  h.insert(h.end(), {"status", "wall_time", "end_time", "steps", "rhs_evaluations"});
-  if (shape.closed_loop) h.insert(h.end(), std::begin(kControlColumns), std::end(kControlColumns));
-  for (int k = 1; k <= shape.modules; ++k)
-    for (const char* c : {"peak_angle", "peak_time", "dominant_frequency", "tip_max_displacement"}) h.push_back(fmt::format("{}{}", c, k));
-  h.insert(h.end(), {"energy_max_drift", "message"});
+  h.insert(h.end(), {"status", "wall_time"});
+  switch (spec.command) {
+    case CampaignCommand::Simulate:
+      h.insert(h.end(), {"end_time", "steps", "rhs_evaluations"});
+      if (shape.closed_loop) h.insert(h.end(), std::begin(kControlColumns), std::end(kControlColumns));
+      for (int k = 1; k <= shape.modules; ++k)
+        for (const char* c : {"peak_angle", "peak_time", "dominant_frequency", "tip_max_displacement"})
+          h.push_back(fmt::format("{}{}", c, k));
+      h.emplace_back("energy_max_drift");
+      break;
+    case CampaignCommand::Compare:
+      for (const std::string& cell : spec.labels) {
+        h.push_back(cell + "/status");
+        for (const char* c : kControlColumns) h.push_back(cell + "/" + c);
+      }
+      break;
+    case CampaignCommand::Track:
+      h.insert(h.end(), {"end_time", "steps", "rhs_evaluations"});
+      h.insert(h.end(), std::begin(kTrackColumns), std::end(kTrackColumns));
+      for (int k = 1; k <= shape.modules; ++k) h.push_back(fmt::format("joint_rms_error{}", k));
+      for (int k = 1; k <= shape.modules; ++k) h.push_back(fmt::format("joint_max_error{}", k));
+      h.insert(h.end(), {"peak_tension", "peak_required_tension", "min_tension", "saturated"});
+      break;
+    case CampaignCommand::Tune:
+      h.insert(h.end(), {"best_cost", "start_cost", "evaluations", "generations", "stopped_by"});
+      h.insert(h.end(), spec.labels.begin(), spec.labels.end());
+      break;
+  }
+  h.emplace_back("message");
   return h;
+}
+
+RunStatus runStatus(const IntegrationResult& ig) {
+  return ig.status == IntegrationStatus::Ok            ? RunStatus::Ok
+         : ig.status == IntegrationStatus::Interrupted ? RunStatus::Interrupted
+                                                       : RunStatus::Diverged;
+}
+
+CampaignRunCells runSimulatePoint(const CampaignSpec& spec, const CampaignShape& shape, const std::vector<std::string>& overrides,
+                          const std::atomic<bool>* stop) {
+  CampaignRunCells out;
+  ScenarioFile f = loadScenario(spec.base, overrides);
+  f.plant.integrator.stop = stop;
+  Trajectory tr;
+  Table series;
+  RunSummary summary;
+  std::string json;
+  std::vector<double> control(std::size(kControlColumns), NAN);
+  if (f.closed_loop) {
+    f.closed_loop->plant.integrator.stop = stop;
+    const ClosedLoopTrajectory cl = simulateClosedLoop(*f.closed_loop);
+    f.closed_loop->plant.integrator.stop = nullptr;
+    tr = cl.plant;
+    series = closedLoopSeries(*f.closed_loop, cl);
+    summary = summarize(*f.closed_loop, series);
+    if (spec.keep != CampaignKeep::None) json = simulationSummaryJson(*f.closed_loop, cl, summary);
+    const ControlMetrics m = controlMetrics(*f.closed_loop, cl);
+    control = {m.iae,          m.ise,           m.itae, m.itse, m.overshoot, m.rise_time, m.settling_time, m.steady_state_error,
+               m.peak_tension, m.control_effort};
+  } else {
+    tr = simulate(f.plant);
+    f.plant.integrator.stop = nullptr;
+    series = timeSeries(f.plant.robot, tr);
+    summary = summarize(f.plant, series);
+    if (spec.keep != CampaignKeep::None) json = simulationSummaryJson(f.plant, tr, summary);
+  }
+  const IntegrationResult& ig = tr.integration;
+  out.status = runStatus(ig);
+  out.message = ig.message;
+  std::vector<std::string>& metrics = out.metrics;
+  metrics.push_back(num(tr.t.empty() ? 0.0 : tr.t.back()));
+  metrics.push_back(std::to_string(ig.stats.steps));
+  metrics.push_back(std::to_string(ig.stats.rhs_evaluations));
+  if (shape.closed_loop)
+    for (const double v : control) metrics.push_back(f.closed_loop ? num(v) : std::string());
+  for (int k = 0; k < shape.modules; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const bool has = uk < summary.peak_angle.size();
+    metrics.push_back(has ? num(summary.peak_angle[uk]) : "");
+    metrics.push_back(has ? num(summary.peak_time[uk]) : "");
+    metrics.push_back(has ? num(summary.dominant_frequency[uk]) : "");
+    metrics.push_back(uk < summary.tip_max_displacement.size() ? num(summary.tip_max_displacement[uk]) : "");
+  }
+  metrics.push_back(num(summary.energy_max_drift));
+  if (spec.keep != CampaignKeep::None) out.files.push_back({"summary.json", json});
+  if (spec.keep == CampaignKeep::All) {
+    out.files.push_back({"timeseries.csv", formatCsv(series)});
+    out.files.push_back({"geometry.json", geometryJson(f.plant.robot)});
+  }
+  return out;
+}
+
+CampaignRunCells runComparePoint(const CampaignSpec& spec, const std::vector<std::string>& overrides, const std::atomic<bool>* stop) {
+  CampaignRunCells out;
+  const ComparisonStudy study = loadComparisonFile(spec.base, overrides);
+  const std::vector<ComparisonRow> rows = runComparison(study, stop);
+  if (rows.size() != study.cases.size()) {  // stopped before every run started
+    out.status = RunStatus::Interrupted;
+    return out;
+  }
+  std::vector<std::string> messages;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const ComparisonRow& r = rows[i];
+    const ControlMetrics& m = r.metrics;
+    out.metrics.emplace_back(toString(r.status));
+    for (const double v : {m.iae, m.ise, m.itae, m.itse, m.overshoot, m.rise_time, m.settling_time, m.steady_state_error, m.peak_tension,
+                           m.control_effort})
+      out.metrics.push_back(num(v));
+    if (r.status == RunStatus::Interrupted) out.status = RunStatus::Interrupted;
+    if (r.status != RunStatus::Ok && out.status == RunStatus::Ok) out.status = RunStatus::Diverged;
+    if (r.status != RunStatus::Ok) messages.push_back(fmt::format("{}: {}", spec.labels[i], r.run.plant.integration.message));
+  }
+  out.message = fmt::format("{}", fmt::join(messages, "; "));
+  if (spec.keep == CampaignKeep::Summary) out.files.push_back({"comparison.json", comparisonJson(study, rows)});
+  if (spec.keep == CampaignKeep::All) out.files = comparisonFiles(study, rows);
+  return out;
+}
+
+CampaignRunCells runTrackPoint(const CampaignSpec& spec, const CampaignShape& shape, const std::vector<std::string>& overrides,
+                       const std::atomic<bool>* stop) {
+  CampaignRunCells out;
+  TrackFile f = loadTrackFile(spec.base, overrides);
+  f.scenario.plant.integrator.stop = stop;
+  const TrackingRun run = simulateTracking(f.scenario);
+  f.scenario.plant.integrator.stop = nullptr;
+  const TrackingScenario& ts = f.scenario;
+  const Table series = trackingSeries(ts, run);
+  const TrackingSummary s = summarizeTracking(ts, series);
+  const Trajectory& tr = run.run.plant;
+  const IntegrationResult& ig = tr.integration;
+  out.status = runStatus(ig);
+  out.message = ig.message;
+  std::vector<std::string>& metrics = out.metrics;
+  metrics.push_back(num(tr.t.empty() ? 0.0 : tr.t.back()));
+  metrics.push_back(std::to_string(ig.stats.steps));
+  metrics.push_back(std::to_string(ig.stats.rhs_evaluations));
+  for (const double v : {s.tip_rms_error, s.tip_max_error, s.tip_final_error}) metrics.push_back(num(v));
+  for (const std::vector<double>* per_module : {&s.joint_rms_error, &s.joint_max_error})
+    for (int k = 0; k < shape.modules; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      metrics.push_back(uk < per_module->size() ? num((*per_module)[uk]) : "");
+    }
+  for (const double v : {s.peak_tension, s.peak_required_tension, s.min_tension}) metrics.push_back(num(v));
+  metrics.emplace_back(run.run.saturated ? "true" : "false");
+  if (spec.keep != CampaignKeep::None) out.files.push_back({"summary.json", trackingSummaryJson(f, run, s)});
+  if (spec.keep == CampaignKeep::All) {
+    out.files.push_back({"timeseries.csv", formatCsv(series)});
+    out.files.push_back({"geometry.json", geometryJson(ts.plant.robot)});
+  }
+  return out;
 }
 
 }  // namespace campaign_impl
@@ -494,69 +771,32 @@ CampaignPointResult runCampaignPoint(const CampaignSpec& spec, const CampaignSha
   out.index = index;
   std::vector<std::string> cells = {std::to_string(p.index)};
   for (const std::string& v : p.values) cells.push_back(csvField(v));
-  std::vector<std::string> metrics;
-  std::string message;
+  CampaignRunCells run;
   try {
-    ScenarioFile f = campaignScenario(spec, p);
-    f.plant.integrator.stop = stop;
-    Trajectory tr;
-    Table series;
-    RunSummary summary;
-    std::string json;
-    std::vector<double> control(std::size(kControlColumns), NAN);
-    if (f.closed_loop) {
-      f.closed_loop->plant.integrator.stop = stop;
-      const ClosedLoopTrajectory cl = simulateClosedLoop(*f.closed_loop);
-      f.closed_loop->plant.integrator.stop = nullptr;
-      tr = cl.plant;
-      series = closedLoopSeries(*f.closed_loop, cl);
-      summary = summarize(*f.closed_loop, series);
-      if (spec.keep != CampaignKeep::None) json = simulationSummaryJson(*f.closed_loop, cl, summary);
-      const ControlMetrics m = controlMetrics(*f.closed_loop, cl);
-      control = {m.iae,          m.ise,           m.itae, m.itse, m.overshoot, m.rise_time, m.settling_time, m.steady_state_error,
-                 m.peak_tension, m.control_effort};
-    } else {
-      tr = simulate(f.plant);
-      f.plant.integrator.stop = nullptr;
-      series = timeSeries(f.plant.robot, tr);
-      summary = summarize(f.plant, series);
-      if (spec.keep != CampaignKeep::None) json = simulationSummaryJson(f.plant, tr, summary);
+    const std::vector<std::string> overrides = campaignOverrides(spec, p);
+    switch (spec.command) {
+      case CampaignCommand::Simulate: run = runSimulatePoint(spec, shape, overrides, stop); break;
+      case CampaignCommand::Compare: run = runComparePoint(spec, overrides, stop); break;
+      case CampaignCommand::Track: run = runTrackPoint(spec, shape, overrides, stop); break;
+      case CampaignCommand::Tune: run = tuningPart().run(spec.base, overrides, spec.keep, stop); break;
     }
-    const IntegrationResult& ig = tr.integration;
-    out.status = ig.status == IntegrationStatus::Ok            ? RunStatus::Ok
-                 : ig.status == IntegrationStatus::Interrupted ? RunStatus::Interrupted
-                                                               : RunStatus::Diverged;
-    message = ig.message;
-    metrics.push_back(num(tr.t.empty() ? 0.0 : tr.t.back()));
-    metrics.push_back(std::to_string(ig.stats.steps));
-    metrics.push_back(std::to_string(ig.stats.rhs_evaluations));
-    if (shape.closed_loop)
-      for (const double v : control) metrics.push_back(f.closed_loop ? num(v) : std::string());
-    for (int k = 0; k < shape.modules; ++k) {
-      const auto uk = static_cast<std::size_t>(k);
-      const bool has = uk < summary.peak_angle.size();
-      metrics.push_back(has ? num(summary.peak_angle[uk]) : "");
-      metrics.push_back(has ? num(summary.peak_time[uk]) : "");
-      metrics.push_back(has ? num(summary.dominant_frequency[uk]) : "");
-      metrics.push_back(uk < summary.tip_max_displacement.size() ? num(summary.tip_max_displacement[uk]) : "");
-    }
-    metrics.push_back(num(summary.energy_max_drift));
-    if (spec.keep != CampaignKeep::None) out.files.push_back({"summary.json", json});
-    if (spec.keep == CampaignKeep::All) {
-      out.files.push_back({"timeseries.csv", formatCsv(series)});
-      out.files.push_back({"geometry.json", geometryJson(f.plant.robot)});
-    }
+    const std::size_t want = headerColumns(spec, shape).size() - cells.size() - 3;  // status, wall_time, message
+    if (run.status == RunStatus::Interrupted) run.metrics.resize(want);
+    if (run.metrics.size() != want)
+      throw std::logic_error(fmt::format("campaign point {}: {} metric cells for {} columns", index, run.metrics.size(), want));
   } catch (const std::exception& e) {  // e.g. fractional orders the operators reject: the point failed, the campaign goes on
-    out.status = RunStatus::Failed;
-    message = e.what();
-    metrics.assign(headerColumns(spec, shape).size() - cells.size() - 3, "");
-    out.files.clear();
+    run = CampaignRunCells{};
+    run.status = RunStatus::Failed;
+    run.message = e.what();
+    run.metrics.assign(headerColumns(spec, shape).size() - cells.size() - 3, "");
   }
+  out.status = run.status;
+  out.files = std::move(run.files);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   cells.push_back(toString(out.status));
   cells.push_back(fmt::format("{:.6g}", wall));
-  cells.insert(cells.end(), metrics.begin(), metrics.end());
-  cells.push_back(csvField(message));
+  for (const std::string& m : run.metrics) cells.push_back(csvField(m));
+  cells.push_back(csvField(run.message));
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (i) out.row += ',';
     out.row += cells[i];
@@ -790,8 +1030,14 @@ bool CampaignTable::State::accept(const CampaignPointResult& r) {
   if (!r.files.empty()) {
     std::vector<std::pair<std::string, std::string>> files;
     for (const auto& [name, content] : r.files) {
-      if (name.empty() || name.find('/') != std::string::npos || name[0] == '.')
-        throw std::invalid_argument(fmt::format("{}: point {}: '{}' is not a file name of its folder", csv.string(), r.index, name));
+      // A name under the point's folder: names separated by '/' (compare's runs/<label>/<scenario>/),
+      // none empty or starting with '.'.
+      bool ok = !name.empty();
+      for (std::size_t at = 0; ok; at = name.find('/', at) + 1) {
+        ok = at < name.size() && name[at] != '.' && name[at] != '/';  // each part non-empty, not starting with '.'
+        if (name.find('/', at) == std::string::npos) break;
+      }
+      if (!ok) throw std::invalid_argument(fmt::format("{}: point {}: '{}' is not a file name of its folder", csv.string(), r.index, name));
       files.push_back({(dir / "runs" / std::to_string(r.index) / name).string(), content});
     }
     writeFilesAtomically(files);  // before the row: a row's folder is complete
@@ -904,12 +1150,43 @@ CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& opti
 ResolvedInputs resolvedCampaignInputs(const std::string& path) {
   const CampaignSpec spec = loadCampaignFile(path);
   const std::vector<std::string> fixed = fixedOverrides(spec);
-  const ScenarioFile base = loadScenario(spec.base, fixed);
-  const ResolvedInputs b =
-      resolvedScenarioInputs("simulate", spec.base, fixed, base.plant, {}, base.closed_loop ? &base.closed_loop->controller : nullptr);
+  // The keys the points set stay implicit where a default depends on them: the base's own
+  // key paths (simulate, track), or the assignments the grid's values hold (a controller's
+  // `set` of a comparison, the `set` of a tuning file).
+  std::vector<std::string> later, assigned;
+  for (const CampaignKey& k : spec.keys) {
+    later.push_back(k.path);
+    for (const std::string& v : k.values) {
+      YAML::Node n;
+      try {
+        n = YAML::Load(v);
+      } catch (const YAML::Exception&) {
+        continue;  // not YAML: the point's check refuses it
+      }
+      std::vector<YAML::Node> items;
+      if (n.IsSequence())
+        for (const YAML::Node& e : n) items.push_back(e);
+      else
+        items.push_back(n);
+      for (const YAML::Node& e : items)
+        if (e.IsScalar() && e.Scalar().find('=') != std::string::npos) assigned.push_back(e.Scalar().substr(0, e.Scalar().find('=')));
+    }
+  }
+  ResolvedInputs b;
+  switch (spec.command) {
+    case CampaignCommand::Simulate: {
+      const ScenarioFile base = loadScenario(spec.base, fixed);
+      b = resolvedScenarioInputs("simulate", spec.base, fixed, base.plant, {}, base.closed_loop ? &base.closed_loop->controller : nullptr,
+                                 later);
+      break;
+    }
+    case CampaignCommand::Compare: b = resolvedComparisonInputs(spec.base, fixed, assigned); break;
+    case CampaignCommand::Track: b = resolvedTrackInputs(spec.base, fixed, loadTrackFile(spec.base, fixed), {}, later); break;
+    case CampaignCommand::Tune: b = tuningPart().inputs(spec.base, fixed, assigned); break;
+  }
   ResolvedInputs out;
   YAML::Node root = loadDocument(readTextFile(path, "campaign file"), path, "campaign file");
-  root["base"] = "base/scenario.yaml";
+  root["base"] = fmt::format("base/{}.yaml", baseStem(spec.command));
   YAML::Emitter e;
   e << root;
   out.files.push_back({"campaign.yaml", std::string("# As run by cdcr campaign: the base resolved under base/.\n") + e.c_str() + "\n"});

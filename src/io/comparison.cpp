@@ -5,7 +5,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "cdcr/io/files.hpp"
+#include "cdcr/io/geometry_json.hpp"
 #include "cdcr/io/output_dir.hpp"
+#include "cdcr/io/results.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
 #include "cdcr/io/status.hpp"
 #include "summary_json.hpp"
@@ -48,9 +51,13 @@ std::string mdCell(const std::string& v) {
 
 }  // namespace
 
-ComparisonStudy loadComparisonFile(const std::string& path) {
-  const YAML::Node root = loadDocument(readTextFile(path, "comparison file"), path, "comparison file");
-  const Ctx ctx{path};
+ComparisonStudy loadComparisonFile(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root = loadDocument(readTextFile(path, "comparison file"), path, "comparison file");
+  Ctx ctx{path, {}};
+  for (const std::string& o : overrides) {
+    applyOverride(root, o);
+    ctx.overridden.push_back(o.substr(0, o.find('=')));
+  }
   const std::string base = fs::path(path).parent_path().string();
   return locatedYamlErrors(path, [&] {
     rejectUnknownKeys(ctx, root, "", {"name", "description", "scenarios", "controllers"});
@@ -108,6 +115,22 @@ ComparisonStudy loadComparisonFile(const std::string& path) {
     }
     return study;
   });
+}
+
+std::vector<std::pair<std::string, std::string>> comparisonFiles(const ComparisonStudy& study, const std::vector<ComparisonRow>& rows) {
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const ComparisonRow& r : rows) {  // every run's time series, for plots
+    const std::string dir = fmt::format("runs/{}/{}", r.controller, r.scenario);
+    const Table series = closedLoopSeries(r.setup, r.run);
+    const RunSummary s = summarize(r.setup, series);
+    files.push_back({dir + "/timeseries.csv", formatCsv(series)});
+    files.push_back({dir + "/geometry.json", geometryJson(r.setup.plant.robot)});
+    files.push_back({dir + "/summary.json", simulationSummaryJson(r.setup, r.run, s)});
+  }
+  files.push_back({"comparison.csv", comparisonCsv(rows)});
+  files.push_back({"comparison.md", comparisonMarkdown(study, rows)});
+  files.push_back({"comparison.json", comparisonJson(study, rows)});
+  return files;
 }
 
 std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {

@@ -95,7 +95,7 @@ std::string limitText(double v) { return std::isfinite(v) ? exact(v) : v > 0 ? "
 
 // The defaults of the run settings, written out where the file leaves them (the values the
 // loader used, the shortest text of each that reads back as the same double).
-void writeDefaults(YAML::Node& root, const Scenario& sc, const LaterSets& later) {
+void writeDefaults(YAML::Node& root, const Scenario& sc, const LaterSets& later, bool tracking = false) {
   if (!root["output"] || !root["output"]["dt"]) root["output"]["dt"] = exact(sc.dt_out);
   YAML::Node ig = root["integrator"];
   fillDefault(ig, "method", toString(sc.integrator.method));
@@ -106,7 +106,9 @@ void writeDefaults(YAML::Node& root, const Scenario& sc, const LaterSets& later)
   fillDefault(ig, "max_steps", std::to_string(sc.integrator.max_steps));
   root["integrator"] = ig;
   for (const auto& [key, v] : {std::pair<const char*, const Eigen::VectorXd*>{"q", &sc.q0}, {"qd", &sc.qd0}})
-    if ((!root["initial"] || !root["initial"][key]) && later.allow(std::string("initial.") + key, {"robot"}))
+    if ((!root["initial"] || !root["initial"][key]) &&
+        (tracking ? later.allow(std::string("initial.") + key, {"robot", "trajectory", "ik"})  // the reference's start
+                  : later.allow(std::string("initial.") + key, {"robot"})))
       root["initial"][key] = flowNumbers(*v);
   // The optional numbers of the tension profiles (0 where the file leaves them out).
   if (YAML::Node in = root["inputs"]; in && in.IsSequence())
@@ -157,13 +159,14 @@ void writeControllerDefaults(YAML::Node& root, const ControllerSpec& c, const La
 
 // A tracking file's own defaults: duration (the reference's end), mode, every ik setting
 // (the joint limits of the robot when not given), a path's every setting, workspace.samples.
-void writeTrackDefaults(YAML::Node& root, const TrackFile& f) {
+void writeTrackDefaults(YAML::Node& root, const TrackFile& f, const LaterSets& later) {
   const TrackingScenario& ts = f.scenario;
-  fillDefault(root, "duration", exact(ts.plant.duration));
+  if (later.allow("duration", {"trajectory"})) fillDefault(root, "duration", exact(ts.plant.duration));  // the reference's end
   fillDefault(root, "mode", toString(ts.mode));
   YAML::Node ik = root["ik"];
-  fillDefault(ik, "weights", flowNumbers(f.ik.weights));
-  fillDefault(ik, "limits", flowNumbers(f.ik.limits.size() ? f.ik.limits : defaultJointLimits(ts.plant.robot)));
+  if (later.allow("ik.weights", {"trajectory"})) fillDefault(ik, "weights", flowNumbers(f.ik.weights));
+  if (later.allow("ik.limits", {"robot"}))
+    fillDefault(ik, "limits", flowNumbers(f.ik.limits.size() ? f.ik.limits : defaultJointLimits(ts.plant.robot)));
   fillDefault(ik, "tolerance", exact(f.ik.position_tolerance));
   fillDefault(ik, "gradient_tolerance", exact(f.ik.gradient_tolerance));
   fillDefault(ik, "max_iterations", std::to_string(f.ik.max_iterations));
@@ -174,7 +177,7 @@ void writeTrackDefaults(YAML::Node& root, const TrackFile& f) {
     const PathShape& p = f.path;
     fillDefault(tr, "shape", p.shape);
     fillDefault(tr, "center", flowNumbers(p.center));
-    fillDefault(tr, "height", exact(p.height));
+    if (later.allow("trajectory.height", {"robot"})) fillDefault(tr, "height", exact(p.height));
     fillDefault(tr, "radius", exact(p.radius));
     fillDefault(tr, "radius_start", exact(p.radius_start));
     fillDefault(tr, "turns", exact(p.turns));
@@ -186,7 +189,7 @@ void writeTrackDefaults(YAML::Node& root, const TrackFile& f) {
   YAML::Node w = root["workspace"];
   fillDefault(w, "samples", std::to_string(f.workspace_samples));
   root["workspace"] = w;
-  if (YAML::Node c = root["controller"]; c && c.IsMap()) writeControllerDefaults(root, ts.controller, {}, true);
+  if (YAML::Node c = root["controller"]; c && c.IsMap()) writeControllerDefaults(root, ts.controller, later, true);
 }
 
 std::string emit(const YAML::Node& root, const std::string& header) {
@@ -207,9 +210,9 @@ std::string resolveScenario(const std::string& path, const std::vector<std::stri
   for (const std::string& o : overrides) applyOverride(root, o);
   const std::string base = fs::path(path).parent_path().string();
   if (!root["name"]) root["name"] = fs::path(path).stem().string();  // the default, written out
-  writeDefaults(root, plant, later);
+  writeDefaults(root, plant, later, track != nullptr);
   if (controller && root["controller"] && root["controller"].IsMap()) writeControllerDefaults(root, *controller, later);
-  if (track) writeTrackDefaults(root, *track);
+  if (track) writeTrackDefaults(root, *track, later);
   YAML::Node r(YAML::NodeType::Map);
   r["file"] = robot_file;
   root["robot"] = r;
@@ -306,10 +309,11 @@ std::vector<std::pair<std::string, std::string>> provenanceFiles() {
 }
 
 ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::string& path, const std::vector<std::string>& overrides,
-                                      const Scenario& plant, const std::vector<std::string>& extra, const ControllerSpec* controller) {
+                                      const Scenario& plant, const std::vector<std::string>& extra, const ControllerSpec* controller,
+                                      const std::vector<std::string>& later) {
   ResolvedInputs out;
   const std::string stem = command == "track" ? "track" : "scenario";
-  const std::string text = resolveScenario(path, overrides, plant, "", stem, "robot.yaml", out, controller);
+  const std::string text = resolveScenario(path, overrides, plant, "", stem, "robot.yaml", out, controller, LaterSets{later});
   out.files.insert(out.files.begin(), {stem + ".yaml", text});
   out.rerun = {command, "inputs/" + stem + ".yaml"};
   out.rerun.insert(out.rerun.end(), extra.begin(), extra.end());
@@ -317,22 +321,25 @@ ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::str
 }
 
 ResolvedInputs resolvedTrackInputs(const std::string& path, const std::vector<std::string>& overrides, const TrackFile& loaded,
-                                   const std::vector<std::string>& extra) {
+                                   const std::vector<std::string>& extra, const std::vector<std::string>& later) {
   ResolvedInputs out;
-  const std::string text = resolveScenario(path, overrides, loaded.scenario.plant, "", "track", "robot.yaml", out, nullptr, {}, &loaded);
+  const std::string text =
+      resolveScenario(path, overrides, loaded.scenario.plant, "", "track", "robot.yaml", out, nullptr, LaterSets{later}, &loaded);
   out.files.insert(out.files.begin(), {"track.yaml", text});
   out.rerun = {"track", "inputs/track.yaml"};
   out.rerun.insert(out.rerun.end(), extra.begin(), extra.end());
   return out;
 }
 
-ResolvedInputs resolvedComparisonInputs(const std::string& path) {
+ResolvedInputs resolvedComparisonInputs(const std::string& path, const std::vector<std::string>& overrides,
+                                        const std::vector<std::string>& later_sets) {
   ResolvedInputs out;
   YAML::Node root = loadDocument(readTextFile(path, "comparison file"), path, "comparison file");
+  for (const std::string& o : overrides) applyOverride(root, o);
   if (!root["name"]) root["name"] = fs::path(path).stem().string();
   const std::string base = fs::path(path).parent_path().string();
   // Every controller's set is applied to every scenario: the defaults they could change stay implicit.
-  LaterSets later;
+  LaterSets later{later_sets};
   YAML::Node cs = root["controllers"];
   for (std::size_t i = 0; cs && cs.IsSequence() && i < cs.size(); ++i) {
     if (!cs[i].IsMap()) continue;
@@ -349,13 +356,15 @@ ResolvedInputs resolvedComparisonInputs(const std::string& path) {
   return out;
 }
 
-ResolvedInputs resolvedTuningInputs(const std::string& path, const std::vector<std::string>& overrides) {
+ResolvedInputs resolvedTuningInputs(const std::string& path, const std::vector<std::string>& overrides,
+                                    const std::vector<std::string>& later_sets) {
   ResolvedInputs out;
   YAML::Node root = loadDocument(readTextFile(path, "tuning file"), path, "tuning file");
   for (const std::string& o : overrides) applyOverride(root, o);
   if (!root["name"]) root["name"] = fs::path(path).stem().string();
   const std::string base = fs::path(path).parent_path().string();
-  const LaterSets later = laterSets(root["set"]);  // applied to every scenario
+  LaterSets later = laterSets(root["set"]);  // applied to every scenario
+  later.paths.insert(later.paths.end(), later_sets.begin(), later_sets.end());
   YAML::Node sc = root["scenarios"];
   for (std::size_t k = 0; sc && sc.IsSequence() && k < sc.size(); ++k) {
     if (sc[k].IsMap())

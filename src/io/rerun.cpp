@@ -123,8 +123,12 @@ bool compareJson(const nlohmann::json& a, const nlohmann::json& b, const std::st
   return true;
 }
 
+// tuned/ and tuned_compare.yaml of a tuning run, or of a tuning campaign's points (runs/<index>/...),
+// name the scenario files by absolute path.
 bool skippedFile(const std::string& rel) {
-  return rel == "provenance.json" || rel == "tuned_compare.yaml" || (rel.rfind("tuned/", 0) == 0);
+  const std::size_t slash = rel.rfind('/');
+  const std::string name = slash == std::string::npos ? rel : rel.substr(slash + 1);
+  return rel == "provenance.json" || name == "tuned_compare.yaml" || rel.rfind("tuned/", 0) == 0 || rel.find("/tuned/") != std::string::npos;
 }
 
 }  // namespace

@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "cdcr/io/campaign.hpp"
 #include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/provenance.hpp"
 #include "cdcr/io/scenario_yaml.hpp"
@@ -343,6 +346,67 @@ std::string gainsOverride(const ControllerSpec& c) {
     mods.push_back(
         fmt::format("{{kp: {}, ki: {}, kd: {}, lambda: {}, mu: {}}}", g17(g.kp), g17(g.ki), g17(g.kd), g17(g.lambda), g17(g.mu)));
   return fmt::format("controller.gains=[{}]", fmt::join(mods, ", "));
+}
+
+std::vector<std::pair<std::string, std::string>> tuningFiles(const TuningFile& file, const tuning::TuningResult& result, int threads) {
+  const tuning::TuningSpec& spec = file.spec;
+  std::vector<std::pair<std::string, std::string>> files;
+  files.push_back({"best.json", tuningBestJson(file, result)});
+  files.push_back({"run.json", tuningRunJson(file, result, threads)});
+  files.push_back({"history.csv", tuningHistoryCsv(result)});
+  if (spec.algorithm.kind == tuning::Algorithm::Nsga2) files.push_back({"pareto.csv", tuningParetoCsv(file, result)});
+  const ControllerSpec tuned = tuning::withParameters(spec.scenarios[0].scenario.controller, spec.parameters, result.run.best_x);
+  for (std::size_t i = 0; i < spec.scenarios.size(); ++i)
+    files.push_back({fmt::format("tuned/{}.yaml", spec.scenarios[i].name), tunedScenarioYaml(file, i, tuned)});
+  files.push_back({"tuned_compare.yaml", tunedComparisonYaml(file, tuned)});
+  return files;
+}
+
+namespace {
+
+std::string cell(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string(); }
+
+CampaignRunCells runTuningPoint(const std::string& base, const std::vector<std::string>& overrides, CampaignKeep keep,
+                                const std::atomic<bool>* stop) {
+  CampaignRunCells out;
+  const TuningFile f = loadTuningFile(base, overrides);
+  const tuning::TuningResult r = tuning::tune(f.spec, {}, stop);
+  if (r.run.best_x.empty() || r.run.stopped_by == tuning::StopReason::Interrupted) {
+    out.status = RunStatus::Interrupted;  // not a point to record
+    return out;
+  }
+  std::vector<std::string> messages;
+  for (const tuning::ScenarioOutcome& so : r.best.scenarios)
+    if (so.status != RunStatus::Ok) {
+      out.status = RunStatus::Diverged;
+      messages.push_back(so.message.empty() ? fmt::format("{}: {}", so.name, toString(so.status))
+                                            : fmt::format("{}: {}: {}", so.name, toString(so.status), so.message));
+    }
+  for (std::size_t i = 0; i < messages.size(); ++i) out.message += (i ? "; " : "") + messages[i];
+  out.metrics = {cell(r.best.cost), cell(r.start.cost), std::to_string(r.run.evaluations), std::to_string(r.run.generations),
+                 toString(r.run.stopped_by)};
+  for (const double x : r.run.best_x) out.metrics.push_back(cell(x));
+  if (keep == CampaignKeep::Summary) out.files.push_back({"best.json", tuningBestJson(f, r)});
+  if (keep == CampaignKeep::All) out.files = tuningFiles(f, r, f.spec.threads > 0 ? f.spec.threads : 1);
+  return out;
+}
+
+}  // namespace
+
+void enableTuningCampaigns() {
+  CampaignTuning t;
+  t.parameters = [](const std::string& base, const std::vector<std::string>& overrides) {
+    std::vector<std::string> names;
+    for (const tuning::FreeParameter& p : loadTuningFile(base, overrides).spec.parameters) names.push_back(p.name);
+    return names;
+  };
+  t.run = runTuningPoint;
+  t.inputs = [](const std::string& base, const std::vector<std::string>& overrides, const std::vector<std::string>& later) {
+    ResolvedInputs in = resolvedTuningInputs(base, overrides, later);
+    writeTuningDefaults(in, loadTuningFile(base, overrides));
+    return in;
+  };
+  setCampaignTuning(t);
 }
 
 std::string tuningBestJson(const TuningFile& file, const tuning::TuningResult& r) {

@@ -131,7 +131,7 @@ TEST(Campaign, BadFilesNameTheKeyAndValue) {
       {"random:\n  n: 5\n  vary: {duration: {relative: -0.1}}\n", "random.vary.duration.relative: must be > 0"},
       {"random:\n  n: 5\n  vary: {integrator.rtol: {relative: 0.1}}\n", "the base file has no number at integrator.rtol"},
       {"grid: {duration: [0.1]}\nsweep: 1\n",
-       "c.yaml:3: sweep: unknown key (expected one of: base, keep, set, grid, random, latin_hypercube)"},
+       "c.yaml:3: sweep: unknown key (expected one of: command, base, keep, set, grid, random, latin_hypercube)"},
       {"grid: {duration: [0.1]}\nkeep: some\n", "keep: expected summary, all or none, got 'some'"},
       {"grid: {duration: [0.1]}\nrandom: {n: 1, vary: {duration: {relative: 0.1}}}\n",
        "give exactly one of grid, random or latin_hypercube"},

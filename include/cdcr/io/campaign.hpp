@@ -1,6 +1,6 @@
-// Campaign files (YAML): parameter sweeps and Monte-Carlo studies over a scenario file, each
-// point one run with `--set`-style overrides, run in-process on a thread pool into one
-// results table. Schema, determinism and resume rules: docs/campaigns.md.
+// Campaign files (YAML): parameter sweeps and Monte-Carlo studies over a scenario,
+// comparison, tracking or tuning file, each point one run of that command with `--set`-style
+// overrides, run in-process on a thread pool into one results table. Schema, determinism and resume rules: docs/campaigns.md.
 #pragma once
 
 #include <atomic>
@@ -17,6 +17,11 @@
 #include "cdcr/simulation/metrics.hpp"
 
 namespace cdcr::io {
+
+/// The command every point runs on the base file (the campaign's `command` key).
+enum class CampaignCommand { Simulate, Compare, Track, Tune };
+/// "simulate", "compare", "track", "tune".
+const char* toString(CampaignCommand command);
 
 /// Which files of every run are kept in DIR/runs/<index>/.
 enum class CampaignKeep { Summary, All, None };
@@ -45,7 +50,8 @@ struct CampaignKey {
 
 struct CampaignSpec {
   std::string source;  ///< the campaign file
-  std::string base;    ///< the base scenario file (resolved against the campaign's folder)
+  std::string base;    ///< the base file (resolved against the campaign's folder)
+  CampaignCommand command = CampaignCommand::Simulate;  ///< what the base is and every point runs
   CampaignKeep keep = CampaignKeep::Summary;
   CampaignDesign design = CampaignDesign::Grid;
   std::vector<std::string> set;   ///< fixed overrides of every point ("key.path=value")
@@ -57,6 +63,10 @@ struct CampaignSpec {
   std::string robot_override;
   /// latin_hypercube: per key, the stratum of every point (strataPermutation).
   std::vector<std::vector<long>> strata;
+  /// compare: the cells "<controller>/<scenario>" (controller-major); tune: the tuned
+  /// parameters' names; of the base with `set`: every point must have the same (they name
+  /// columns of runs.csv). Empty for simulate and track.
+  std::vector<std::string> labels;
 };
 
 /// One point of a campaign: its index and one value per key (YAML text, as written into
@@ -83,12 +93,15 @@ CampaignPoint campaignPoint(const CampaignSpec& spec, long index);
 /// The overrides that make a point's scenario: robot_override, set, then "path=value" per key.
 std::vector<std::string> campaignOverrides(const CampaignSpec& spec, const CampaignPoint& point);
 
-/// The scenario of a point (loadScenario of the base with its overrides).
+/// The scenario of a point (loadScenario of the base with its overrides); for a campaign of
+/// command simulate.
 ScenarioFile campaignScenario(const CampaignSpec& spec, const CampaignPoint& point);
 
-/// Loads the scenario of every point (on `threads` threads); the lowest index that fails is an
-/// InvalidParameter "<campaign>: point <i> (<key>=<value>, ...): <why>". Returns the largest
-/// number of modules and whether any point is a closed loop (which decide the columns of runs.csv).
+/// Loads the base of every point as its command's file (on `threads` threads); the lowest
+/// index that fails (or, for compare and tune, whose cells or parameters differ from `labels`)
+/// is an InvalidParameter "<campaign>: point <i> (<key>=<value>, ...): <why>". Returns the
+/// largest number of modules and whether any point is a closed loop (simulate), which decide
+/// the columns of runs.csv with the command and `labels`.
 struct CampaignShape {
   int modules = 0;
   bool closed_loop = false;
@@ -134,6 +147,38 @@ struct CampaignPointResult {
 /// not to record). The one function that makes a row: runCampaign and runCampaignPoints call it.
 CampaignPointResult runCampaignPoint(const CampaignSpec& spec, const CampaignShape& shape, long index,
                                      const std::atomic<bool>* stop = nullptr);
+
+/// What one point's run gives its row (the cells between wall_time and message, the status,
+/// the message) and its files per `keep`.
+struct CampaignRunCells {
+  std::vector<std::string> metrics;
+  RunStatus status = RunStatus::Ok;
+  std::string message;
+  std::vector<std::pair<std::string, std::string>> files;
+};
+
+/// The part of campaigns of command tune that needs the tuning component (cdcr::tuning:
+/// pagmo2, TBB), which cdcr::io does not link: enableTuningCampaigns() (cdcr/io/tuning_yaml.hpp)
+/// installs it. Without it a campaign of command tune is refused when loaded (InvalidParameter
+/// naming `command`).
+struct CampaignTuning {
+  /// The tuned parameters' names of the tuning file `base` loaded with `overrides`.
+  std::vector<std::string> (*parameters)(const std::string& base, const std::vector<std::string>& overrides) = nullptr;
+  /// One optimisation: best_cost, start_cost, evaluations, generations, stopped_by, then the best value of each parameter.
+  CampaignRunCells (*run)(const std::string& base, const std::vector<std::string>& overrides, CampaignKeep keep,
+                          const std::atomic<bool>* stop) = nullptr;
+  /// inputs/ of `cdcr tune` for `base` with `overrides`, its defaults written out but those an
+  /// assignment of the scenario key paths `later` could change.
+  ResolvedInputs (*inputs)(const std::string& base, const std::vector<std::string>& overrides,
+                           const std::vector<std::string>& later) = nullptr;
+};
+void setCampaignTuning(const CampaignTuning& tuning);
+bool campaignTuningEnabled();
+
+/// The command a campaign file names (its `command` key), or simulate when it names none or
+/// does not read as YAML (loadCampaignFile reports that): what lets a program without the
+/// tuning part hand a campaign of command tune to one with it.
+CampaignCommand campaignCommandOf(const std::string& path);
 
 /// Runs the points `indices` one after another on the calling thread (runCampaignPoint each):
 /// the unit of work a remote worker gets. Throws std::out_of_range for an index outside the campaign.
@@ -191,8 +236,9 @@ class CampaignTable {
 /// Throws InvalidParameter for a DIR that does not fit, std::runtime_error on I/O failure.
 CampaignResult runCampaign(const CampaignSpec& spec, const CampaignOptions& options);
 
-/// inputs/ of `cdcr campaign`: campaign.yaml with `base: base/scenario.yaml`, and the base
-/// resolved under base/ as `cdcr simulate` resolves it (its `set` applied).
+/// inputs/ of `cdcr campaign`: campaign.yaml with `base: base/<file>` and the base resolved
+/// under base/ as its command resolves it (its `set` applied): base/scenario.yaml (simulate),
+/// base/comparison.yaml (compare), base/track.yaml (track), base/tuning.yaml (tune).
 ResolvedInputs resolvedCampaignInputs(const std::string& path);
 
 /// Writes DIR/provenance.json and DIR/inputs/ of the process's run record (provenance.hpp),

@@ -13,7 +13,8 @@ namespace cdcr::io {
 /// overrides, so that a typo fails before anything runs (errors name file, line and key).
 /// Labels and scenario names become folder names (runs/<label>/<scenario>/): each must pass
 /// checkPathName, and the scenarios of one controller must have different names.
-ComparisonStudy loadComparisonFile(const std::string& path);
+/// `overrides` ("key.path=value", as --set) are applied to the comparison file's own keys first.
+ComparisonStudy loadComparisonFile(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// The table as CSV (columns controller, scenario, status, IAE, ISE, ITAE, overshoot,
 /// rise_time, settling_time, steady_state_error, peak_tension, control_effort, wall_time),
@@ -21,5 +22,10 @@ ComparisonStudy loadComparisonFile(const std::string& path);
 std::string comparisonCsv(const std::vector<ComparisonRow>& rows);
 std::string comparisonMarkdown(const ComparisonStudy& study, const std::vector<ComparisonRow>& rows);
 std::string comparisonJson(const ComparisonStudy& study, const std::vector<ComparisonRow>& rows);
+
+/// The files `cdcr compare` writes (names relative to its folder): every run's
+/// runs/<label>/<scenario>/{timeseries.csv, geometry.json, summary.json}, then comparison.csv,
+/// comparison.md and comparison.json.
+std::vector<std::pair<std::string, std::string>> comparisonFiles(const ComparisonStudy& study, const std::vector<ComparisonRow>& rows);
 
 }  // namespace cdcr::io

@@ -70,27 +70,32 @@ std::vector<std::pair<std::string, std::string>> provenanceFiles();
 /// optional numbers, the zero tensions of reference.equilibrium_of; with `controller` (the
 /// loaded closed loop's), every module's gains and every controller setting too (infinite
 /// output limits as .inf and -.inf). `extra` is appended to the rerun arguments (--workspace).
+/// `later`: key paths that will be set on top of the file (a campaign's keys): the defaults
+/// such an assignment could change stay implicit.
 ResolvedInputs resolvedScenarioInputs(const std::string& command, const std::string& path, const std::vector<std::string>& overrides,
                                       const Scenario& plant, const std::vector<std::string>& extra = {},
-                                      const ControllerSpec* controller = nullptr);
+                                      const ControllerSpec* controller = nullptr, const std::vector<std::string>& later = {});
 
 /// inputs/ of `cdcr track`: track.yaml resolved as above from `loaded` (the file loaded with
 /// `overrides`), with the tracking file's own defaults written out too: duration, mode, every
 /// `ik` setting, a path's every setting, workspace.samples and the controller's (but
 /// `feedforward`, which tracking files do not take).
 ResolvedInputs resolvedTrackInputs(const std::string& path, const std::vector<std::string>& overrides, const TrackFile& loaded,
-                                   const std::vector<std::string>& extra = {});
+                                   const std::vector<std::string>& extra = {}, const std::vector<std::string>& later = {});
 
 /// inputs/ of `cdcr compare`: comparison.yaml naming scenarios/<k>-<stem>.yaml, each resolved
 /// as above (with its robot as scenarios/<k>-<stem>.robot.yaml), but for the defaults that a
-/// controller's `set` could change (docs/cli.md, "Provenance").
-ResolvedInputs resolvedComparisonInputs(const std::string& path);
+/// controller's `set` could change (docs/cli.md, "Provenance"), or an assignment of `later`
+/// (scenario key paths); `overrides` (--set) applied to the comparison file first.
+ResolvedInputs resolvedComparisonInputs(const std::string& path, const std::vector<std::string>& overrides = {},
+                                        const std::vector<std::string>& later = {});
 
 /// inputs/ of `cdcr tune`: tuning.yaml with `overrides` (--seed, --threads, --set) applied,
 /// its scenarios resolved as for compare (the tuning file's `set` in place of the
-/// controllers'); io::writeTuningDefaults (cdcr::tuning) then writes the tuning file's own
-/// defaults out.
-ResolvedInputs resolvedTuningInputs(const std::string& path, const std::vector<std::string>& overrides);
+/// controllers', and `later`); io::writeTuningDefaults (cdcr::tuning) then writes the tuning
+/// file's own defaults out.
+ResolvedInputs resolvedTuningInputs(const std::string& path, const std::vector<std::string>& overrides,
+                                    const std::vector<std::string>& later = {});
 
 /// inputs/ of a command whose inputs are a robot and options: robot.yaml, `copies`
 /// ((name under inputs/, source file): CSV files read verbatim), and `args`.

@@ -53,4 +53,14 @@ std::string tunedScenarioYaml(const TuningFile& file, std::size_t scenario, cons
 /// the tuning's scenarios (absolute paths).
 std::string tunedComparisonYaml(const TuningFile& file, const ControllerSpec& tuned);
 
+/// The files `cdcr tune` writes for `result` (names relative to its folder): best.json,
+/// run.json (with `threads`), history.csv, pareto.csv (NSGA-II), tuned/<scenario>.yaml and
+/// tuned_compare.yaml. `result` must hold a best candidate (result.run.best_x not empty).
+std::vector<std::pair<std::string, std::string>> tuningFiles(const TuningFile& file, const tuning::TuningResult& result, int threads);
+
+/// Lets campaigns (cdcr/io/campaign.hpp) take tuning files as their base (`command: tune`):
+/// installs the tuning part of campaigns (io::setCampaignTuning). Call once before loading
+/// such a campaign; idempotent.
+void enableTuningCampaigns();
+
 }  // namespace cdcr::io
