@@ -1,12 +1,16 @@
 // Campaign files: loadCampaignFile on any bytes written beside the example campaigns (so
 // that their bases, ../paper/*.yaml, resolve); an accepted file's first and last points,
-// and for a small campaign every point's scenario (checkCampaignPoints) and the header.
+// and for a small campaign every point's base (checkCampaignPoints: scenario, comparison,
+// tracking or tuning file) and the header.
 #include <cstdint>
 
 #include "cdcr/io/campaign.hpp"
+#include "cdcr/io/tuning_yaml.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const bool tuning = (cdcr::io::enableTuningCampaigns(), true);  // command: tune
+  (void)tuning;
   const std::string path = cdcr::fuzz::writeInput(data, size, "campaign_input.yaml", "campaigns");
   cdcr::fuzz::expectLoadOrReject([&] {
     const cdcr::io::CampaignSpec spec = cdcr::io::loadCampaignFile(path);
