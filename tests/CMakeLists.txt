@@ -57,6 +57,7 @@ add_executable(cdcr_tests
   io/provenance_test.cpp
   io/campaign_test.cpp
   cli/cli_campaign_test.cpp
+  cli/cli_campaign_bases_test.cpp
   cli/cli_inputs_defaults_test.cpp
 )
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -65,7 +66,7 @@ if(CDCR_UNITY_BUILD)
   # Helpers of the same name as another file's (errorOf, freshDir, kPaper, pid): compiled alone.
   set_source_files_properties(io/scenario_yaml_test.cpp cli/cli_track_test.cpp io/comparison_test.cpp
                               simulation/closed_loop_models_test.cpp io/hardening_test.cpp cli/cli_hardening_test.cpp
-                              io/campaign_test.cpp cli/cli_campaign_test.cpp
+                              io/campaign_test.cpp cli/cli_campaign_test.cpp cli/cli_campaign_bases_test.cpp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 # The tests read and write YAML and JSON themselves: linked directly, as a shared cdcr_io keeps them private.
