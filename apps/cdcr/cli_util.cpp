@@ -133,5 +133,4 @@ int runTuner(const std::string& command, std::vector<std::string> args) {
   return static_cast<int>(kFailure);
 }
 
-
 }  // namespace cdcr::cli

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("cdcr ") + cdcr::kVersion);
     app.option_defaults()->disable_flag_override();  // a flag takes no value: --json=3 is an error
-    cdcr::io::enableTuningCampaigns();  // `cdcr campaign` of tuning files runs here
+    cdcr::io::enableTuningCampaigns();               // `cdcr campaign` of tuning files runs here
     const std::vector<Command> commands = {addTuneCommand(app), addCampaignCommand(app)};
     return runApp(app, commands, argc, argv);
   } catch (const std::exception& e) {

@@ -60,7 +60,10 @@ void bindCampaign(py::module_& parent) {
       .def_property_readonly(
           "source", [](const CampaignHandle& c) { return c.spec->source; }, "The campaign file.")
       .def_property_readonly(
-          "base", [](const CampaignHandle& c) { return c.spec->base; }, "The base scenario file.")
+          "base", [](const CampaignHandle& c) { return c.spec->base; }, "The base file.")
+      .def_property_readonly(
+          "command", [](const CampaignHandle& c) { return std::string(io::toString(c.spec->command)); },
+          "What the base is and every point runs: simulate, compare or track (tune: cdcr campaign only).")
       .def_property_readonly(
           "seed",
           [](const CampaignHandle& c) -> py::object {
@@ -86,7 +89,8 @@ void bindCampaign(py::module_& parent) {
         return files;
       },
       py::arg("path"),
-      "inputs/ of the campaign at `path` as a list of (name under inputs/, bytes): campaign.yaml (base: base/scenario.yaml) "
+      "inputs/ of the campaign at `path` as a list of (name under inputs/, bytes): campaign.yaml (base: base/scenario.yaml, "
+      "base/comparison.yaml or base/track.yaml) "
       "and the base resolved under base/. Written to a folder, its campaign.yaml gives the same points and rows.");
 
   m.def(

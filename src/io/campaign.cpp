@@ -648,7 +648,7 @@ RunStatus runStatus(const IntegrationResult& ig) {
 }
 
 CampaignRunCells runSimulatePoint(const CampaignSpec& spec, const CampaignShape& shape, const std::vector<std::string>& overrides,
-                          const std::atomic<bool>* stop) {
+                                  const std::atomic<bool>* stop) {
   CampaignRunCells out;
   ScenarioFile f = loadScenario(spec.base, overrides);
   f.plant.integrator.stop = stop;
@@ -714,8 +714,8 @@ CampaignRunCells runComparePoint(const CampaignSpec& spec, const std::vector<std
     const ComparisonRow& r = rows[i];
     const ControlMetrics& m = r.metrics;
     out.metrics.emplace_back(toString(r.status));
-    for (const double v : {m.iae, m.ise, m.itae, m.itse, m.overshoot, m.rise_time, m.settling_time, m.steady_state_error, m.peak_tension,
-                           m.control_effort})
+    for (const double v :
+         {m.iae, m.ise, m.itae, m.itse, m.overshoot, m.rise_time, m.settling_time, m.steady_state_error, m.peak_tension, m.control_effort})
       out.metrics.push_back(num(v));
     if (r.status == RunStatus::Interrupted) out.status = RunStatus::Interrupted;
     if (r.status != RunStatus::Ok && out.status == RunStatus::Ok) out.status = RunStatus::Diverged;
@@ -728,7 +728,7 @@ CampaignRunCells runComparePoint(const CampaignSpec& spec, const std::vector<std
 }
 
 CampaignRunCells runTrackPoint(const CampaignSpec& spec, const CampaignShape& shape, const std::vector<std::string>& overrides,
-                       const std::atomic<bool>* stop) {
+                               const std::atomic<bool>* stop) {
   CampaignRunCells out;
   TrackFile f = loadTrackFile(spec.base, overrides);
   f.scenario.plant.integrator.stop = stop;

@@ -128,7 +128,8 @@ bool compareJson(const nlohmann::json& a, const nlohmann::json& b, const std::st
 bool skippedFile(const std::string& rel) {
   const std::size_t slash = rel.rfind('/');
   const std::string name = slash == std::string::npos ? rel : rel.substr(slash + 1);
-  return rel == "provenance.json" || name == "tuned_compare.yaml" || rel.rfind("tuned/", 0) == 0 || rel.find("/tuned/") != std::string::npos;
+  return rel == "provenance.json" || name == "tuned_compare.yaml" || rel.rfind("tuned/", 0) == 0 ||
+         rel.find("/tuned/") != std::string::npos;
 }
 
 }  // namespace

@@ -102,16 +102,17 @@ void expectRerunEqual(const std::string& dir) {
   EXPECT_NE(re.out.find("rerun: equal"), std::string::npos) << re.out << re.err;
 }
 
-const char* const kMetrics[] = {"IAE",       "ISE", "ITAE", "ITSE", "overshoot", "rise_time", "settling_time", "steady_state_error",
-                                "peak_tension", "control_effort"};
+const char* const kMetrics[] = {
+    "IAE", "ISE", "ITAE", "ITSE", "overshoot", "rise_time", "settling_time", "steady_state_error", "peak_tension", "control_effort"};
 
 TEST(CliCampaignBases, CompareRowsAreWhatCdcrCompareGives) {
   const std::string base = kExamples + "/campaigns/bases/fig15_sampled.yaml";
-  const std::string file = writeFile("compare", fmt::format("command: compare\nbase: {}\nkeep: all\n"
-                                                            "set: [\"controllers[0].set[2]=duration=0.2\", \"controllers[1].set[2]=duration=0.2\"]\n"
-                                                            "grid:\n  controllers[0].set[1]: [controller.sample_time=1e-4, "
-                                                            "controller.sample_time=1e-3]\n",
-                                                            base));
+  const std::string file =
+      writeFile("compare", fmt::format("command: compare\nbase: {}\nkeep: all\n"
+                                       "set: [\"controllers[0].set[2]=duration=0.2\", \"controllers[1].set[2]=duration=0.2\"]\n"
+                                       "grid:\n  controllers[0].set[1]: [controller.sample_time=1e-4, "
+                                       "controller.sample_time=1e-3]\n",
+                                       base));
   const std::string dir = freshDir("compare");
   const CliRun r = runCli(fmt::format("campaign {} --out {} --threads 1", file, dir));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -125,9 +126,10 @@ TEST(CliCampaignBases, CompareRowsAreWhatCdcrCompareGives) {
   for (int point = 0; point < 2; ++point) {
     const std::string hold = point == 0 ? "1e-4" : "1e-3";
     const std::string out = freshDir(fmt::format("compare_cli{}", point));
-    const CliRun c = runCli(fmt::format("compare {} --out {} --set 'controllers[0].set[2]=duration=0.2' --set 'controllers[1].set[2]=duration=0.2' "
-                                        "--set 'controllers[0].set[1]=controller.sample_time={}'",
-                                        base, out, hold));
+    const CliRun c =
+        runCli(fmt::format("compare {} --out {} --set 'controllers[0].set[2]=duration=0.2' --set 'controllers[1].set[2]=duration=0.2' "
+                           "--set 'controllers[0].set[1]=controller.sample_time={}'",
+                           base, out, hold));
     ASSERT_LE(c.code, 1) << c.err;  // 1: a run diverged (the 1 ms hold on module 2)
     const auto j = nlohmann::json::parse(slurp(out + "/comparison.json"));
     const std::size_t row = static_cast<std::size_t>(point) + 1;
@@ -159,7 +161,8 @@ TEST(CliCampaignBases, CompareRowsAreWhatCdcrCompareGives) {
 
 TEST(CliCampaignBases, TrackRowsAreWhatCdcrTrackGivesAndRobotKeysApply) {
   const std::string base = kExamples + "/paper/track_p2p.yaml";
-  const std::string shorter = "duration=0.3, mode=feedback, \"trajectory.points=[{t: 0, tip: [0, 0, 0.18]}, {t: 0.3, tip: [0.039819, 0.008970, 0.174064]}]\"";
+  const std::string shorter =
+      "duration=0.3, mode=feedback, \"trajectory.points=[{t: 0, tip: [0, 0, 0.18]}, {t: 0.3, tip: [0.039819, 0.008970, 0.174064]}]\"";
   const std::string file =
       writeFile("track", fmt::format("command: track\nbase: {}\nkeep: all\nset: [{}]\n"
                                      "grid:\n  robot.modules[0].bending_stiffness: [0.163594, 0.12]\n  controller.preset: [PID, OPID]\n",
@@ -174,9 +177,10 @@ TEST(CliCampaignBases, TrackRowsAreWhatCdcrTrackGivesAndRobotKeysApply) {
   for (int point = 0; point < 2; ++point) {
     const std::string preset = point == 0 ? "PID" : "OPID";
     const std::string out = freshDir(fmt::format("track_cli{}", point));
-    const CliRun c = runCli(fmt::format("track {} --out {} --set duration=0.3 --set mode=feedback --set \"trajectory.points=[{{t: 0, tip: [0, 0, 0.18]}}, "
-                                        "{{t: 0.3, tip: [0.039819, 0.008970, 0.174064]}}]\" --set controller.preset={}",
-                                        base, out, preset));
+    const CliRun c = runCli(
+        fmt::format("track {} --out {} --set duration=0.3 --set mode=feedback --set \"trajectory.points=[{{t: 0, tip: [0, 0, 0.18]}}, "
+                    "{{t: 0.3, tip: [0.039819, 0.008970, 0.174064]}}]\" --set controller.preset={}",
+                    base, out, preset));
     ASSERT_EQ(c.code, 0) << c.err;
     const auto s = nlohmann::json::parse(slurp(out + "/summary.json"));
     const std::size_t row = static_cast<std::size_t>(point) + 1;
@@ -243,17 +247,20 @@ TEST(CliCampaignBases, BadFilesExitTwoNamingTheKeyAndWriteNothing) {
       {fmt::format("command: optimise\nbase: {}\ngrid: {{duration: [0.1]}}\n", scenario),
        "command: expected simulate, compare, track or tune, got optimise"},
       {fmt::format("command: track\nbase: {}\ngrid: {{duration: [0.1]}}\n", scenario), "does not load as a tracking file (command: track)"},
-      {fmt::format("command: compare\nbase: {}\ngrid: {{duration: [0.1]}}\n", tuning), "does not load as a comparison file (command: compare)"},
+      {fmt::format("command: compare\nbase: {}\ngrid: {{duration: [0.1]}}\n", tuning),
+       "does not load as a comparison file (command: compare)"},
       {fmt::format("command: tune\nbase: {}\ngrid: {{seed: [1]}}\n", comparison), "does not load as a tuning file (command: tune)"},
       {fmt::format("base: {}\ngrid: {{seed: [1]}}\n", tuning), "does not load as a scenario file (command: simulate)"},
       // Key paths are the command's own: a comparison file has no duration, a tuning file no robot.
-      {fmt::format("command: compare\nbase: {}\ngrid: {{duration: [0.1]}}\n", comparison), "point 0 (duration=0.1): --set duration: unknown key"},
+      {fmt::format("command: compare\nbase: {}\ngrid: {{duration: [0.1]}}\n", comparison),
+       "point 0 (duration=0.1): --set duration: unknown key"},
       {fmt::format("command: tune\nbase: {}\ngrid:\n  robot.gravity: [[0, 0, -9.81]]\n", tuning),
        "point 0 (robot.gravity=[0, 0, -9.81]): " + tuning + ": robot: unknown key"},
       // The columns are the base's cells and parameters: a point may not change them.
       {fmt::format("command: compare\nbase: {}\ngrid:\n  controllers[0].label: [PID, P2]\n", comparison),
        "point 1 (controllers[0].label=P2): its cells controller/scenario"},
-      {fmt::format("command: tune\nbase: {}\ngrid:\n  parameters: [{{kp: [1, 2]}}]\n", tuning), "point 0 (parameters={kp: [1, 2]}): its tuned parameters (kp)"},
+      {fmt::format("command: tune\nbase: {}\ngrid:\n  parameters: [{{kp: [1, 2]}}]\n", tuning),
+       "point 0 (parameters={kp: [1, 2]}): its tuned parameters (kp)"},
   };
   int k = 0;
   for (const auto& [body, message] : cases) {

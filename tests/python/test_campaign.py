@@ -242,3 +242,48 @@ def test_the_campaign_module_does_not_load_pagmo():
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip() == "False"
     assert distributed.__version__  # the package the driver needs is there
+
+
+def without_wall_time_cells(path):
+    """runs.csv as rows of cells (RFC 4180), its wall_time column left out."""
+    import csv
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    col = rows[0].index("wall_time")
+    return [[c for j, c in enumerate(row) if j != col] for row in rows]
+
+
+def without_timings(value):
+    """A JSON value without its timings (wall_time, build_time) at any depth (comparison.json has one per row)."""
+    if isinstance(value, dict):
+        return {k: without_timings(v) for k, v in value.items() if k not in ("wall_time", "build_time")}
+    if isinstance(value, list):
+        return [without_timings(v) for v in value]
+    return value
+
+
+@pytest.mark.parametrize("example, kept", [("compare_sample_time.yaml", "comparison.json"), ("track_p2p_stiffness.yaml", "summary.json")])
+def test_comparison_and_tracking_campaigns_on_dask_are_the_local_commands(cli, tmp_path, client, example, kept):
+    file = os.path.join(os.environ.get("CDCR_SOURCE_DIR", ""), "examples", "campaigns", example)
+    local, remote = str(tmp_path / "local"), str(tmp_path / "dask")
+    run_cli(cli, "campaign", file, "--out", local, "--threads", "2")
+    r = cdcr.campaign.run(file, remote, client=client, chunk=2)
+    assert r["done"] == r["total"] and not r["stopped"]
+    table = without_wall_time_cells(os.path.join(local, "runs.csv"))
+    assert len(table) == r["total"] + 1 and table[0][0] == "index"
+    assert without_wall_time_cells(os.path.join(remote, "runs.csv")) == table
+    assert sorted(kept_files(remote)) == sorted(kept_files(local)) == [f"{i}/{kept}" for i in range(r["total"])]
+    for name, content in kept_files(local).items():
+        assert without_timings(json.loads(kept_files(remote)[name])) == without_timings(json.loads(content)), name
+    re = run_cli(cli, "rerun", remote, check=False)
+    assert re.returncode == 0 and "rerun: equal" in re.stdout, re.stdout + re.stderr
+
+
+def test_a_tuning_campaign_on_dask_is_refused_naming_the_command(tmp_path):
+    file = os.path.join(os.environ.get("CDCR_SOURCE_DIR", ""), "examples", "campaigns", "tune_seeds.yaml")
+    remote = str(tmp_path / "dask")
+    p = python_campaign(file, "--out", remote, "--workers", "1")
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 2, err
+    assert "command: tune needs the tuning component" in err, err
+    assert not os.path.exists(remote)

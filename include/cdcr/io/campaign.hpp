@@ -49,8 +49,8 @@ struct CampaignKey {
 };
 
 struct CampaignSpec {
-  std::string source;  ///< the campaign file
-  std::string base;    ///< the base file (resolved against the campaign's folder)
+  std::string source;                                   ///< the campaign file
+  std::string base;                                     ///< the base file (resolved against the campaign's folder)
   CampaignCommand command = CampaignCommand::Simulate;  ///< what the base is and every point runs
   CampaignKeep keep = CampaignKeep::Summary;
   CampaignDesign design = CampaignDesign::Grid;
