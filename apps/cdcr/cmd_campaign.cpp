@@ -1,5 +1,5 @@
-// cdcr campaign: a parameter sweep or Monte-Carlo study over a scenario file, every point run
-// in-process on a thread pool into DIR/runs.csv (docs/campaigns.md).
+// cdcr campaign: a parameter sweep or Monte-Carlo study over a scenario, comparison, tracking or
+// tuning file, every point run in-process on a thread pool into DIR/runs.csv (docs/campaigns.md).
 #include <fmt/format.h>
 #include <unistd.h>
 

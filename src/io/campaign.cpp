@@ -1022,26 +1022,24 @@ bool CampaignTable::State::accept(const CampaignPointResult& r) {
   if (r.row.compare(0, prefix.size(), prefix) != 0 || r.row.find_first_of("\r\n") != std::string::npos)
     throw std::invalid_argument(
         fmt::format("{}: the row given for point {} does not carry its index and values ({})", csv.string(), r.index, prefix));
+  // Its files' names, checked before the point is claimed: names under the point's folder,
+  // separated by '/' (a comparison's runs/<label>/<scenario>/), none empty or starting with '.'.
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const auto& [name, content] : r.files) {
+    bool ok = !name.empty();
+    for (std::size_t at = 0; ok; at = name.find('/', at) + 1) {
+      ok = at < name.size() && name[at] != '.' && name[at] != '/';  // each part non-empty, not starting with '.'
+      if (name.find('/', at) == std::string::npos) break;
+    }
+    if (!ok) throw std::invalid_argument(fmt::format("{}: point {}: '{}' is not a file name of its folder", csv.string(), r.index, name));
+    files.push_back({(dir / "runs" / std::to_string(r.index) / name).string(), content});
+  }
   {
     const std::lock_guard<std::mutex> lock(mu);
     if (claimed[k]) return false;  // a result of the same point came first
     claimed[k] = 1;
   }
-  if (!r.files.empty()) {
-    std::vector<std::pair<std::string, std::string>> files;
-    for (const auto& [name, content] : r.files) {
-      // A name under the point's folder: names separated by '/' (compare's runs/<label>/<scenario>/),
-      // none empty or starting with '.'.
-      bool ok = !name.empty();
-      for (std::size_t at = 0; ok; at = name.find('/', at) + 1) {
-        ok = at < name.size() && name[at] != '.' && name[at] != '/';  // each part non-empty, not starting with '.'
-        if (name.find('/', at) == std::string::npos) break;
-      }
-      if (!ok) throw std::invalid_argument(fmt::format("{}: point {}: '{}' is not a file name of its folder", csv.string(), r.index, name));
-      files.push_back({(dir / "runs" / std::to_string(r.index) / name).string(), content});
-    }
-    writeFilesAtomically(files);  // before the row: a row's folder is complete
-  }
+  if (!files.empty()) writeFilesAtomically(files);  // before the row: a row's folder is complete
   return true;
 }
 

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "cdcr/io/number.hpp"
+#include "cdcr/io/tuning_yaml.hpp"
 
 namespace cdcr::campaign_test {
 
@@ -292,6 +293,49 @@ TEST(CampaignTable, RefusesARowThatIsNotThePointsOrAPointNotToDo) {
   EXPECT_TRUE(table.add(r));
   EXPECT_EQ(slurpFile(dir + "/runs.csv"), table.header());  // waits for point 0
   EXPECT_THROW(io::runCampaignPoints(spec, table.shape(), {2}), std::out_of_range);
+}
+
+// A point's files are named under its folder: names separated by '/' (a comparison's
+// runs/<label>/<scenario>/), none empty or starting with '.'; anything else is refused
+// before a file or its row is written.
+TEST(CampaignTable, TakesFileNamesUnderThePointsFolderOnly) {
+  const CampaignSpec spec = parse("set: [duration=0.01, output.dt=1e-3]\nkeep: none\ngrid:\n  inputs[0].value: [1.0]\n");
+  const std::string dir = tableDir("names");
+  io::CampaignTable table(spec, dir, false, 1);
+  const io::CampaignPointResult r = io::runCampaignPoint(spec, table.shape(), 0);
+  for (const std::string bad : {"", "/abs", "../up", "a/../b", "a//b", "a/", ".hidden", "a/.b", "runs/./x"}) {
+    io::CampaignPointResult named = r;
+    named.files = {{bad, "x"}};
+    EXPECT_THROW(table.add(named), std::invalid_argument) << bad;
+  }
+  EXPECT_EQ(slurpFile(dir + "/runs.csv"), table.header());
+  io::CampaignPointResult nested = r;
+  nested.files = {{"runs/PID+ff/fig15a_module1/summary.json", "{}"}, {"comparison.csv", "c"}};
+  EXPECT_TRUE(table.add(nested));
+  EXPECT_EQ(slurpFile(dir + "/runs/0/runs/PID+ff/fig15a_module1/summary.json"), "{}");
+  EXPECT_EQ(slurpFile(dir + "/runs.csv"), table.header() + r.row + "\n");
+}
+
+// Tuning files need the tuning component: refused naming `command` until it is installed,
+// then loaded with the tuned parameters as the columns.
+TEST(Campaign, TuneCampaignsNeedTheTuningPart) {
+  const std::string tuning = std::string(CDCR_SOURCE_DIR) + "/examples/campaigns/bases/tune_pid_small.yaml";
+  const std::string file = "command: tune\nbase: " + tuning + "\ngrid:\n  seed: [1, 2]\n";
+  ASSERT_FALSE(io::campaignTuningEnabled());  // nothing in this program installed it before
+  try {
+    (void)io::parseCampaignYaml(file, "c.yaml", "");
+    ADD_FAILURE() << "accepted";
+  } catch (const InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("c.yaml:1: command: tune needs the tuning component"), std::string::npos) << e.what();
+  }
+  io::enableTuningCampaigns();
+  const CampaignSpec spec = io::parseCampaignYaml(file, "c.yaml", "");
+  EXPECT_EQ(spec.command, io::CampaignCommand::Tune);
+  EXPECT_EQ(spec.labels, (std::vector<std::string>{"kp", "kd"}));
+  const std::string header = io::campaignHeader(spec, io::checkCampaignPoints(spec));
+  EXPECT_EQ(header, "index,seed,status,wall_time,best_cost,start_cost,evaluations,generations,stopped_by,kp,kd,message\n");
+  // Every point runs on one thread, last.
+  EXPECT_EQ(io::campaignOverrides(spec, io::campaignPoint(spec, 1)), (std::vector<std::string>{"seed=2", "threads=1"}));
 }
 
 }  // namespace cdcr::campaign_test
