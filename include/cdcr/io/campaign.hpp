@@ -1,6 +1,7 @@
 // Campaign files (YAML): parameter sweeps and Monte-Carlo studies over a scenario,
 // comparison, tracking or tuning file, each point one run of that command with `--set`-style
-// overrides, run in-process on a thread pool into one results table. Schema, determinism and resume rules: docs/campaigns.md.
+// overrides, run in-process on a thread pool into one results table. Schema, determinism and
+// resume rules: docs/campaigns.md.
 #pragma once
 
 #include <atomic>
@@ -90,7 +91,8 @@ long campaignSize(const CampaignSpec& spec);
 /// (seed, index, key) (and for a Latin hypercube on n: the strata).
 CampaignPoint campaignPoint(const CampaignSpec& spec, long index);
 
-/// The overrides that make a point's scenario: robot_override, set, then "path=value" per key.
+/// The overrides that make a point's base: robot_override, set, then "path=value" per key (and
+/// for tune "threads=1" last: a tuning point runs on one thread).
 std::vector<std::string> campaignOverrides(const CampaignSpec& spec, const CampaignPoint& point);
 
 /// The scenario of a point (loadScenario of the base with its overrides); for a campaign of
