@@ -40,7 +40,7 @@ target_include_directories(_cdcr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE
 target_link_libraries(_cdcr PRIVATE cdcr_core cdcr_io)
 # cdcr._tuning: the tuning bindings on their own, so that `import cdcr` does not load pagmo2
 # and TBB (tens of milliseconds and MiB) until cdcr.tune or cdcr.evaluate_candidate runs.
-pybind11_add_module(_tuning src/tuning_module.cpp src/bind_tuning.cpp src/helpers.cpp)
+pybind11_add_module(_tuning src/tuning_module.cpp src/bind_tuning.cpp src/bind_campaign.cpp src/helpers.cpp)
 target_include_directories(_tuning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(_tuning PRIVATE cdcr_tuning)
 set_target_properties(_tuning PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})

@@ -45,7 +45,13 @@ _campaigns = {}  # in a worker: digest of the inputs -> the loaded campaign
 _campaigns_lock = threading.Lock()
 
 
-def _lib():
+def _lib(tuning=False):
+    """The campaign bindings: cdcr._cdcr's, or for a campaign of tuning files cdcr._tuning's (the
+    one module on pagmo2 and TBB, loaded only then)."""
+    if tuning:
+        from . import _tuning
+
+        return _tuning._campaign
     from . import _cdcr
 
     return _cdcr._campaign
@@ -59,7 +65,7 @@ def _bundle(inputs):
     return h.hexdigest(), list(inputs)
 
 
-def _load_bundle(bundle):
+def _load_bundle(bundle, tuning=False):
     """The campaign of `bundle` in this (worker) process: its files written once into a folder
     named by their digest under the temporary directory, then loaded; cached per process."""
     digest, files = bundle
@@ -82,14 +88,14 @@ def _load_bundle(bundle):
                 os.rename(tmp, root)  # whole or not at all; another process may have won the race
             except OSError:
                 shutil.rmtree(tmp, ignore_errors=True)
-        c = _lib().load(os.path.join(root, "campaign.yaml"))
+        c = _lib(tuning).load(os.path.join(root, "campaign.yaml"))
         _campaigns[digest] = c
         return c
 
 
-def _run_chunk(bundle, modules, closed_loop, indices):
+def _run_chunk(bundle, modules, closed_loop, indices, tuning=False):
     """A task: runs the points `indices` on this worker; [(index, row, status, files), ...]."""
-    return _lib().run_points(_load_bundle(bundle), modules, closed_loop, list(indices))
+    return _lib(tuning).run_points(_load_bundle(bundle, tuning), modules, closed_loop, list(indices))
 
 
 def _elapsed_text(s):
@@ -162,8 +168,9 @@ def run(file, out, client=None, resume=False, chunk=None, workers=None, log=None
         raise ValueError(f"chunk: expected a whole number >= 1 (points per task), got {chunk!r}")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ValueError(f"workers: expected a whole number >= 1 (worker processes), got {workers!r}")
-    lib = _lib()
     file, out = os.fspath(file), os.fspath(out)
+    tuning = _lib().command_of(file) == "tune"
+    lib = _lib(tuning)
     campaign = lib.load(file)
     bundle = _bundle(lib.inputs(file))
     fresh = not resume and not os.path.exists(out)
@@ -196,7 +203,7 @@ def run(file, out, client=None, resume=False, chunk=None, workers=None, log=None
             log.write(f"cdcr campaign: {campaign.size} points of {campaign.base} ({threads} worker thread{plural} on {where}, "
                       f"chunks of {chunk}){', resuming' if resume else ''}\n")
             log.flush()
-        return _drive(client, table, bundle, chunk, threads, out, log)
+        return _drive(client, table, bundle, chunk, threads, out, log, tuning)
     finally:
         table.close()
         if own is not None:
@@ -205,10 +212,10 @@ def run(file, out, client=None, resume=False, chunk=None, workers=None, log=None
             own.close()
 
 
-def _drive(client, table, bundle, chunk, threads, out, log):
+def _drive(client, table, bundle, chunk, threads, out, log, tuning=False):
     from dask.distributed import as_completed
 
-    lib = _lib()
+    lib = _lib(tuning)
     todo = table.todo
     progress = _Progress(log) if log is not None else None
     done_before = table.total - len(todo)
@@ -223,7 +230,7 @@ def _drive(client, table, bundle, chunk, threads, out, log):
         if next_chunk >= len(todo):
             return False
         indices = todo[next_chunk:next_chunk + chunk]
-        f = client.submit(_run_chunk, bundle, table.modules, table.closed_loop, indices, pure=False,
+        f = client.submit(_run_chunk, bundle, table.modules, table.closed_loop, indices, tuning, pure=False,
                           key=f"cdcr-campaign-{token}-{indices[0]}-{time.monotonic_ns()}")
         next_chunk += len(indices)
         in_flight.add(f)

@@ -54,7 +54,8 @@ void bindCampaign(py::module_& parent) {
       "Campaigns for a driver whose workers run the points (cdcr.campaign): the rows and the table's rules are those of "
       "`cdcr campaign` (docs/campaigns.md).");
 
-  py::class_<CampaignHandle>(m, "Campaign", "A loaded and checked campaign file (load).")
+  // Module-local: cdcr._tuning binds the same classes again, with the tuning part installed.
+  py::class_<CampaignHandle>(m, "Campaign", py::module_local(), "A loaded and checked campaign file (load).")
       .def_property_readonly(
           "size", [](const CampaignHandle& c) { return io::campaignSize(*c.spec); }, "The number of points.")
       .def_property_readonly(
@@ -63,13 +64,18 @@ void bindCampaign(py::module_& parent) {
           "base", [](const CampaignHandle& c) { return c.spec->base; }, "The base file.")
       .def_property_readonly(
           "command", [](const CampaignHandle& c) { return std::string(io::toString(c.spec->command)); },
-          "What the base is and every point runs: simulate, compare or track (tune: cdcr campaign only).")
+          "What the base is and every point runs: simulate, compare, track or tune.")
       .def_property_readonly(
           "seed",
           [](const CampaignHandle& c) -> py::object {
             return c.spec->design == io::CampaignDesign::Grid ? py::none() : py::object(py::int_(c.spec->seed));
           },
           "The seed of a random or latin_hypercube design; None for a grid.");
+
+  m.def(
+      "command_of", [](const std::string& path) { return std::string(io::toString(io::campaignCommandOf(path))); }, py::arg("path"),
+      "The command a campaign file names (io::campaignCommandOf): simulate, compare, track or tune; simulate for a file "
+      "that does not read (load says why). A campaign of tune is loaded with cdcr._tuning._campaign.");
 
   m.def(
       "load",
@@ -109,7 +115,7 @@ void bindCampaign(py::module_& parent) {
       "Runs the points `indices` one after another (io::runCampaignPoints) for a table of shape (modules, closed_loop): a list "
       "of (index, row, status, [(file name, bytes), ...]), each row exactly as runs.csv gets it.");
 
-  py::class_<TableHandle>(m, "Table",
+  py::class_<TableHandle>(m, "Table", py::module_local(),
                           "The results table of a campaign folder (io::CampaignTable): checks every point and the folder, then takes "
                           "finished points in any order and writes their files and rows as `cdcr campaign` does.")
       .def(py::init([](const CampaignHandle& c, const std::string& out, bool resume, int threads) {

@@ -2,6 +2,7 @@
 // the one part of the package on pagmo2 and TBB. The package imports it when cdcr.tune or
 // cdcr.evaluate_candidate is first called (python/cdcr/__init__.py).
 #include "bindings.hpp"
+#include "cdcr/io/tuning_yaml.hpp"
 
 PYBIND11_MODULE(_tuning, m) {
   m.doc() = "cdcr._tuning: compiled bindings of the cdcr tuning component. Use cdcr.tune and cdcr.evaluate_candidate.";
@@ -15,4 +16,8 @@ PYBIND11_MODULE(_tuning, m) {
     }
   });
   cdcr::python::bindTuning(m);
+  // Campaigns whose base is a tuning file (cdcr.campaign): the same bindings as
+  // cdcr._cdcr._campaign, in this module's copy of the library, with the tuning part installed.
+  cdcr::io::enableTuningCampaigns();
+  cdcr::python::bindCampaign(m);
 }

@@ -279,11 +279,15 @@ def test_comparison_and_tracking_campaigns_on_dask_are_the_local_commands(cli, t
     assert re.returncode == 0 and "rerun: equal" in re.stdout, re.stdout + re.stderr
 
 
-def test_a_tuning_campaign_on_dask_is_refused_naming_the_command(tmp_path):
+def test_a_tuning_campaign_on_dask_is_the_local_commands(cli, tmp_path, client):
     file = os.path.join(os.environ.get("CDCR_SOURCE_DIR", ""), "examples", "campaigns", "tune_seeds.yaml")
-    remote = str(tmp_path / "dask")
-    p = python_campaign(file, "--out", remote, "--workers", "1")
-    out, err = p.communicate(timeout=60)
-    assert p.returncode == 2, err
-    assert "command: tune needs the tuning component" in err, err
-    assert not os.path.exists(remote)
+    local, remote = str(tmp_path / "local"), str(tmp_path / "dask")
+    run_cli(cli, "campaign", file, "--out", local, "--threads", "2")
+    r = cdcr.campaign.run(file, remote, client=client, chunk=2)
+    assert r == {"total": 6, "done_before": 0, "done": 6, "diverged": 0, "failed": 0, "stopped": False}
+    table = without_wall_time_cells(os.path.join(local, "runs.csv"))
+    assert table[0][:3] == ["index", "seed", "cost.metric"] and table[0][-3:] == ["kp", "kd", "message"]
+    assert without_wall_time_cells(os.path.join(remote, "runs.csv")) == table
+    assert kept_files(remote) == kept_files(local)  # best.json: nothing timing-dependent, byte for byte
+    re = run_cli(cli, "rerun", remote, check=False)
+    assert re.returncode == 0 and "rerun: equal" in re.stdout, re.stdout + re.stderr
