@@ -216,6 +216,9 @@ target_link_libraries(cdcr_cli PRIVATE cdcr_core cdcr_io CLI11::CLI11 nlohmann_j
 add_executable(cdcr_tune_cli apps/cdcr/tune_main.cpp apps/cdcr/app.cpp apps/cdcr/cli_util.cpp apps/cdcr/signals.cpp
   apps/cdcr/cmd_tune.cpp apps/cdcr/cmd_campaign.cpp)
 set_target_properties(cdcr_tune_cli PROPERTIES OUTPUT_NAME cdcr-tune)
+if(CDCR_UNITY_BUILD)  # its six sources as one translation unit: the heavy headers parsed once
+  set_target_properties(cdcr_tune_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
+endif()
 target_link_libraries(cdcr_tune_cli PRIVATE cdcr_tuning CLI11::CLI11)
 add_dependencies(cdcr_cli cdcr_tune_cli)
 

@@ -64,11 +64,6 @@ add_executable(cdcr_tests
 target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(CDCR_UNITY_BUILD)
   set_target_properties(cdcr_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
-  # Helpers of the same name as another file's (errorOf, freshDir, kPaper, pid): compiled alone.
-  set_source_files_properties(io/scenario_yaml_test.cpp cli/cli_track_test.cpp io/comparison_test.cpp
-                              simulation/closed_loop_models_test.cpp io/hardening_test.cpp cli/cli_hardening_test.cpp
-                              io/campaign_test.cpp cli/cli_campaign_test.cpp cli/cli_campaign_bases_test.cpp
-                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 # The tests read and write YAML and JSON themselves: linked directly, as a shared cdcr_io keeps them private.
 target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main yaml-cpp nlohmann_json::nlohmann_json)

@@ -18,7 +18,7 @@
 
 #include "support/cli.hpp"
 
-namespace {
+namespace cli_hardening_test {
 
 namespace fs = std::filesystem;
 using cdcr::test::CliRun;
@@ -339,4 +339,4 @@ TEST(CliHardening, ASignalInTheFirstMillisecondsIsNotLost) {
   }
 }
 
-}  // namespace
+}  // namespace cli_hardening_test

@@ -10,7 +10,7 @@
 
 #include "support/cli.hpp"
 
-namespace {
+namespace cli_track_test {
 
 namespace fs = std::filesystem;
 using cdcr::test::CliRun;
@@ -96,4 +96,4 @@ TEST(CliTrack, DivergedLoopExitsOneWithFiniteFilesAndStatus) {
   EXPECT_EQ(csv.find("inf"), std::string::npos);
 }
 
-}  // namespace
+}  // namespace cli_track_test

@@ -6,7 +6,7 @@
 #include <fstream>
 
 namespace cdcr {
-namespace {
+namespace comparison_test {
 
 std::string writeStudy(const std::string& name, const std::string& body) {
   const std::string path = ::testing::TempDir() + name;
@@ -58,5 +58,5 @@ TEST(Comparison, BadStudiesFailBeforeRunning) {
   EXPECT_NE(err(writeStudy("c4.yaml", base + "controllers: []\n")).find("controllers: expected a non-empty list"), std::string::npos);
 }
 
-}  // namespace
+}  // namespace comparison_test
 }  // namespace cdcr

@@ -35,7 +35,7 @@
 #include "cdcr/statics/equilibrium.hpp"
 
 namespace cdcr {
-namespace {
+namespace hardening_test {
 
 namespace fs = std::filesystem;
 const std::string kPaper = std::string(CDCR_SOURCE_DIR) + "/examples/paper/";
@@ -488,5 +488,5 @@ TEST(LibraryGuards, ARobotEditedAfterConstructionIsRefusedEverywhere) {
   (void)qd;
 }
 
-}  // namespace
+}  // namespace hardening_test
 }  // namespace cdcr

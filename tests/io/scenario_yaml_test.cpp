@@ -9,7 +9,7 @@
 #include <fstream>
 
 namespace cdcr {
-namespace {
+namespace scenario_yaml_test {
 
 const std::string kDir = std::string(CDCR_SOURCE_DIR) + "/examples/paper/";
 
@@ -120,11 +120,11 @@ TEST(ScenarioYaml, RobotFromFileOrInline) {
   EXPECT_EQ(b.q0.size(), 1);
 }
 
-}  // namespace
+}  // namespace scenario_yaml_test
 }  // namespace cdcr
 
 namespace cdcr {
-namespace {
+namespace scenario_yaml_test {
 
 TEST(ScenarioYaml, ClosedLoopScenarioWithPresetAndEquilibriumSetpoint) {
   const io::ScenarioFile f = io::loadScenario(kDir + "fig15a_module1.yaml");
@@ -158,5 +158,5 @@ TEST(ScenarioYaml, BadControllerBlocksNameTheKey) {
             "s.yaml:3: controller.gains[0].mu: must be in (0, 2), got 2");
 }
 
-}  // namespace
+}  // namespace scenario_yaml_test
 }  // namespace cdcr

@@ -14,7 +14,7 @@
 #include "cdcr/statics/equilibrium.hpp"
 
 namespace cdcr {
-namespace {
+namespace closed_loop_models_test {
 
 Robot pccRobot(int segments) {
   Robot r = presets::dcmCdcr();
@@ -213,5 +213,5 @@ TEST(ClosedLoopPcc, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
   }
 }
 
-}  // namespace
+}  // namespace closed_loop_models_test
 }  // namespace cdcr
