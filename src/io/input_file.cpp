@@ -36,19 +36,20 @@ const char* kindOf(mode_t m) {
 std::string readInputFile(const std::string& path, const char* what) {
   if (path.empty()) throw InvalidParameter(fmt::format("{}: the file name is empty", what));
   requireText(path, fmt::format("{}: file name", what));
+  const std::string shown = messagePath(path);  // the name as the messages below print it
   // O_NONBLOCK: opening a FIFO with no writer would otherwise wait for one. Whatever the
   // name points to is judged by fstat on the opened descriptor (no check-then-open race).
   Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};
-  if (f.fd < 0 && errno == ENOENT) throw InvalidParameter(fmt::format("{}: cannot open {}", path, what));
-  if (f.fd < 0) throw InvalidParameter(fmt::format("{}: cannot open {}: {}", path, what, std::strerror(errno)));
+  if (f.fd < 0 && errno == ENOENT) throw InvalidParameter(fmt::format("{}: cannot open {}", shown, what));
+  if (f.fd < 0) throw InvalidParameter(fmt::format("{}: cannot open {}: {}", shown, what, std::strerror(errno)));
   struct stat st {};
-  if (::fstat(f.fd, &st) != 0) throw InvalidParameter(fmt::format("{}: cannot open {}: {}", path, what, std::strerror(errno)));
+  if (::fstat(f.fd, &st) != 0) throw InvalidParameter(fmt::format("{}: cannot open {}: {}", shown, what, std::strerror(errno)));
   if (!S_ISREG(st.st_mode))
-    throw InvalidParameter(fmt::format("{}: cannot open {}: {}, not a regular file", path, what, kindOf(st.st_mode)));
+    throw InvalidParameter(fmt::format("{}: cannot open {}: {}, not a regular file", shown, what, kindOf(st.st_mode)));
   const auto limit = limits::kInputFileBytes;
   if (static_cast<unsigned long long>(st.st_size) > limit)
     throw InvalidParameter(
-        fmt::format("{}: {} of {} bytes, above the limit of {} bytes (docs/scenario-file.md, Limits)", path, what, st.st_size, limit));
+        fmt::format("{}: {} of {} bytes, above the limit of {} bytes (docs/scenario-file.md, Limits)", shown, what, st.st_size, limit));
   // Read once, to the end or one byte past the limit (the file may grow while it is read).
   std::string text;
   text.resize(std::min<std::size_t>(static_cast<std::size_t>(st.st_size), limit) + 1);
@@ -60,12 +61,13 @@ std::string readInputFile(const std::string& path, const char* what) {
     }
     const ssize_t r = ::read(f.fd, text.data() + got, text.size() - got);
     if (r < 0 && errno == EINTR) continue;
-    if (r < 0) throw InvalidParameter(fmt::format("{}: cannot read {}: {}", path, what, std::strerror(errno)));
+    if (r < 0) throw InvalidParameter(fmt::format("{}: cannot read {}: {}", shown, what, std::strerror(errno)));
     if (r == 0) break;
     got += static_cast<std::size_t>(r);
   }
   if (got > limit)
-    throw InvalidParameter(fmt::format("{}: {} of more than {} bytes, above the limit (docs/scenario-file.md, Limits)", path, what, limit));
+    throw InvalidParameter(
+        fmt::format("{}: {} of more than {} bytes, above the limit (docs/scenario-file.md, Limits)", shown, what, limit));
   text.resize(got);
   if (const std::size_t bad = invalidUtf8(text); bad != std::string_view::npos || text.find('\0') != std::string::npos) {
     const std::size_t at = std::min(bad, text.find('\0'));
@@ -151,6 +153,13 @@ std::string quotedName(std::string_view name) {
     escaped += c;
   }
   return "\"" + printable(escaped) + "\"";
+}
+
+std::string messagePath(std::string_view path) {
+  const bool control = std::any_of(path.begin(), path.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+  const bool plain = path.size() <= 200 && !control && path.find(": ") == std::string_view::npos &&
+                     path.find_first_of("\"\\") == std::string_view::npos && printable(path) == path;
+  return plain ? std::string(path) : quotedName(path);
 }
 
 void requireText(std::string_view text, const std::string& where) {

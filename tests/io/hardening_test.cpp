@@ -153,6 +153,19 @@ TEST(Text, EveryMessageIsPrintableWhateverTheInputBytes) {
   EXPECT_EQ(io::quotedName("a\"b\\c"), "\"a\\\"b\\\\c\"");
   EXPECT_EQ(rejection([&] { io::parseCsv("t,in.csv:2: x\n0,y\n", "in.csv"); }),
             "in.csv:2: column \"in.csv:2: x\": 'y' is not a finite number");
+  // A file name from the input is printed as it is, unless it could read as part of the
+  // message: a scenario named "t.yaml:5: x" in a tuning file that is itself t.yaml, line 5.
+  EXPECT_EQ(io::messagePath("/a/b c/robot.yaml"), "/a/b c/robot.yaml");
+  for (const std::string& name : std::vector<std::string>{"t.yaml:5: x", "a\"b", "a\\b", "a\nb", std::string(201, 'a')})
+    EXPECT_EQ(io::messagePath(name), io::quotedName(name)) << io::printable(name);
+  const std::string dir = ::testing::TempDir() + "cdcr_message_path";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string tuning = dir + "/t.yaml";
+  std::ofstream(tuning) << "scenarios:\n  - 'fig.yaml:5: parameters'\nparameters: {kp: [0, 1]}\n";
+  const std::string m7 = rejection([&] { io::loadTuningFile(tuning); });
+  EXPECT_NE(m7.find(": \"" + dir + "/fig.yaml:5: parameters\": cannot open scenario file"), std::string::npos) << m7;
+  fs::remove_all(dir);
 }
 
 TEST(Numbers, OneParserForEverySpelling) {

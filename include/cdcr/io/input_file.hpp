@@ -34,6 +34,11 @@ std::string printable(std::string_view text);
 /// "a: b" or "x.yaml:3: ").
 std::string quotedName(std::string_view name);
 
+/// A file name from the input for a message: as it is unless it could read as part of the
+/// message (it holds ": ", a quote, a backslash, a control character or a byte that is not
+/// UTF-8, or is longer than 200 bytes), then as quotedName() gives it.
+std::string messagePath(std::string_view path);
+
 /// Throws InvalidParameter "<where>: <why>" if `text` is not valid UTF-8 or holds a NUL
 /// character; `where` locates it (e.g. "robot.yaml:3: name"), the message quotes the
 /// offending byte by its hexadecimal value.
