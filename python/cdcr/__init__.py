@@ -165,6 +165,15 @@ def tune(path, overrides=()):
             "pareto": _csv_columns(d["pareto_csv"]), "wall_time": d["wall_time"]}
 
 
+def tune_islands(file, out, client=None, workers=None, overrides=(), log=None, argv=None):
+    """Runs a tuning file with every island a task on a Dask cluster and writes the folder
+    ``out`` as ``cdcr tune FILE --out OUT`` does (best.json byte for byte); see
+    :func:`cdcr.islands.tune_islands` and docs/tuning-file.md, "Islands on a Dask cluster".
+    client: a ``distributed.Client`` (None: a local cluster of ``workers`` processes)."""
+    from .islands import tune_islands as _tune_islands
+    return _tune_islands(file, out, client=client, workers=workers, overrides=overrides, log=log, argv=argv)
+
+
 def evaluate_candidate(path, values, overrides=()):
     """The cost of one candidate of a tuning file: ``values`` in the order of its
     ``parameters``. Returns ``cost``, ``parameters`` and per-scenario ``scenarios`` (status,

@@ -247,8 +247,10 @@ unsigned islandSeed(unsigned seed, int island) {
   return static_cast<unsigned>(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(island)) >> 32);
 }
 
-TuningResult tune(const TuningSpec& spec_in, const std::function<void(const GenerationRecord&, double)>& on_generation,
-                  const std::atomic<bool>* stop) {
+namespace {
+
+/// The spec as every island runs it: NSGA-II's default objectives filled in, checked.
+TuningSpec prepared(const TuningSpec& spec_in) {
   TuningSpec spec = spec_in;
   if (spec.algorithm.kind == Algorithm::Nsga2 && spec.objectives.empty()) spec.objectives = {"cost", "control_effort"};
   spec.validate();
@@ -256,6 +258,16 @@ TuningResult tune(const TuningSpec& spec_in, const std::function<void(const Gene
   // controller has the structure the parameters need.
   for ([[maybe_unused]] const TuningScenario& s : spec.scenarios)
     assert(static_cast<int>(s.scenario.controller.modules.size()) == s.scenario.plant.robot.nq());
+  return spec;
+}
+
+}  // namespace
+
+IslandRun tuneIsland(const TuningSpec& spec_in, int island, const std::function<void(const GenerationRecord&, double)>& on_generation,
+                     const std::atomic<bool>* stop) {
+  const TuningSpec spec = prepared(spec_in);
+  if (island < 0 || island >= spec.islands)
+    throw InvalidParameter("island", fmt::format("{}: the file has islands 0..{}", island, spec.islands - 1));
   const std::size_t d = spec.parameters.size();
   auto toValues = [&](const std::vector<double>& x) {
     std::vector<double> v(d);
@@ -278,36 +290,60 @@ TuningResult tune(const TuningSpec& spec_in, const std::function<void(const Gene
   o.threads = spec.threads;
   o.on_generation = on_generation;
   o.stop = stop;
+  o.seed = islandSeed(spec.seed, island);
+  IslandRun r;
+  r.island = island;
+  r.run = optimize(obj, o);
+  r.outcome = {o.seed, r.run.best_f.empty() ? std::numeric_limits<double>::infinity() : r.run.best_f[0], r.run.evaluations};
+  if (!r.run.best_x.empty()) r.run.best_x = toValues(r.run.best_x);
+  for (auto& x : r.run.front_x) x = toValues(x);
+  return r;
+}
+
+TuningResult mergeIslands(const TuningSpec& spec_in, std::vector<IslandRun> islands) {
+  const TuningSpec spec = prepared(spec_in);
+  if (islands.empty() || static_cast<int>(islands.size()) > spec.islands)
+    throw InvalidParameter("islands", fmt::format("{} outcomes to merge (need 1..{}, islands 0, 1, ... in order)", islands.size(), spec.islands));
+  for (std::size_t i = 0; i < islands.size(); ++i)
+    if (islands[i].island != static_cast<int>(i) || islands[i].outcome.seed != islandSeed(spec.seed, static_cast<int>(i)))
+      throw InvalidParameter(fmt::format("islands[{}]", i),
+                             fmt::format("is island {} with seed {} (need island {}, seed {})", islands[i].island, islands[i].outcome.seed,
+                                         i, islandSeed(spec.seed, static_cast<int>(i))));
   TuningResult r;
   r.start_x = parameterValues(spec.scenarios.front().scenario.controller, spec.parameters);
   r.start = evaluateCandidate(spec, r.start_x);
-  // The islands one after another (each evaluates its generations on every thread), the best
-  // kept: the lowest best cost, the lowest island on a tie. A stop request ends the island in
-  // progress and skips the rest.
+  // The best kept: the lowest best cost, the lowest island on a tie.
   long evaluations = 0;
   double wall = 0;
-  for (int i = 0; i < spec.islands; ++i) {
-    if (i > 0 && stop && stop->load()) break;
-    o.seed = islandSeed(spec.seed, i);
-    OptimizeResult run = optimize(obj, o);
-    evaluations += run.evaluations;
-    wall += run.wall_time;
-    const double best = run.best_f.empty() ? std::numeric_limits<double>::infinity() : run.best_f[0];
-    r.islands.push_back({o.seed, best, run.evaluations});
-    if (i == 0 || best < r.islands[static_cast<std::size_t>(r.best_island)].best_cost) {
-      r.best_island = i;
-      r.run = std::move(run);
+  for (std::size_t i = 0; i < islands.size(); ++i) {
+    evaluations += islands[i].run.evaluations;
+    wall += islands[i].run.wall_time;
+    r.islands.push_back(islands[i].outcome);
+    if (i == 0 || islands[i].outcome.best_cost < r.islands[static_cast<std::size_t>(r.best_island)].best_cost) {
+      r.best_island = static_cast<int>(i);
+      r.run = std::move(islands[i].run);
     }
   }
   r.run.evaluations = evaluations;
   r.run.wall_time = wall;
   for (const FreeParameter& p : spec.parameters) r.parameter_names.push_back(p.name);
   if (r.run.best_x.empty()) return r;
-  r.run.best_x = toValues(r.run.best_x);
-  for (auto& x : r.run.front_x) x = toValues(x);
   r.best = evaluateCandidate(spec, r.run.best_x);
   for (const auto& x : r.run.front_x) r.front.push_back(evaluateCandidate(spec, x));
   return r;
+}
+
+TuningResult tune(const TuningSpec& spec_in, const std::function<void(const GenerationRecord&, double)>& on_generation,
+                  const std::atomic<bool>* stop) {
+  const TuningSpec spec = prepared(spec_in);
+  // The islands one after another (each evaluates its generations on every thread). A stop
+  // request ends the island in progress and skips the rest.
+  std::vector<IslandRun> islands;
+  for (int i = 0; i < spec.islands; ++i) {
+    if (i > 0 && stop && stop->load()) break;
+    islands.push_back(tuneIsland(spec, i, on_generation, stop));
+  }
+  return mergeIslands(spec, std::move(islands));
 }
 
 }  // namespace cdcr::tuning

@@ -174,6 +174,62 @@ TEST(Tuning, IslandsKeepTheBestOfIndependentRunsReproducibly) {
   EXPECT_NE(io::tuningBestJson(f, three).find("\"best_island\""), std::string::npos);
 }
 
+// history.csv without its wall_time_s column (the one timing value).
+std::string historyWithoutWallTime(const TuningResult& r) {
+  std::istringstream in(io::tuningHistoryCsv(r));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+// tune() is tuneIsland for every island, then mergeIslands: islands run alone, in any order,
+// each on one thread (as a cluster's workers run them), merge into the same result.
+TEST(Tuning, IslandsRunAloneMergeIntoTheResultOfTune) {
+  io::TuningFile f = io::loadTuningFile(
+      writeTuningFile("islands_alone", "algorithm: {name: pso, population: 6}\nbudget: {generations: 2}\nseed: 9\nislands: 3\n",
+                      "controller.preset=PID"));
+  f.spec.threads = 2;
+  const TuningResult whole = tune(f.spec);
+  TuningSpec one_thread = f.spec;
+  one_thread.threads = 1;
+  std::vector<IslandRun> runs(3);
+  for (int i = 2; i >= 0; --i) runs[static_cast<std::size_t>(i)] = tuneIsland(one_thread, i);
+  for (int i = 0; i < 3; ++i) {
+    const IslandRun& r = runs[static_cast<std::size_t>(i)];
+    EXPECT_EQ(r.island, i);
+    EXPECT_EQ(r.outcome.seed, islandSeed(9, i));
+    EXPECT_EQ(r.outcome.best_cost, whole.islands[static_cast<std::size_t>(i)].best_cost);
+    EXPECT_EQ(r.outcome.evaluations, r.run.evaluations);
+  }
+  const TuningResult merged = mergeIslands(f.spec, runs);
+  EXPECT_EQ(merged.best_island, whole.best_island);
+  EXPECT_EQ(merged.run.best_x, whole.run.best_x);
+  EXPECT_EQ(merged.run.evaluations, whole.run.evaluations);
+  EXPECT_EQ(io::tuningBestJson(f, merged), io::tuningBestJson(f, whole));
+  EXPECT_EQ(historyWithoutWallTime(merged), historyWithoutWallTime(whole));
+  // The best candidate is parameter values (not the search's log10 scale) either way.
+  EXPECT_EQ(merged.run.best_x, runs[static_cast<std::size_t>(merged.best_island)].run.best_x);
+
+  // Only islands 0..n-1 of this spec, in order, merge; an island outside the file's is refused.
+  auto refused = [&](std::vector<IslandRun> bad, const std::string& says) {
+    try {
+      mergeIslands(f.spec, std::move(bad));
+      ADD_FAILURE() << "merged: " << says;
+    } catch (const InvalidParameter& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  refused({}, "0 outcomes");
+  refused({runs[1], runs[0]}, "islands[0]");
+  IslandRun other = runs[1];
+  other.outcome.seed += 1;
+  refused({runs[0], other}, "islands[1]");
+  refused({runs[0], runs[1], runs[2], runs[2]}, "4 outcomes");
+  EXPECT_EQ(mergeIslands(f.spec, {runs[0], runs[1]}).islands.size(), 2u);  // after a stop: the islands that ran
+  EXPECT_THROW(tuneIsland(f.spec, 3), InvalidParameter);
+  EXPECT_THROW(tuneIsland(f.spec, -1), InvalidParameter);
+}
+
 TEST(Tuning, IslandsAreRefusedWhereTheyCannotApply) {
   io::TuningFile f = io::loadTuningFile(writeTuningFile("islands_bad", "algorithm: {name: nsga2, population: 8}\n"));
   f.spec.islands = 2;

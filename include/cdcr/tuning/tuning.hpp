@@ -128,7 +128,28 @@ struct TuningResult {
   int best_island = 0;
 };
 
-/// Runs the optimisation. `on_generation` and `stop` as in OptimizeOptions.
+/// One island run alone: its index, its summary, and the optimiser's result with the
+/// candidates (best_x, front_x) as parameter values (10^x for a log_scale parameter).
+struct IslandRun {
+  int island = 0;
+  IslandOutcome outcome;
+  OptimizeResult run;
+};
+
+/// Runs island `island` (0 <= island < spec.islands) of `spec`: the optimiser seeded
+/// islandSeed(spec.seed, island), on spec.threads threads. `on_generation` and `stop` as in
+/// OptimizeOptions. Throws InvalidParameter for a bad spec or island.
+IslandRun tuneIsland(const TuningSpec& spec, int island, const std::function<void(const GenerationRecord&, double)>& on_generation = {},
+                     const std::atomic<bool>* stop = nullptr);
+
+/// The result of the islands 0, 1, ..., n-1 (n <= spec.islands; fewer after a stop): the
+/// best kept (the lowest best cost, the lowest island on a tie), the evaluations and wall
+/// times summed, the start and the best candidate evaluated. tune() is tuneIsland for every
+/// island, then this. Throws InvalidParameter when the islands are not 0..n-1 of `spec`.
+TuningResult mergeIslands(const TuningSpec& spec, std::vector<IslandRun> islands);
+
+/// Runs the optimisation: every island one after another (tuneIsland), then mergeIslands.
+/// `on_generation` and `stop` as in OptimizeOptions.
 TuningResult tune(const TuningSpec& spec, const std::function<void(const GenerationRecord&, double)>& on_generation = {},
                   const std::atomic<bool>* stop = nullptr);
 
