@@ -303,7 +303,8 @@ IslandRun tuneIsland(const TuningSpec& spec_in, int island, const std::function<
 TuningResult mergeIslands(const TuningSpec& spec_in, std::vector<IslandRun> islands) {
   const TuningSpec spec = prepared(spec_in);
   if (islands.empty() || static_cast<int>(islands.size()) > spec.islands)
-    throw InvalidParameter("islands", fmt::format("{} outcomes to merge (need 1..{}, islands 0, 1, ... in order)", islands.size(), spec.islands));
+    throw InvalidParameter("islands",
+                           fmt::format("{} outcomes to merge (need 1..{}, islands 0, 1, ... in order)", islands.size(), spec.islands));
   for (std::size_t i = 0; i < islands.size(); ++i)
     if (islands[i].island != static_cast<int>(i) || islands[i].outcome.seed != islandSeed(spec.seed, static_cast<int>(i)))
       throw InvalidParameter(fmt::format("islands[{}]", i),

@@ -185,9 +185,8 @@ std::string historyWithoutWallTime(const TuningResult& r) {
 // tune() is tuneIsland for every island, then mergeIslands: islands run alone, in any order,
 // each on one thread (as a cluster's workers run them), merge into the same result.
 TEST(Tuning, IslandsRunAloneMergeIntoTheResultOfTune) {
-  io::TuningFile f = io::loadTuningFile(
-      writeTuningFile("islands_alone", "algorithm: {name: pso, population: 6}\nbudget: {generations: 2}\nseed: 9\nislands: 3\n",
-                      "controller.preset=PID"));
+  io::TuningFile f = io::loadTuningFile(writeTuningFile(
+      "islands_alone", "algorithm: {name: pso, population: 6}\nbudget: {generations: 2}\nseed: 9\nislands: 3\n", "controller.preset=PID"));
   f.spec.threads = 2;
   const TuningResult whole = tune(f.spec);
   TuningSpec one_thread = f.spec;
