@@ -81,7 +81,8 @@ inline void checkMessage(const std::exception& e) {
     start = start == std::string_view::npos ? 0 : start + 1;
     const std::string_view token = m.substr(start, colon + 2 - start);  // e.g. "s.yaml:3: "
     const std::size_t c = token.find(':');
-    if (c == std::string_view::npos || c + 2 >= token.size() || token.find_first_not_of("0123456789", c + 1) != token.size() - 2) continue;
+    // a line number of at least one digit: "x:: " is not a location
+    if (c == std::string_view::npos || c + 4 > token.size() || token.find_first_not_of("0123456789", c + 1) != token.size() - 2) continue;
     if (m.find(token, colon + 2) != std::string_view::npos) __builtin_trap();
   }
 }

@@ -207,6 +207,9 @@ Module parseModule(const ModuleView& view) {
     m.sheets.inertia.z() =
         sh->node["inertia_z"] ? number(ctx, sh->node["inertia_z"], sh->path + ".inertia_z") : m.sheets.inertia.x() + m.sheets.inertia.y();
     if (sh->node["positions"]) m.sheets.positions = detail::numbers(ctx, sh->node["positions"], sh->path + ".positions");
+    // No sheets: their mass and inertia describe nothing (and a robot written out has no
+    // sheets block then), so the module holds the empty description.
+    if (m.sheets.count == 0 && m.sheets.positions.empty()) m.sheets = SheetSpec{};
   }
   return m;
 }

@@ -122,6 +122,18 @@ TEST(RobotYaml, ModelAndSheetsAreReadWithTheirKeys) {
             std::string::npos);  // beyond the module's length
 }
 
+TEST(RobotYaml, ZeroSheetsAreNoSheetsWhateverTheirMass) {
+  // A module's `sheets: {count: 0, mass: ...}` describes no sheets: read as the empty block, so
+  // that the robot written out (which then has no sheets block) reads back the same.
+  const Robot r = io::parseRobotYaml(std::string(kMinimal) + "    sheets: {count: 0, mass: 0.004, inertia_x: 1e-7, inertia_y: 0}\n");
+  EXPECT_EQ(r.modules[0].sheets.count, 0);
+  EXPECT_EQ(r.modules[0].sheets.mass, 0.0);
+  EXPECT_EQ(r.modules[0].sheets.inertia, Eigen::Vector3d::Zero());
+  expectSameRobot(io::parseRobotYaml(io::robotToYaml(r)), r);
+  const Robot back = io::parseRobotYaml(io::robotToYaml(r));
+  EXPECT_EQ(back.modules[0].sheets.mass, r.modules[0].sheets.mass);
+}
+
 TEST(RobotYaml, CableRoutesAreReadCheckedAndWrittenBack) {
   const std::string sheets = "    sheets: {count: 3, mass: 0.001, inertia_x: 1e-8, inertia_y: 2e-8}\n";
   const std::string head =
