@@ -21,14 +21,13 @@ written once however often it ran. Ctrl-C (or SIGTERM) stops cleanly: the rows w
 ``--resume`` completes the table.
 """
 import argparse
-import hashlib
 import os
-import shutil
 import signal
 import sys
-import tempfile
 import threading
 import time
+
+from . import _tasks
 
 # Points per task when ``chunk`` is not given: as many as give every worker thread at least
 # four tasks (the last ones even out), at most CHUNK_MAX. A task costs about 6 ms of
@@ -57,39 +56,14 @@ def _lib(tuning=False):
     return _cdcr._campaign
 
 
-def _bundle(inputs):
-    """(digest, files): the inputs/ of a campaign, as every task carries them."""
-    h = hashlib.sha256()
-    for name, content in inputs:
-        h.update(name.encode() + b"\0" + str(len(content)).encode() + b"\0" + content)
-    return h.hexdigest(), list(inputs)
-
-
 def _load_bundle(bundle, tuning=False):
-    """The campaign of `bundle` in this (worker) process: its files written once into a folder
-    named by their digest under the temporary directory, then loaded; cached per process."""
-    digest, files = bundle
+    """The campaign of `bundle` in this (worker) process, loaded once from its files."""
+    digest = bundle[0]
     with _campaigns_lock:
         c = _campaigns.get(digest)
-        if c is not None:
-            return c
-        root = os.path.join(tempfile.gettempdir(), f"cdcr-campaign-{os.getuid()}-{digest[:24]}")
-        if not os.path.isfile(os.path.join(root, "campaign.yaml")):
-            tmp = tempfile.mkdtemp(prefix=f"cdcr-campaign-{digest[:8]}-", dir=tempfile.gettempdir())
-            for name, content in files:
-                parts = name.split("/")
-                if name.startswith("/") or ".." in parts or "" in parts:
-                    raise ValueError(f"campaign inputs: {name!r} is not a path under inputs/")
-                path = os.path.join(tmp, *parts)
-                os.makedirs(os.path.dirname(path), exist_ok=True)
-                with open(path, "wb") as f:
-                    f.write(content)
-            try:
-                os.rename(tmp, root)  # whole or not at all; another process may have won the race
-            except OSError:
-                shutil.rmtree(tmp, ignore_errors=True)
-        c = _lib(tuning).load(os.path.join(root, "campaign.yaml"))
-        _campaigns[digest] = c
+        if c is None:
+            c = _lib(tuning).load(os.path.join(_tasks.folder(bundle, "campaign"), "campaign.yaml"))
+            _campaigns[digest] = c
         return c
 
 
@@ -134,15 +108,6 @@ class _Progress:
             self.stream.write("\n")
 
 
-def _local_cluster(workers):
-    from dask.distributed import LocalCluster
-    import logging
-
-    # Loopback only, no dashboard: a cluster of this machine's processes for this campaign.
-    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
-                        silence_logs=logging.ERROR)
-
-
 def _cluster_threads(client):
     return max(1, sum(client.nthreads().values()))
 
@@ -172,7 +137,7 @@ def run(file, out, client=None, resume=False, chunk=None, workers=None, log=None
     tuning = _lib().command_of(file) == "tune"
     lib = _lib(tuning)
     campaign = lib.load(file)
-    bundle = _bundle(lib.inputs(file))
+    bundle = _tasks.bundle(lib.inputs(file))
     fresh = not resume and not os.path.exists(out)
     # Every check (the folder, every point) before a worker starts; then the header is written.
     table = lib.Table(campaign, out, resume, len(os.sched_getaffinity(0)))
@@ -182,7 +147,7 @@ def run(file, out, client=None, resume=False, chunk=None, workers=None, log=None
             if client is None:
                 from dask.distributed import Client
 
-                own = _local_cluster(workers or len(os.sched_getaffinity(0)))
+                own = _tasks.local_cluster(workers or len(os.sched_getaffinity(0)))
                 client = Client(own)
             threads = _cluster_threads(client)
         except BaseException:

@@ -19,17 +19,12 @@ A worker that dies loses nothing: Dask runs its island again elsewhere, with the
 so the same outcome. Ctrl-C (or SIGTERM) cancels the tasks and writes nothing.
 """
 import argparse
-import hashlib
 import os
-import shutil
 import signal
 import sys
-import tempfile
-import threading
 import time
 
-_loaded = {}  # in a worker: digest of the inputs -> the path of their tuning.yaml
-_loaded_lock = threading.Lock()
+from . import _tasks
 
 
 def _tuning():
@@ -38,55 +33,15 @@ def _tuning():
     return _tuning
 
 
-def _bundle(inputs):
-    """(digest, files): the inputs/ of a tuning file, as every task carries them."""
-    h = hashlib.sha256()
-    for name, content in inputs:
-        h.update(name.encode() + b"\0" + str(len(content)).encode() + b"\0" + content)
-    return h.hexdigest(), list(inputs)
-
-
 def _tuning_file(bundle):
-    """The path of the bundle's tuning.yaml in this (worker) process: its files written once
-    into a folder named by their digest under the temporary directory."""
-    digest, files = bundle
-    with _loaded_lock:
-        path = _loaded.get(digest)
-        if path is not None:
-            return path
-        root = os.path.join(tempfile.gettempdir(), f"cdcr-tuning-{os.getuid()}-{digest[:24]}")
-        if not os.path.isfile(os.path.join(root, "tuning.yaml")):
-            tmp = tempfile.mkdtemp(prefix=f"cdcr-tuning-{digest[:8]}-", dir=tempfile.gettempdir())
-            for name, content in files:
-                parts = name.split("/")
-                if name.startswith("/") or ".." in parts or "" in parts:
-                    raise ValueError(f"tuning inputs: {name!r} is not a path under inputs/")
-                p = os.path.join(tmp, *parts)
-                os.makedirs(os.path.dirname(p), exist_ok=True)
-                with open(p, "wb") as f:
-                    f.write(content)
-            try:
-                os.rename(tmp, root)  # whole or not at all; another process may have won the race
-            except OSError:
-                shutil.rmtree(tmp, ignore_errors=True)
-        path = os.path.join(root, "tuning.yaml")
-        _loaded[digest] = path
-        return path
+    """The path of the bundle's tuning.yaml in this (worker) process."""
+    return os.path.join(_tasks.folder(bundle, "tuning"), "tuning.yaml")
 
 
 def _run_island(bundle, island, threads=1):
     """A task: island `island` of the bundle's tuning file on this worker, on `threads` threads;
     its outcome as a dict of plain values (cdcr._tuning._tune_island)."""
     return _tuning()._tune_island(_tuning_file(bundle), island, [f"threads={threads}"])
-
-
-def _local_cluster(workers):
-    from dask.distributed import LocalCluster
-    import logging
-
-    # Loopback only, no dashboard: a cluster of this machine's processes for this tuning.
-    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
-                        silence_logs=logging.ERROR)
 
 
 def tune_islands(file, out, client=None, workers=None, overrides=(), log=None, argv=None):
@@ -110,13 +65,13 @@ def tune_islands(file, out, client=None, workers=None, overrides=(), log=None, a
     lib = _tuning()
     prep = lib._tuning_prepare(file, overrides, out)  # every check before a worker starts
     islands = prep["islands"]
-    bundle = _bundle(prep["inputs"])
+    bundle = _tasks.bundle(prep["inputs"])
     own = None
     try:
         if client is None:
             from dask.distributed import Client
 
-            own = _local_cluster(workers or max(1, min(islands, len(os.sched_getaffinity(0)))))
+            own = _tasks.local_cluster(workers or max(1, min(islands, len(os.sched_getaffinity(0)))))
             client = Client(own)
         threads = max(1, sum(client.nthreads().values()))
         if log is not None:

@@ -69,7 +69,7 @@ def python_campaign(*args, **kw):
 def client():
     from dask.distributed import Client
 
-    cluster = cdcr.campaign._local_cluster(2)
+    cluster = cdcr._tasks.local_cluster(2)
     c = Client(cluster)
     yield c
     c.close()
@@ -124,7 +124,7 @@ def test_a_worker_killed_mid_campaign_changes_nothing(cli, tmp_path):
     file = write_campaign(tmp_path, "keep: none\n" + RANDOM.format(n=24), duration=0.05)
     local, remote = str(tmp_path / "local"), str(tmp_path / "dask")
     run_cli(cli, "campaign", file, "--out", local, "--threads", "1")
-    cluster = cdcr.campaign._local_cluster(2)
+    cluster = cdcr._tasks.local_cluster(2)
     client = Client(cluster)
     try:
         pids = client.run(os.getpid)  # worker address -> pid of its process

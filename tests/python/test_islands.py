@@ -77,7 +77,7 @@ def assert_same_folder(local, remote):
 def client():
     from dask.distributed import Client
 
-    cluster = cdcr.islands._local_cluster(2)
+    cluster = cdcr._tasks.local_cluster(2)
     c = Client(cluster)
     yield c
     c.close()
@@ -119,7 +119,7 @@ def test_a_worker_killed_mid_run_changes_nothing(cli, tmp_path):
     file = write_tuning(tmp_path, 4)
     local, remote = str(tmp_path / "local"), str(tmp_path / "dask")
     run_cli(cli, "tune", file, "--out", local, "--threads", "2")
-    cluster = cdcr.islands._local_cluster(2)
+    cluster = cdcr._tasks.local_cluster(2)
     client = Client(cluster)
     try:
         pids = client.run(os.getpid)  # worker address -> pid of its process
