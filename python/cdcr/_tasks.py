@@ -54,3 +54,34 @@ def local_cluster(workers):
 
     return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
                         silence_logs=logging.ERROR)
+
+
+class Stop(KeyboardInterrupt):
+    """SIGINT or SIGTERM received by a driver (stop_on_signals)."""
+
+
+def stop_on_signals():
+    """From now on SIGINT and SIGTERM raise Stop in the main thread (a second signal ends the
+    process at once); returns a dict whose "signal" names the first one once it came."""
+    import signal
+
+    stop = {"signal": None}
+
+    def on_signal(sig, _frame):
+        stop["signal"] = signal.Signals(sig).name
+        for s in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(s, signal.SIG_DFL)
+        raise Stop()
+
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, on_signal)
+    return stop
+
+
+def client_at(scheduler):
+    """A dask.distributed Client of the scheduler at ADDRESS, or None without one (a local cluster then)."""
+    if not scheduler:
+        return None
+    from dask.distributed import Client
+
+    return Client(scheduler)

@@ -22,7 +22,6 @@ written once however often it ran. Ctrl-C (or SIGTERM) stops cleanly: the rows w
 """
 import argparse
 import os
-import signal
 import sys
 import threading
 import time
@@ -236,10 +235,6 @@ def _drive(client, table, bundle, chunk, threads, out, log, tuning=False):
     return result
 
 
-class _Stop(KeyboardInterrupt):
-    pass
-
-
 def main(args=None):
     """python3 -m cdcr.campaign: exit 0 when every point has a row, 1 when stopped or a run
     failed to come back, 2 for a bad campaign file or folder (the message cdcr campaign prints)."""
@@ -262,25 +257,13 @@ def main(args=None):
     if o.workers is not None and o.scheduler:
         p.error("--workers sizes the local cluster; a cluster at --scheduler has its own workers")
 
-    stop = {"signal": None}
-
-    def on_signal(sig, _frame):
-        stop["signal"] = signal.Signals(sig).name
-        for s in (signal.SIGINT, signal.SIGTERM):  # a second signal ends the process at once
-            signal.signal(s, signal.SIG_DFL)
-        raise _Stop()
-
-    for s in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(s, on_signal)
+    stop = _tasks.stop_on_signals()
 
     from . import InvalidParameter
 
     client = None
     try:
-        if o.scheduler:
-            from dask.distributed import Client
-
-            client = Client(o.scheduler)
+        client = _tasks.client_at(o.scheduler)
         r = run(o.campaign, o.out, client=client, resume=o.resume, chunk=o.chunk, workers=o.workers, log=sys.stderr,
                 argv=[sys.executable, "-m", "cdcr.campaign", *argv])
     except InvalidParameter as e:

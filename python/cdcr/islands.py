@@ -20,7 +20,6 @@ so the same outcome. Ctrl-C (or SIGTERM) cancels the tasks and writes nothing.
 """
 import argparse
 import os
-import signal
 import sys
 import time
 
@@ -106,10 +105,6 @@ def tune_islands(file, out, client=None, workers=None, overrides=(), log=None, a
             own.close()
 
 
-class _Stop(KeyboardInterrupt):
-    pass
-
-
 def main(args=None):
     """python3 -m cdcr.islands: exit 0 when DIR is written, 1 when stopped or an island failed to
     come back, 2 for a bad tuning file or folder (the message cdcr tune prints)."""
@@ -133,25 +128,13 @@ def main(args=None):
         p.error(f"--seed: {o.seed} not in [0, 4294967295]")
     overrides = list(o.set) + ([f"seed={o.seed}"] if o.seed is not None else [])
 
-    stop = {"signal": None}
-
-    def on_signal(sig, _frame):
-        stop["signal"] = signal.Signals(sig).name
-        for s in (signal.SIGINT, signal.SIGTERM):  # a second signal ends the process at once
-            signal.signal(s, signal.SIG_DFL)
-        raise _Stop()
-
-    for s in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(s, on_signal)
+    stop = _tasks.stop_on_signals()
 
     from . import InvalidParameter
 
     client = None
     try:
-        if o.scheduler:
-            from dask.distributed import Client
-
-            client = Client(o.scheduler)
+        client = _tasks.client_at(o.scheduler)
         r = tune_islands(o.file, o.out, client=client, workers=o.workers, overrides=overrides, log=sys.stderr,
                          argv=[sys.executable, "-m", "cdcr.islands", *argv])
     except InvalidParameter as e:
