@@ -21,6 +21,19 @@ def source_dir():
     return SOURCE_DIR
 
 
+@pytest.fixture(scope="module")
+def client():
+    """A dask.distributed client of a local cluster of 2 worker processes (one per test module)."""
+    from cdcr import _tasks
+    from dask.distributed import Client
+
+    cluster = _tasks.local_cluster(2)
+    c = Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
 def run_cli(cli, *args, check=True):
     p = subprocess.run([cli, *args], capture_output=True, text=True)
     if check and p.returncode != 0:

@@ -65,17 +65,6 @@ def python_campaign(*args, **kw):
                             text=True, env=env, **kw)
 
 
-@pytest.fixture(scope="module")
-def client():
-    from dask.distributed import Client
-
-    cluster = cdcr._tasks.local_cluster(2)
-    c = Client(cluster)
-    yield c
-    c.close()
-    cluster.close()
-
-
 def test_dask_table_is_the_local_commands_but_wall_time(cli, tmp_path, client):
     file = write_campaign(tmp_path, "keep: summary\n" + RANDOM.format(n=7))
     local1, local2, remote = (str(tmp_path / d) for d in ("t1", "t2", "dask"))

@@ -12,7 +12,6 @@ import time
 
 import dask  # noqa: F401  (python3-dask: missing is a failure, not a skip)
 import distributed  # noqa: F401
-import pytest
 
 import cdcr
 import cdcr.islands
@@ -71,17 +70,6 @@ def assert_same_folder(local, remote):
     assert {k: v for k, v in rr.items() if k not in timing} == {k: v for k, v in lr.items() if k not in timing}
     assert os.path.isfile(os.path.join(remote, "provenance.json"))
     assert os.path.isfile(os.path.join(remote, "inputs", "tuning.yaml"))
-
-
-@pytest.fixture(scope="module")
-def client():
-    from dask.distributed import Client
-
-    cluster = cdcr._tasks.local_cluster(2)
-    c = Client(cluster)
-    yield c
-    c.close()
-    cluster.close()
 
 
 def test_three_islands_on_dask_write_the_folder_of_cdcr_tune(cli, tmp_path, client):
