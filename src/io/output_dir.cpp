@@ -1,6 +1,7 @@
 #include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/provenance.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <set>
 #include <stdexcept>
+#include <vector>
 
 #include "cdcr/io/input_file.hpp"
 #include "cdcr/model/robot.hpp"
@@ -90,21 +92,31 @@ fs::path normalise(const std::string& option, const std::string& given) {
 
 bool alive(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
 
-// Staging and old folders of runs into `target` whose process is gone (one pass over the
-// parent folder, which may be large: /tmp).
+// Staging and old folders of runs into `target` whose process is gone: one pass over the
+// parent folder, which may be large (/tmp; a campaign's runs/ of thousands of points), by
+// readdir: only the names starting with '.' are looked at further. (std::filesystem's
+// iterator builds and splits a path for every entry: 44 000 instructions each, 0.1 s of
+// CPU for a parent of a few thousand entries, more than the Fig. 7c run itself.)
 void removeStale(const fs::path& target) {
-  std::error_code ec;
   const std::string name = target.filename().string();
   const std::string prefixes[] = {"." + name + kStaging, "." + name + kOld};
-  for (fs::directory_iterator it(target.parent_path(), ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string f = it->path().filename().string();
+  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  DIR* dir = ::opendir(parent.c_str());
+  if (dir == nullptr) return;
+  std::vector<std::string> stale;
+  while (const dirent* e = ::readdir(dir)) {  // NOLINT(concurrency-mt-unsafe): a stream of its own
+    const char* f = e->d_name;
+    if (f[0] != '.') continue;
     for (const std::string& prefix : prefixes) {
-      if (f.rfind(prefix, 0) != 0) continue;
-      const std::string digits = f.substr(prefix.size());
+      if (std::strncmp(f, prefix.c_str(), prefix.size()) != 0) continue;
+      const std::string digits = f + prefix.size();
       if (digits.empty() || digits.size() > 10 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
-      if (!alive(std::stol(digits))) fs::remove_all(it->path(), ec);
+      if (!alive(std::stol(digits))) stale.emplace_back(f);
     }
   }
+  ::closedir(dir);
+  std::error_code ec;
+  for (const std::string& f : stale) fs::remove_all(parent / f, ec);
 }
 
 // What earlier versions of cdcr wrote into a run folder: a folder holding only these (and a
