@@ -82,14 +82,20 @@ CsvData parseCsv(const std::string& text, const std::string& path) {
 
 CsvData readCsv(const std::string& path) { return parseCsv(readInputFile(path, "CSV file"), path); }
 
+// Every value in its shortest form that reads back as the same double (std::to_chars without
+// a precision: Steele & White's / Ryu's round-trip guarantee, C++17 [charconv]): exact, like
+// 17 significant digits, in a quarter of the instructions (0.089999999999999997 is written 0.09).
 std::string formatCsv(const Table& table) {
   std::string out;
+  out.reserve(static_cast<std::size_t>(table.values.size()) * 20 + 64 * table.names.size());
   for (std::size_t j = 0; j < table.names.size(); ++j) out += (j ? "," : "") + table.names[j];
   out += "\n";
+  char cell[32];
   for (Eigen::Index i = 0; i < table.values.rows(); ++i) {
     for (Eigen::Index j = 0; j < table.values.cols(); ++j) {
       if (j) out += ',';
-      out += fmt::format("{:.17g}", table.values(i, j));
+      const std::to_chars_result r = std::to_chars(cell, cell + sizeof cell, table.values(i, j));
+      out.append(cell, r.ptr);
     }
     out += '\n';
   }

@@ -6,6 +6,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstdint>
+#include <cmath>
+#include <limits>
+#include <cstring>
+#include <random>
 #include <sstream>
 
 namespace cdcr {
@@ -74,8 +79,33 @@ TEST(Files, CsvRoundTripsDoublesAndLocatesBadCells) {
   ASSERT_EQ(back.header, t.names);
   EXPECT_EQ(back.column("x"), 1);
   EXPECT_EQ(back.column("y"), -1);
-  EXPECT_EQ(back.columns[1][0], 1.0 / 3.0);  // 17 digits: exact
+  EXPECT_EQ(back.columns[1][0], 1.0 / 3.0);  // exact
   EXPECT_EQ(back.columns[1][1], -2.5e-300);
+  EXPECT_EQ(text.substr(0, text.find('\n', 4) + 1), "t,x\n0.1,0.3333333333333333\n");  // the shortest exact forms
+  // Any finite double, from random bit patterns (subnormals, huge, -0 included), reads back
+  // bit for bit.
+  std::mt19937_64 rng(7);
+  Table r;
+  r.names = {"a", "b", "c", "d"};
+  r.values.resize(500, 4);
+  for (Eigen::Index i = 0; i < r.values.size(); ++i) {
+    double v;
+    do {
+      const std::uint64_t bits = rng();
+      std::memcpy(&v, &bits, sizeof v);
+    } while (!std::isfinite(v));
+    r.values.data()[i] = v;
+  }
+  r.values(0, 0) = -0.0;
+  r.values(0, 1) = 5e-324;
+  r.values(0, 2) = std::numeric_limits<double>::max();
+  io::writeFilesAtomically({{(d / "r.csv").string(), io::formatCsv(r)}});
+  const io::CsvData rb = io::readCsv((d / "r.csv").string());
+  for (Eigen::Index j = 0; j < 4; ++j)
+    for (Eigen::Index i = 0; i < r.values.rows(); ++i) {
+      const double a = r.values(i, j), b = rb.columns[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)];
+      ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << i << "," << j << ": " << a << " read back as " << b;
+    }
   auto error = [&](const std::string& name, const std::string& body) {
     std::ofstream((d / name).string()) << body;
     try {
