@@ -27,9 +27,21 @@ if(CDCR_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "CDCR_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
-  # Coverage feedback from the library itself, not only from the harnesses.
-  target_compile_options(cdcr_core PRIVATE -fsanitize=fuzzer-no-link)
+  # Coverage feedback from the library itself, not only from the harnesses: from the
+  # loaders (cdcr_io) always; from cdcr_core too with CDCR_FUZZ_COVERAGE=all, the build of
+  # `make fuzz` (build-fuzz). The sanitizer build of `make test` keeps cdcr_core without it:
+  # its instrumentation of every branch and comparison makes the physics of the test suite
+  # 1.5 times slower (measured on three of its longest tests), for a smoke run that mostly
+  # explores the parsers.
+  set(CDCR_FUZZ_COVERAGE loaders CACHE STRING "Library code with libFuzzer's coverage feedback: loaders (cdcr_io) or all (cdcr_core too)")
+  set_property(CACHE CDCR_FUZZ_COVERAGE PROPERTY STRINGS loaders all)
+  if(NOT CDCR_FUZZ_COVERAGE MATCHES "^(loaders|all)$")
+    message(FATAL_ERROR "CDCR_FUZZ_COVERAGE is '${CDCR_FUZZ_COVERAGE}': expected loaders or all")
+  endif()
   target_compile_options(cdcr_io PRIVATE -fsanitize=fuzzer-no-link)
+  if(CDCR_FUZZ_COVERAGE STREQUAL "all")
+    target_compile_options(cdcr_core PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
   # The smoke run of make test is deterministic: a fixed seed and a fixed number of inputs
   # per target (from the seeds; the corpus folder starts empty in a fresh build), so that a
   # run passes or fails the same way every time; `make fuzz` runs are the open-ended ones.

@@ -2,8 +2,8 @@
 """Mutation testing of the C++ library: does the test suite notice a planted bug?
 
 Reads a list of mutants (tests/mutants.txt; format below), and for each one: replaces its
-original text in its source file by the mutated text, rebuilds the test binary incrementally
-(cdcr_tests and what it needs), runs the GoogleTest suite (the mutant's own test filter
+original text in its source file by the mutated text, rebuilds the test binaries incrementally
+(cdcr_tests, cdcr_tuning_tests and what they need), runs the GoogleTest suite (the mutant's own test filter
 first, then the rest, stopping at the first failure), and restores the file, always (also
 on Ctrl-C or a crash of the build). A mutant is *killed* when a test fails, crashes or times
 out, *survived* when the whole suite passes. At the end it prints the table and the kill
@@ -161,10 +161,14 @@ def run(cmd, timeout, log):
     return rc, time.monotonic() - start
 
 
+# The GoogleTest executables of the suite (the tuning tests are their own, tests/CMakeLists.txt).
+TEST_BINARIES = ("cdcr_tests", "cdcr_tuning_tests")
+
+
 def build(args, log, timeout=None):
-    """Builds cdcr_tests; `timeout` [s] bounds a mutant's rebuild (--build-timeout), the first
-    (a whole build of the folder) and the last are not bounded."""
-    cmd = ["cmake", "--build", args.build, f"-j{args.jobs}", "--target", "cdcr_tests"]
+    """Builds the test executables; `timeout` [s] bounds a mutant's rebuild (--build-timeout),
+    the first (a whole build of the folder) and the last are not bounded."""
+    cmd = ["cmake", "--build", args.build, f"-j{args.jobs}", "--target", *TEST_BINARIES]
     rc, _ = run(cmd, timeout, log)
     return rc == 0
 
@@ -185,8 +189,8 @@ def all_failures(log):
 
 def list_tests(args):
     """Full names of the suite's tests (Suite.Test, with any parameter prefix/suffix)."""
-    out = subprocess.run([os.path.join(args.build, "bin", "cdcr_tests"), "--gtest_list_tests"], cwd=ROOT,
-                         capture_output=True, text=True, check=True).stdout
+    out = "".join(subprocess.run([os.path.join(args.build, "bin", b), "--gtest_list_tests"], cwd=ROOT,
+                                 capture_output=True, text=True, check=True).stdout for b in TEST_BINARIES)
     names, suite = [], ""
     for line in out.splitlines():
         if not line.strip() or line.startswith("Running main"):
@@ -215,10 +219,9 @@ def check_filters(mutants, names, list_path):
 def run_tests(args, gtest_filter, timeout, tag):
     """Runs the suite (filtered) in args.jobs shards at once, stopping at the first failure.
     Returns (status, detail): status 'pass', 'fail', 'crash' or 'timeout'."""
-    binary = os.path.join(args.build, "bin", "cdcr_tests")
     procs = []
-    for shard in range(args.jobs):
-        log = os.path.join(args.work, f"{tag}.shard{shard}.log")
+    for binary, shard in ((os.path.join(args.build, "bin", b), k) for b in TEST_BINARIES for k in range(args.jobs)):
+        log = os.path.join(args.work, f"{tag}.{os.path.basename(binary)}.shard{shard}.log")
         env = dict(os.environ, GTEST_TOTAL_SHARDS=str(args.jobs), GTEST_SHARD_INDEX=str(shard))
         out = open(log, "w")
         flags = [] if args.no_fail_fast else ["--gtest_fail_fast"]

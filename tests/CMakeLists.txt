@@ -21,7 +21,6 @@ add_executable(cdcr_tests
   io/comparison_test.cpp
   io/files_test.cpp
   io/status_test.cpp
-  io/unknown_keys_test.cpp
   integration/integrator_test.cpp
   integration/generalized_alpha_test.cpp
   integration/divergence_bounds_test.cpp
@@ -41,36 +40,47 @@ add_executable(cdcr_tests
   simulation/inputs_test.cpp
   simulation/metrics_cases_test.cpp
   cli/cli_eval_test.cpp
-  tuning/optimizer_test.cpp
-  tuning/tuning_test.cpp
-  tuning/seed_test.cpp
   kinematics/inverse_kinematics_test.cpp
   trajectory/trajectory_test.cpp
   trajectory/tracking_test.cpp
   io/track_file_test.cpp
   cli/cli_track_test.cpp
-  io/hardening_test.cpp
   cli/cli_hardening_test.cpp
   cli/cli_model_hardening_test.cpp
   io/geometry_json_test.cpp
   control/sampled_fopid_test.cpp
   cli/cli_provenance_test.cpp
   io/provenance_test.cpp
-  io/campaign_test.cpp
   cli/cli_campaign_test.cpp
   cli/cli_campaign_bases_test.cpp
-  cli/cli_inputs_defaults_test.cpp
 )
-target_include_directories(cdcr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-if(CDCR_UNITY_BUILD)
-  set_target_properties(cdcr_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
-endif()
-# The tests read and write YAML and JSON themselves: linked directly, as a shared cdcr_io keeps them private.
-target_link_libraries(cdcr_tests PRIVATE cdcr GTest::gtest_main yaml-cpp nlohmann_json::nlohmann_json)
-target_compile_definitions(cdcr_tests PRIVATE CDCR_CLI_PATH="$<TARGET_FILE:cdcr_cli>"
-                                             CDCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(cdcr_tests cdcr_cli)
-gtest_discover_tests(cdcr_tests DISCOVERY_TIMEOUT 60)
+# The tests that need cdcr::tuning (pagmo2, TBB: tuning itself, and the tests that load
+# tuning files among others) are an executable of their own, so that every other test
+# process starts without libpagmo: its static initialisers cost each process that loads it
+# about 60 ms (about 100 ms under the sanitizers), and ctest starts one process per test.
+add_executable(cdcr_tuning_tests
+  tuning/optimizer_test.cpp
+  tuning/tuning_test.cpp
+  tuning/seed_test.cpp
+  cli/cli_inputs_defaults_test.cpp
+  io/hardening_test.cpp
+  io/unknown_keys_test.cpp
+  io/campaign_test.cpp
+)
+target_link_libraries(cdcr_tests PRIVATE cdcr_core cdcr_io)
+target_link_libraries(cdcr_tuning_tests PRIVATE cdcr)
+foreach(t cdcr_tests cdcr_tuning_tests)
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(CDCR_UNITY_BUILD)
+    set_target_properties(${t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CDCR_UNITY_BATCH})
+  endif()
+  # The tests read and write YAML and JSON themselves: linked directly, as a shared cdcr_io keeps them private.
+  target_link_libraries(${t} PRIVATE GTest::gtest_main yaml-cpp nlohmann_json::nlohmann_json)
+  target_compile_definitions(${t} PRIVATE CDCR_CLI_PATH="$<TARGET_FILE:cdcr_cli>"
+                                          CDCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${t} cdcr_cli)
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
+endforeach()
 
 # Allocation counting interposes malloc, which the sanitizers own: only in plain builds.
 if(NOT CDCR_SANITIZE)
@@ -82,12 +92,19 @@ endif()
 
 # The Python module's tests (pytest from Debian, tests/python), against this build's
 # module and CLI. Not in sanitizer builds (the module is not built there).
+# One ctest per test file (python.<file>), so that ctest -j runs them side by side.
 if(CDCR_WITH_PYTHON)
-  add_test(NAME python.pytest
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CDCR_PYTHON_DIR};CDCR_CLI=$<TARGET_FILE:cdcr_cli>;CDCR_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg"
-    TIMEOUT 300)
+  file(GLOB cdcr_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(f IN LISTS cdcr_python_tests)
+    get_filename_component(n ${f} NAME_WE)
+    string(REGEX REPLACE "^test_" "" n ${n})
+    add_test(NAME python.${n}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${f}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${n} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CDCR_PYTHON_DIR};CDCR_CLI=$<TARGET_FILE:cdcr_cli>;CDCR_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg"
+      TIMEOUT 300)
+  endforeach()
 endif()
 
 # The mutation list (tests/mutants.txt) stays honest as the code moves: every mutant's original
