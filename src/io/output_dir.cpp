@@ -104,7 +104,7 @@ void removeStale(const fs::path& target) {
   DIR* dir = ::opendir(parent.c_str());
   if (dir == nullptr) return;
   std::vector<std::string> stale;
-  while (const dirent* e = ::readdir(dir)) {  // NOLINT(concurrency-mt-unsafe): a stream of its own
+  while (const dirent* e = ::readdir(dir)) {
     const char* f = e->d_name;
     if (f[0] != '.') continue;
     for (const std::string& prefix : prefixes) {
