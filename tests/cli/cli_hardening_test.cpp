@@ -295,7 +295,9 @@ TEST(CliHardening, SigtermStopsTrackCompareAndTuneCleanly) {
     EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 60) << c.args[0];
     EXPECT_TRUE(fs::exists(out + "/" + c.file)) << c.args[0] << ": " << slurp(ch.err);
     EXPECT_TRUE(contains(slurp(ch.err), "SIGTERM")) << c.args[0] << ": " << slurp(ch.err);
-    if (c.args[0] == "track") EXPECT_EQ(nlohmann::json::parse(slurp(out + "/summary.json"))["status"], "interrupted");
+    if (c.args[0] == "track") {
+      EXPECT_EQ(nlohmann::json::parse(slurp(out + "/summary.json"))["status"], "interrupted");
+    }
   }
 }
 
