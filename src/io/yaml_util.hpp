@@ -26,7 +26,10 @@ struct Ctx {
   explicit Ctx(std::string src, std::vector<std::string> over = {}) : source(std::move(src)), overridden(std::move(over)) {}
   std::string source;
   std::vector<std::string> overridden;  ///< key paths set by --set: their nodes have no line
+  /// A `what` that is already a whole message of this file (a helper inside a try block
+  /// failed with its own location or --set prefix) is passed on unchanged: no location twice.
   [[noreturn]] void fail(const YAML::Node& at, const std::string& path, const std::string& what) const {
+    if (what.rfind(source + ":", 0) == 0 || what.rfind("--set ", 0) == 0) throw InvalidParameter(printable(what));
     for (const std::string& o : overridden)
       if (path == o || path.rfind(o + ".", 0) == 0 || path.rfind(o + "[", 0) == 0)
         throw InvalidParameter(printable(fmt::format("--set {}: {}", path, what)));

@@ -204,6 +204,30 @@ TEST(Numbers, OneParserForEverySpelling) {
                        "--set integrator.max_steps: expected a whole number, got '3'"));
 }
 
+// A key whose value is read inside a try block that relocates the library's refusals (a
+// preset, an integration method, an algorithm name): an empty value is refused once, with
+// one location (found by fuzzing: "s.yaml:3: controller.preset: s.yaml:3: controller.preset: ...").
+TEST(Messages, AnEmptyValueReadInsideARelocatingTryIsLocatedOnce) {
+  const std::string base = "robot: dcm-cdcr\nduration: 0.1\n";
+  EXPECT_EQ(rejection([&] { io::parseScenarioFileYaml(base + "controller:\n  preset:   # none\n", "s.yaml", ""); }),
+            "s.yaml:5: controller.preset: expected text, got nothing");  // yaml-cpp marks an empty value at the next line
+  EXPECT_EQ(rejection([&] { io::parseScenarioFileYaml(base + "integrator: {method: }\n", "s.yaml", ""); }),
+            "s.yaml:3: integrator.method: expected text, got nothing");
+  EXPECT_EQ(rejection([&] { io::parseScenarioFileYaml(base + "integrator: {method: [a]}\n", "s.yaml", ""); }),
+            "s.yaml:3: integrator.method: expected text, got a list");
+  // The library's own refusal is still located at the key.
+  EXPECT_EQ(rejection([&] { io::parseScenarioFileYaml(base + "integrator: {method: euler}\n", "s.yaml", ""); }),
+            "s.yaml:3: integrator.method: unknown integration method 'euler' (expected dopri5, rk4, bulirsch_stoer, "
+            "rosenbrock4 or generalized_alpha)");
+  const std::string d = tmp("located_once");
+  fs::create_directories(d);
+  std::ofstream(d + "/t.yaml") << "scenarios: ['" << kPaper << "fig15a_module1.yaml']\nparameters: {kp: [1, 2]}\nalgorithm: {name: }\n";
+  const std::string tuning = rejection([&] { io::loadTuningFile(d + "/t.yaml"); });
+  EXPECT_EQ(tuning, d + "/t.yaml:3: algorithm.name: expected text, got nothing");
+  const std::string set = rejection([&] { io::loadScenario(kPaper + "fig15a_module1.yaml", {"controller.preset=[a]"}); });
+  EXPECT_EQ(set.find("--set controller.preset"), set.rfind("--set controller.preset")) << set;
+}
+
 TEST(SetPaths, EveryKeyOfThePathIsAName) {
   const std::string f = kPaper + "fig7a_step_cable11.yaml";
   for (const char* set : {"duration.=1", ".duration=1", "a..b=1", "output.dt.=1", "inputs[0].=3", "dura tion=1", "duration\x01=1", "=1",
