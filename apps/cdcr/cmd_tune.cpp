@@ -51,9 +51,15 @@ int runTune(const TuneOptions& o) {
   io::currentRun().threads = threads;
   io::currentRun().seeds = {{"seed", spec.seed}};
   const bool tty = isatty(STDERR_FILENO) == 1;
-  std::cerr << fmt::format("cdcr tune: {} ({}, population {}, {} generations, {} scenarios, {} parameters, seed {}, {} threads{})\n",
-                           spec.name, tuning::algorithmName(spec.algorithm.kind), spec.algorithm.population, spec.budget.generations,
-                           spec.scenarios.size(), spec.parameters.size(), spec.seed, threads,
+  std::string algorithms = fmt::format("{}, population {}", tuning::algorithmName(spec.algorithm.kind), spec.algorithm.population);
+  if (!spec.island_algorithms.empty()) {
+    std::vector<std::string> each;
+    for (const tuning::AlgorithmSpec& a : spec.island_algorithms)
+      each.push_back(fmt::format("{} (population {})", tuning::algorithmName(a.kind), a.population));
+    algorithms = fmt::format("island algorithms {}", fmt::join(each, ", "));
+  }
+  std::cerr << fmt::format("cdcr tune: {} ({}, {} generations, {} scenarios, {} parameters, seed {}, {} threads{})\n", spec.name,
+                           algorithms, spec.budget.generations, spec.scenarios.size(), spec.parameters.size(), spec.seed, threads,
                            spec.islands > 1 ? fmt::format(", {} islands one after another", spec.islands) : "");
   // The first SIGINT or SIGTERM (caught since the start of main: signals.hpp) asks for a
   // clean stop after the current generation; a second one ends the process as usual.
@@ -95,8 +101,10 @@ int runTune(const TuneOptions& o) {
   if (spec.islands > 1) {
     std::vector<std::string> costs;
     for (const tuning::IslandOutcome& i : result.islands) costs.push_back(fmt::format("{:.6g}", i.best_cost));
-    std::cout << fmt::format("  islands: the best of {} is island {} (seed {}); their costs {}\n", result.islands.size(),
-                             result.best_island, result.islands[static_cast<std::size_t>(result.best_island)].seed, fmt::join(costs, ", "));
+    const tuning::IslandOutcome& best = result.islands[static_cast<std::size_t>(result.best_island)];
+    std::cout << fmt::format("  islands: the best of {} is island {} (seed {}{}); their costs {}\n", result.islands.size(),
+                             result.best_island, best.seed,
+                             spec.island_algorithms.empty() ? "" : ", " + tuning::algorithmName(best.algorithm), fmt::join(costs, ", "));
   }
   for (const tuning::ScenarioOutcome& s : result.best.scenarios)
     std::cout << fmt::format("  {:<22} {:<8} cost {:.6g}\n", s.name, io::toString(s.status), s.cost);

@@ -89,7 +89,7 @@ def tune_islands(file, out, client=None, workers=None, overrides=(), log=None, a
                 d = f.result()
                 outcomes[d["island"]] = d
                 if log is not None:
-                    log.write(f"island {d['island']}: best {d['best_cost']:.6g} after {d['evaluations']} evaluations "
+                    log.write(f"island {d['island']} ({d['algorithm']}): best {d['best_cost']:.6g} after {d['evaluations']} evaluations "
                               f"({d['wall_time']:.1f} s)\n")
                     log.flush()
         except BaseException:

@@ -20,6 +20,7 @@ py::dict islandDict(const tuning::IslandRun& r) {
   py::dict d;
   d["island"] = r.island;
   d["seed"] = r.outcome.seed;
+  d["algorithm"] = tuning::algorithmName(r.outcome.algorithm);
   d["best_cost"] = r.outcome.best_cost;
   d["evaluations"] = r.run.evaluations;
   d["best_x"] = r.run.best_x;
@@ -40,6 +41,7 @@ tuning::IslandRun islandFromDict(const py::dict& d) {
   tuning::IslandRun r;
   r.island = d["island"].cast<int>();
   r.outcome.seed = d["seed"].cast<unsigned>();
+  r.outcome.algorithm = tuning::algorithmFromName(d["algorithm"].cast<std::string>());
   r.outcome.best_cost = d["best_cost"].cast<double>();
   r.outcome.evaluations = d["evaluations"].cast<long>();
   r.run.evaluations = r.outcome.evaluations;
@@ -117,7 +119,7 @@ void bindTuning(py::module_& m) {
       },
       py::arg("path"), py::arg("island"), py::arg("overrides") = std::vector<std::string>{},
       "Runs one island of a tuning file (tuning::tuneIsland); returns its outcome as a dict of plain values (island, seed, "
-      "best_cost, evaluations, best_x, best_f, history, front_x, front_f, generations, stopped_by, wall_time) for "
+      "algorithm, best_cost, evaluations, best_x, best_f, history, front_x, front_f, generations, stopped_by, wall_time) for "
       "_tune_merge. Releases the GIL.");
 
   m.def(

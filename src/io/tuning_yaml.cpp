@@ -130,52 +130,69 @@ void parseCost(const Ctx& ctx, const YAML::Node& c, tuning::CostSpec& cost) {
   }
 }
 
-void parsePso(const Ctx& ctx, const YAML::Node& p, tuning::PsoOptions& pso) {
-  rejectUnknownKeys(ctx, p, "algorithm.pso", {"omega", "eta1", "eta2", "max_vel", "variant", "neighbourhood", "neighbourhood_size"});
-  if (p["omega"]) pso.omega = number(ctx, p["omega"], "algorithm.pso.omega");
-  if (p["eta1"]) pso.eta1 = number(ctx, p["eta1"], "algorithm.pso.eta1");
-  if (p["eta2"]) pso.eta2 = number(ctx, p["eta2"], "algorithm.pso.eta2");
-  if (p["max_vel"]) pso.max_vel = number(ctx, p["max_vel"], "algorithm.pso.max_vel");
-  if (p["variant"]) pso.variant = unsignedOf(ctx, p["variant"], "algorithm.pso.variant");
+// `<at>.pso` (at: "algorithm" or "island_algorithms[i]").
+void parsePso(const Ctx& ctx, const YAML::Node& p, const std::string& at, tuning::PsoOptions& pso) {
+  const std::string k = at + ".pso";
+  rejectUnknownKeys(ctx, p, k, {"omega", "eta1", "eta2", "max_vel", "variant", "neighbourhood", "neighbourhood_size"});
+  if (p["omega"]) pso.omega = number(ctx, p["omega"], k + ".omega");
+  if (p["eta1"]) pso.eta1 = number(ctx, p["eta1"], k + ".eta1");
+  if (p["eta2"]) pso.eta2 = number(ctx, p["eta2"], k + ".eta2");
+  if (p["max_vel"]) pso.max_vel = number(ctx, p["max_vel"], k + ".max_vel");
+  if (p["variant"]) pso.variant = unsignedOf(ctx, p["variant"], k + ".variant");
   if (const YAML::Node nb = p["neighbourhood"]) {
-    const std::string s = text(ctx, nb, "algorithm.pso.neighbourhood");
+    const std::string s = text(ctx, nb, k + ".neighbourhood");
     const std::vector<std::string> names = {"gbest", "lbest", "von_neumann", "adaptive_random"};
     const auto it = std::find(names.begin(), names.end(), s);
-    if (it == names.end()) ctx.fail(nb, "algorithm.pso.neighbourhood", fmt::format("'{}' is not one of {}", s, fmt::join(names, ", ")));
+    if (it == names.end()) ctx.fail(nb, k + ".neighbourhood", fmt::format("'{}' is not one of {}", s, fmt::join(names, ", ")));
     pso.neighbourhood = static_cast<unsigned>(it - names.begin()) + 1;
   }
-  if (p["neighbourhood_size"]) pso.neighbourhood_size = unsignedOf(ctx, p["neighbourhood_size"], "algorithm.pso.neighbourhood_size");
+  if (p["neighbourhood_size"]) pso.neighbourhood_size = unsignedOf(ctx, p["neighbourhood_size"], k + ".neighbourhood_size");
 }
 
-// `algorithm`: name, population and each algorithm's settings.
-void parseAlgorithm(const Ctx& ctx, const YAML::Node& a, tuning::AlgorithmSpec& al) {
-  rejectUnknownKeys(ctx, a, "algorithm", {"name", "population", "pso", "cmaes", "de", "nsga2"});
+// `algorithm` (or an entry of `island_algorithms`, at "island_algorithms[i]", read over a
+// copy of `algorithm`): name, population and each algorithm's settings.
+void parseAlgorithm(const Ctx& ctx, const YAML::Node& a, const std::string& at, tuning::AlgorithmSpec& al) {
+  rejectUnknownKeys(ctx, a, at, {"name", "population", "pso", "cmaes", "de", "nsga2"});
   if (a["name"]) {
     try {
-      al.kind = tuning::algorithmFromName(text(ctx, a["name"], "algorithm.name"));
-    } catch (const std::invalid_argument& e) {
-      ctx.failAt(a["name"], e.what());
+      al.kind = tuning::algorithmFromName(text(ctx, a["name"], at + ".name"));
+    } catch (const InvalidParameter& e) {
+      ctx.fail(a["name"], at + ".name", e.problem());
     }
   }
-  if (a["population"]) al.population = static_cast<int>(bounded(ctx, a["population"], "algorithm.population", 1, 1000000));
-  if (const YAML::Node p = a["pso"]) parsePso(ctx, p, al.pso);
+  if (a["population"]) al.population = static_cast<int>(bounded(ctx, a["population"], at + ".population", 1, 1000000));
+  if (const YAML::Node p = a["pso"]) parsePso(ctx, p, at, al.pso);
   if (const YAML::Node p = a["cmaes"]) {
-    rejectUnknownKeys(ctx, p, "algorithm.cmaes", {"sigma0"});
-    if (p["sigma0"]) al.cmaes.sigma0 = number(ctx, p["sigma0"], "algorithm.cmaes.sigma0");
+    rejectUnknownKeys(ctx, p, at + ".cmaes", {"sigma0"});
+    if (p["sigma0"]) al.cmaes.sigma0 = number(ctx, p["sigma0"], at + ".cmaes.sigma0");
   }
   if (const YAML::Node p = a["de"]) {
-    rejectUnknownKeys(ctx, p, "algorithm.de", {"F", "CR", "variant"});
-    if (p["F"]) al.de.F = number(ctx, p["F"], "algorithm.de.F");
-    if (p["CR"]) al.de.CR = number(ctx, p["CR"], "algorithm.de.CR");
-    if (p["variant"]) al.de.variant = unsignedOf(ctx, p["variant"], "algorithm.de.variant");
+    rejectUnknownKeys(ctx, p, at + ".de", {"F", "CR", "variant"});
+    if (p["F"]) al.de.F = number(ctx, p["F"], at + ".de.F");
+    if (p["CR"]) al.de.CR = number(ctx, p["CR"], at + ".de.CR");
+    if (p["variant"]) al.de.variant = unsignedOf(ctx, p["variant"], at + ".de.variant");
   }
   if (const YAML::Node p = a["nsga2"]) {
-    rejectUnknownKeys(ctx, p, "algorithm.nsga2", {"cr", "eta_c", "m", "eta_m"});
-    if (p["cr"]) al.nsga2.cr = number(ctx, p["cr"], "algorithm.nsga2.cr");
-    if (p["eta_c"]) al.nsga2.eta_c = number(ctx, p["eta_c"], "algorithm.nsga2.eta_c");
-    if (p["m"]) al.nsga2.m = number(ctx, p["m"], "algorithm.nsga2.m");
-    if (p["eta_m"]) al.nsga2.eta_m = number(ctx, p["eta_m"], "algorithm.nsga2.eta_m");
+    rejectUnknownKeys(ctx, p, at + ".nsga2", {"cr", "eta_c", "m", "eta_m"});
+    if (p["cr"]) al.nsga2.cr = number(ctx, p["cr"], at + ".nsga2.cr");
+    if (p["eta_c"]) al.nsga2.eta_c = number(ctx, p["eta_c"], at + ".nsga2.eta_c");
+    if (p["m"]) al.nsga2.m = number(ctx, p["m"], at + ".nsga2.m");
+    if (p["eta_m"]) al.nsga2.eta_m = number(ctx, p["eta_m"], at + ".nsga2.eta_m");
   }
+}
+
+// `island_algorithms`: a non-empty list, each entry read as `algorithm` over `defaults`.
+std::vector<tuning::AlgorithmSpec> parseIslandAlgorithms(const Ctx& ctx, const YAML::Node& list, const tuning::AlgorithmSpec& defaults) {
+  if (!list.IsSequence() || list.size() == 0)
+    ctx.fail(list, "island_algorithms",
+             fmt::format("expected a non-empty list of algorithms ({{name: de, population: 8}}, ...), got {}", describe(list)));
+  std::vector<tuning::AlgorithmSpec> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    tuning::AlgorithmSpec al = defaults;
+    parseAlgorithm(ctx, list[i], fmt::format("island_algorithms[{}]", i), al);
+    out.push_back(al);
+  }
+  return out;
 }
 
 // `budget`: generations, evaluations, wall_time.
@@ -199,6 +216,38 @@ void checkSpec(const Ctx& ctx, const std::string& path, const tuning::TuningSpec
       if (!key.empty() && (key == o || key.rfind(o + ".", 0) == 0)) throw InvalidParameter(fmt::format("--set {}", e.what()));
     throw InvalidParameter(fmt::format("{}: {}", path, e.what()));
   }
+}
+
+// Every setting of `al` that the mapping `a` (`algorithm` or an entry of `island_algorithms`)
+// does not give: those of the algorithms not chosen too (they are read, and a --set of the
+// name on a rerun would use them).
+void writeAlgorithmDefaults(YAML::Node& a, const tuning::AlgorithmSpec& al) {
+  fillDefault(a, "name", tuning::algorithmName(al.kind));
+  fillDefault(a, "population", std::to_string(al.population));
+  YAML::Node pso = a["pso"];
+  fillDefault(pso, "omega", shortestText(al.pso.omega));
+  fillDefault(pso, "eta1", shortestText(al.pso.eta1));
+  fillDefault(pso, "eta2", shortestText(al.pso.eta2));
+  fillDefault(pso, "max_vel", shortestText(al.pso.max_vel));
+  fillDefault(pso, "variant", std::to_string(al.pso.variant));
+  static const char* const kNeighbourhoods[] = {"gbest", "lbest", "von_neumann", "adaptive_random"};  // 1..4, as the loader reads them
+  if (al.pso.neighbourhood >= 1 && al.pso.neighbourhood <= 4) fillDefault(pso, "neighbourhood", kNeighbourhoods[al.pso.neighbourhood - 1]);
+  fillDefault(pso, "neighbourhood_size", std::to_string(al.pso.neighbourhood_size));
+  a["pso"] = pso;
+  YAML::Node cmaes = a["cmaes"];
+  fillDefault(cmaes, "sigma0", shortestText(al.cmaes.sigma0));
+  a["cmaes"] = cmaes;
+  YAML::Node de = a["de"];
+  fillDefault(de, "F", shortestText(al.de.F));
+  fillDefault(de, "CR", shortestText(al.de.CR));
+  fillDefault(de, "variant", std::to_string(al.de.variant));
+  a["de"] = de;
+  YAML::Node ns = a["nsga2"];
+  fillDefault(ns, "cr", shortestText(al.nsga2.cr));
+  fillDefault(ns, "eta_c", shortestText(al.nsga2.eta_c));
+  fillDefault(ns, "m", shortestText(al.nsga2.m));
+  fillDefault(ns, "eta_m", shortestText(al.nsga2.eta_m));
+  a["nsga2"] = ns;
 }
 
 // A tuning file's defaults: every scenario's weight, every parameter's scale, the cost, the
@@ -242,35 +291,19 @@ void writeDefaults(YAML::Node& root, const TuningFile& f) {
   cost["penalties"] = pen;
   root["cost"] = cost;
   fillDefault(root, "objectives", flowSequence(spec.objectives));
-  const tuning::AlgorithmSpec& al = spec.algorithm;
   YAML::Node a = root["algorithm"];
-  fillDefault(a, "name", tuning::algorithmName(al.kind));
-  fillDefault(a, "population", std::to_string(al.population));
-  YAML::Node pso = a["pso"];
-  fillDefault(pso, "omega", shortestText(al.pso.omega));
-  fillDefault(pso, "eta1", shortestText(al.pso.eta1));
-  fillDefault(pso, "eta2", shortestText(al.pso.eta2));
-  fillDefault(pso, "max_vel", shortestText(al.pso.max_vel));
-  fillDefault(pso, "variant", std::to_string(al.pso.variant));
-  static const char* const kNeighbourhoods[] = {"gbest", "lbest", "von_neumann", "adaptive_random"};  // 1..4, as the loader reads them
-  if (al.pso.neighbourhood >= 1 && al.pso.neighbourhood <= 4) fillDefault(pso, "neighbourhood", kNeighbourhoods[al.pso.neighbourhood - 1]);
-  fillDefault(pso, "neighbourhood_size", std::to_string(al.pso.neighbourhood_size));
-  a["pso"] = pso;
-  YAML::Node cmaes = a["cmaes"];
-  fillDefault(cmaes, "sigma0", shortestText(al.cmaes.sigma0));
-  a["cmaes"] = cmaes;
-  YAML::Node de = a["de"];
-  fillDefault(de, "F", shortestText(al.de.F));
-  fillDefault(de, "CR", shortestText(al.de.CR));
-  fillDefault(de, "variant", std::to_string(al.de.variant));
-  a["de"] = de;
-  YAML::Node ns = a["nsga2"];
-  fillDefault(ns, "cr", shortestText(al.nsga2.cr));
-  fillDefault(ns, "eta_c", shortestText(al.nsga2.eta_c));
-  fillDefault(ns, "m", shortestText(al.nsga2.m));
-  fillDefault(ns, "eta_m", shortestText(al.nsga2.eta_m));
-  a["nsga2"] = ns;
+  writeAlgorithmDefaults(a, spec.algorithm);
   root["algorithm"] = a;
+  // Each entry of island_algorithms whole: what it took from `algorithm` written in, so that
+  // the entry no longer depends on it.
+  if (YAML::Node ia = root["island_algorithms"]; ia && ia.IsSequence()) {
+    ia.SetStyle(YAML::EmitterStyle::Block);
+    for (std::size_t i = 0; i < ia.size() && i < spec.island_algorithms.size(); ++i) {
+      YAML::Node entry = ia[i];
+      entry.SetStyle(YAML::EmitterStyle::Block);
+      writeAlgorithmDefaults(entry, spec.island_algorithms[i]);
+    }
+  }
   YAML::Node b = root["budget"];
   fillDefault(b, "generations", std::to_string(spec.budget.generations));
   fillDefault(b, "evaluations", std::to_string(spec.budget.evaluations));
@@ -295,7 +328,7 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
   return locatedYamlErrors(path, [&] {
     rejectUnknownKeys(ctx, root, "",
                       {"name", "description", "scenarios", "set", "parameters", "cost", "objectives", "algorithm", "budget", "seed",
-                       "threads", "islands"});
+                       "threads", "islands", "island_algorithms"});
     TuningFile f;
     f.source = path;
     tuning::TuningSpec& spec = f.spec;
@@ -311,7 +344,8 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
       if (!o.IsSequence()) ctx.fail(o, "objectives", "expected a list of names");
       for (std::size_t i = 0; i < o.size(); ++i) spec.objectives.push_back(text(ctx, o[i], fmt::format("objectives[{}]", i)));
     }
-    if (const YAML::Node a = root["algorithm"]) parseAlgorithm(ctx, a, spec.algorithm);
+    if (const YAML::Node a = root["algorithm"]) parseAlgorithm(ctx, a, "algorithm", spec.algorithm);
+    if (const YAML::Node ia = root["island_algorithms"]) spec.island_algorithms = parseIslandAlgorithms(ctx, ia, spec.algorithm);
     if (const YAML::Node b = root["budget"]) parseBudget(ctx, b, spec.budget);
     if (root["seed"]) {
       const long s = integer(ctx, root["seed"], "seed");
@@ -412,7 +446,10 @@ void enableTuningCampaigns() {
 std::string tuningBestJson(const TuningFile& file, const tuning::TuningResult& r) {
   nlohmann::ordered_json j;
   j["name"] = file.spec.name;
-  j["algorithm"] = tuning::algorithmName(file.spec.algorithm.kind);
+  // With island_algorithms: the best island's (every island's in `islands`).
+  const bool own_algorithms = !file.spec.island_algorithms.empty() && !r.islands.empty();
+  j["algorithm"] =
+      tuning::algorithmName(own_algorithms ? r.islands[static_cast<std::size_t>(r.best_island)].algorithm : file.spec.algorithm.kind);
   j["seed"] = file.spec.seed;
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < r.parameter_names.size() && i < r.run.best_x.size(); ++i) params[r.parameter_names[i]] = r.run.best_x[i];
@@ -430,10 +467,13 @@ std::string tuningBestJson(const TuningFile& file, const tuning::TuningResult& r
   if (!r.front.empty()) j["pareto_front_size"] = r.front.size();
   if (file.spec.islands > 1) {
     nlohmann::ordered_json islands = nlohmann::ordered_json::array();
-    for (const tuning::IslandOutcome& i : r.islands)
-      islands.push_back({{"seed", i.seed},
-                         {"cost", std::isfinite(i.best_cost) ? nlohmann::ordered_json(i.best_cost) : nullptr},
-                         {"evaluations", i.evaluations}});
+    for (const tuning::IslandOutcome& i : r.islands) {
+      nlohmann::ordered_json one = {{"seed", i.seed}};
+      if (own_algorithms) one["algorithm"] = tuning::algorithmName(i.algorithm);
+      one["cost"] = std::isfinite(i.best_cost) ? nlohmann::ordered_json(i.best_cost) : nullptr;
+      one["evaluations"] = i.evaluations;
+      islands.push_back(one);
+    }
     j["islands"] = islands;
     j["best_island"] = r.best_island;
   }

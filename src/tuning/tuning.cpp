@@ -127,6 +127,30 @@ void TuningSpec::validate() const {
     throw InvalidParameter("islands", fmt::format("{}: islands keep the best of single-objective runs; a Pareto front is one "
                                                   "population's (use islands: 1 with nsga2 or objectives)",
                                                   islands));
+  if (!island_algorithms.empty()) {
+    if (algorithm.kind == Algorithm::Nsga2 || !objectives.empty())
+      throw InvalidParameter("island_algorithms",
+                             fmt::format("the islands keep the best of single-objective runs; {} (a Pareto front is "
+                                         "one population's)",
+                                         algorithm.kind == Algorithm::Nsga2 ? "algorithm.name is nsga2" : "the file has objectives"));
+    if (static_cast<int>(island_algorithms.size()) > islands)
+      throw InvalidParameter("island_algorithms", fmt::format("{} entries for {} island{}: island i runs entry i mod {}, so entries {}..{} "
+                                                              "would never run",
+                                                              island_algorithms.size(), islands, islands > 1 ? "s" : "",
+                                                              island_algorithms.size(), islands, island_algorithms.size() - 1));
+    for (std::size_t i = 0; i < island_algorithms.size(); ++i) {
+      const std::string at = fmt::format("island_algorithms[{}]", i);
+      if (island_algorithms[i].kind == Algorithm::Nsga2)
+        throw InvalidParameter(at + ".name", "nsga2: the islands keep the best of single-objective runs (pso, cmaes or de)");
+      try {
+        island_algorithms[i].validate();
+      } catch (const InvalidParameter& e) {  // "algorithm.<key>": this entry's key
+        const std::string& key = e.key();
+        if (key.rfind("algorithm", 0) != 0) throw;
+        throw InvalidParameter(at + key.substr(std::string("algorithm").size()), e.problem());
+      }
+    }
+  }
   const int nq = scenarios[0].scenario.plant.robot.nq();
   if (parameters.empty()) throw InvalidParameter("parameters", "at least one free parameter is needed");
   for (std::size_t i = 0; i < parameters.size(); ++i) {
@@ -242,6 +266,11 @@ CandidateOutcome evaluateCandidate(const TuningSpec& spec, const std::vector<dou
   return out;
 }
 
+const AlgorithmSpec& TuningSpec::islandAlgorithm(int island) const {
+  if (island_algorithms.empty() || island < 0) return algorithm;
+  return island_algorithms[static_cast<std::size_t>(island) % island_algorithms.size()];
+}
+
 unsigned islandSeed(unsigned seed, int island) {
   if (island <= 0) return seed;
   return static_cast<unsigned>(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(island)) >> 32);
@@ -268,6 +297,7 @@ IslandRun tuneIsland(const TuningSpec& spec_in, int island, const std::function<
   const TuningSpec spec = prepared(spec_in);
   if (island < 0 || island >= spec.islands)
     throw InvalidParameter("island", fmt::format("{}: the file has islands 0..{}", island, spec.islands - 1));
+  const AlgorithmSpec& algorithm = spec.islandAlgorithm(island);
   const std::size_t d = spec.parameters.size();
   auto toValues = [&](const std::vector<double>& x) {
     std::vector<double> v(d);
@@ -281,11 +311,11 @@ IslandRun tuneIsland(const TuningSpec& spec_in, int island, const std::function<
   }
   obj.objectives = spec.objectives.empty() ? 1 : static_cast<int>(spec.objectives.size());
   // Algorithms without a batch evaluator get their parallelism from the scenarios instead.
-  const bool parallel_scenarios = !usesBatchEvaluator(spec.algorithm.kind);
+  const bool parallel_scenarios = !usesBatchEvaluator(algorithm.kind);
   obj.f = [&](const std::vector<double>& x) { return evaluateCandidate(spec, toValues(x), parallel_scenarios).objectives; };
 
   OptimizeOptions o;
-  o.algorithm = spec.algorithm;
+  o.algorithm = algorithm;
   o.budget = spec.budget;
   o.threads = spec.threads;
   o.on_generation = on_generation;
@@ -294,7 +324,7 @@ IslandRun tuneIsland(const TuningSpec& spec_in, int island, const std::function<
   IslandRun r;
   r.island = island;
   r.run = optimize(obj, o);
-  r.outcome = {o.seed, r.run.best_f.empty() ? std::numeric_limits<double>::infinity() : r.run.best_f[0], r.run.evaluations};
+  r.outcome = {o.seed, algorithm.kind, r.run.best_f.empty() ? std::numeric_limits<double>::infinity() : r.run.best_f[0], r.run.evaluations};
   if (!r.run.best_x.empty()) r.run.best_x = toValues(r.run.best_x);
   for (auto& x : r.run.front_x) x = toValues(x);
   return r;
@@ -305,11 +335,17 @@ TuningResult mergeIslands(const TuningSpec& spec_in, std::vector<IslandRun> isla
   if (islands.empty() || static_cast<int>(islands.size()) > spec.islands)
     throw InvalidParameter("islands",
                            fmt::format("{} outcomes to merge (need 1..{}, islands 0, 1, ... in order)", islands.size(), spec.islands));
-  for (std::size_t i = 0; i < islands.size(); ++i)
-    if (islands[i].island != static_cast<int>(i) || islands[i].outcome.seed != islandSeed(spec.seed, static_cast<int>(i)))
+  for (std::size_t i = 0; i < islands.size(); ++i) {
+    const int k = static_cast<int>(i);
+    if (islands[i].island != k || islands[i].outcome.seed != islandSeed(spec.seed, k))
       throw InvalidParameter(fmt::format("islands[{}]", i),
                              fmt::format("is island {} with seed {} (need island {}, seed {})", islands[i].island, islands[i].outcome.seed,
-                                         i, islandSeed(spec.seed, static_cast<int>(i))));
+                                         i, islandSeed(spec.seed, k)));
+    if (islands[i].outcome.algorithm != spec.islandAlgorithm(k).kind)
+      throw InvalidParameter(fmt::format("islands[{}]", i),
+                             fmt::format("ran {} (island {} runs {})", algorithmName(islands[i].outcome.algorithm), i,
+                                         algorithmName(spec.islandAlgorithm(k).kind)));
+  }
   TuningResult r;
   r.start_x = parameterValues(spec.scenarios.front().scenario.controller, spec.parameters);
   r.start = evaluateCandidate(spec, r.start_x);

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -144,7 +146,8 @@ const NoDefault kScenarioNoDefault = {{"", {"description", "model", "inputs", "c
 const NoDefault kTrackNoDefault = {
     {"", {"description", "model"}}, {"controller", {"preset", "feedforward"}}, {"trajectory", {"points", "file"}}};
 const NoDefault kComparisonNoDefault = {{"", {"description"}}};
-const NoDefault kTuningNoDefault = {{"", {"description"}}};
+// A tuning file: `island_algorithms` (none: every island runs `algorithm`).
+const NoDefault kTuningNoDefault = {{"", {"description", "island_algorithms"}}};
 // A robot file: its modules are given (module_defaults and uniform are other ways to give
 // them), angles in radians (plane_angle_deg), the bending stiffness as E I (youngs_modulus,
 // area_moment) and the three stiffnesses as numbers (backbone, the strip's geometry, is another
@@ -404,25 +407,33 @@ void expectSameTuning(const io::TuningFile& a, const io::TuningFile& b) {
                              {x.cost.diverged, y.cost.diverged}})
     EXPECT_EQ(p, q);
   EXPECT_EQ(x.objectives, y.objectives);
-  const tuning::AlgorithmSpec &s = x.algorithm, &t = y.algorithm;
-  EXPECT_EQ(s.kind, t.kind);
-  EXPECT_EQ(s.population, t.population);
-  for (const auto& [p, q] : {std::pair{s.pso.omega, t.pso.omega},
-                             {s.pso.eta1, t.pso.eta1},
-                             {s.pso.eta2, t.pso.eta2},
-                             {s.pso.max_vel, t.pso.max_vel},
-                             {s.cmaes.sigma0, t.cmaes.sigma0},
-                             {s.de.F, t.de.F},
-                             {s.de.CR, t.de.CR},
-                             {s.nsga2.cr, t.nsga2.cr},
-                             {s.nsga2.eta_c, t.nsga2.eta_c},
-                             {s.nsga2.m, t.nsga2.m},
-                             {s.nsga2.eta_m, t.nsga2.eta_m}})
-    EXPECT_EQ(p, q);
-  EXPECT_EQ(s.pso.variant, t.pso.variant);
-  EXPECT_EQ(s.pso.neighbourhood, t.pso.neighbourhood);
-  EXPECT_EQ(s.pso.neighbourhood_size, t.pso.neighbourhood_size);
-  EXPECT_EQ(s.de.variant, t.de.variant);
+  auto same_algorithm = [](const tuning::AlgorithmSpec& s, const tuning::AlgorithmSpec& t) {
+    EXPECT_EQ(s.kind, t.kind);
+    EXPECT_EQ(s.population, t.population);
+    for (const auto& [p, q] : {std::pair{s.pso.omega, t.pso.omega},
+                               {s.pso.eta1, t.pso.eta1},
+                               {s.pso.eta2, t.pso.eta2},
+                               {s.pso.max_vel, t.pso.max_vel},
+                               {s.cmaes.sigma0, t.cmaes.sigma0},
+                               {s.de.F, t.de.F},
+                               {s.de.CR, t.de.CR},
+                               {s.nsga2.cr, t.nsga2.cr},
+                               {s.nsga2.eta_c, t.nsga2.eta_c},
+                               {s.nsga2.m, t.nsga2.m},
+                               {s.nsga2.eta_m, t.nsga2.eta_m}})
+      EXPECT_EQ(p, q);
+    EXPECT_EQ(s.pso.variant, t.pso.variant);
+    EXPECT_EQ(s.pso.neighbourhood, t.pso.neighbourhood);
+    EXPECT_EQ(s.pso.neighbourhood_size, t.pso.neighbourhood_size);
+    EXPECT_EQ(s.de.variant, t.de.variant);
+  };
+  same_algorithm(x.algorithm, y.algorithm);
+  EXPECT_EQ(x.islands, y.islands);
+  ASSERT_EQ(x.island_algorithms.size(), y.island_algorithms.size());
+  for (std::size_t i = 0; i < x.island_algorithms.size(); ++i) {
+    SCOPED_TRACE(fmt::format("island_algorithms[{}]", i));
+    same_algorithm(x.island_algorithms[i], y.island_algorithms[i]);
+  }
   EXPECT_EQ(x.budget.generations, y.budget.generations);
   EXPECT_EQ(x.budget.evaluations, y.budget.evaluations);
   EXPECT_EQ(x.budget.wall_time, y.budget.wall_time);
@@ -459,6 +470,42 @@ TEST(InputsDefaults, TuneWritesEveryDefaultAndRerunReproduces) {
                    io::loadTuningFile(out + "/inputs/tuning.yaml"));
   const CliRun rr = runCli("rerun " + out);
   EXPECT_EQ(rr.code, 0) << rr.out << rr.err;
+}
+
+// Each entry of island_algorithms is written whole (what it took from `algorithm` too), and
+// the run folder reruns to the same result; a --set of an entry's name is in the inputs.
+TEST(InputsDefaults, TuneWritesEachIslandAlgorithmWholeAndRerunReproduces) {
+  const std::string dir = fresh("tune_islands_in");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/t.yaml") << "scenarios: [" << kExamples
+                                 << "paper/fig15a_module1.yaml]\nset: [controller.preset=PID, duration=0.03]\n"
+                                 << "parameters: {kp: [1, 10], kd: [0.5, 5]}\nalgorithm: {population: 5, de: {F: 0.6}}\n"
+                                    "budget: {generations: 1}\nislands: 3\n"
+                                    "island_algorithms: [{name: pso}, {name: cmaes, cmaes: {sigma0: 0.2}}]\n";
+  const std::string out = fresh("tune_islands");
+  const std::vector<std::string> set = {"island_algorithms[0].name=de"};
+  const CliRun r = runCli("tune " + dir + "/t.yaml --out " + out + " --threads 1 --set " + set[0]);
+  ASSERT_EQ(r.code, 0) << r.err;
+  expectEveryDefault(out + "/inputs/tuning.yaml", kLoadTuning, kTuningNoDefault,
+                     {"", "algorithm", "island_algorithms[]", "island_algorithms[].pso", "island_algorithms[].cmaes",
+                      "island_algorithms[].de", "island_algorithms[].nsga2"});
+  const io::TuningFile written = io::loadTuningFile(out + "/inputs/tuning.yaml");
+  ASSERT_EQ(written.spec.island_algorithms.size(), 2u);
+  EXPECT_EQ(written.spec.island_algorithms[0].kind, tuning::Algorithm::De);
+  EXPECT_EQ(written.spec.island_algorithms[0].de.F, 0.6);
+  expectSameTuning(io::loadTuningFile(dir + "/t.yaml", {"threads=1", set[0]}), written);
+  // The entries no longer depend on `algorithm`: a rerun that changes it changes none of them.
+  const io::TuningFile changed = io::loadTuningFile(out + "/inputs/tuning.yaml", {"algorithm.population=9", "algorithm.de.F=0.9"});
+  EXPECT_EQ(changed.spec.island_algorithms[0].population, 5);
+  EXPECT_EQ(changed.spec.island_algorithms[0].de.F, 0.6);
+  const auto best = nlohmann::json::parse(slurp(out + "/best.json"));
+  ASSERT_EQ(best["islands"].size(), 3u);
+  EXPECT_EQ(best["islands"][0]["algorithm"], "de");
+  EXPECT_EQ(best["islands"][1]["algorithm"], "cmaes");
+  EXPECT_EQ(best["islands"][2]["algorithm"], "de");
+  const CliRun rr = runCli("rerun " + out);
+  EXPECT_EQ(rr.code, 0) << rr.out << rr.err;
+  EXPECT_NE(rr.out.find("rerun: equal"), std::string::npos) << rr.out << rr.err;
 }
 
 // A set that does not touch the controller leaves the gains to be written out.

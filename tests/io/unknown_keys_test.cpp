@@ -324,7 +324,9 @@ std::vector<Kind> kinds() {
                  "algorithm: {name: pso, population: 8, pso: {omega: 0.7, eta1: 2.0, eta2: 2.0, max_vel: 0.5, variant: 5,"
                  " neighbourhood: lbest, neighbourhood_size: 4}, cmaes: {sigma0: 0.3}, de: {F: 0.8, CR: 0.9, variant: 2},"
                  " nsga2: {cr: 0.95, eta_c: 10, m: 0.01, eta_m: 50}}\n"
-                 "budget: {generations: 2, evaluations: 100, wall_time: 10}\nseed: 3\nthreads: 1\n"},
+                 "budget: {generations: 2, evaluations: 100, wall_time: 10}\nseed: 3\nthreads: 1\nislands: 2\n"
+                 "island_algorithms: [{name: pso}, {name: de, population: 6, pso: {omega: 0.7}, cmaes: {sigma0: 0.3}, de: {F: 0.8},"
+                 " nsga2: {cr: 0.95}}]\n"},
                 {"pareto.yaml",
                  "scenarios: [s1.yaml]\nparameters: {ki: [0, 10]}\nobjectives: [cost, control_effort]\n"
                  "algorithm: {name: nsga2, population: 8}\n"}},
@@ -386,8 +388,9 @@ TEST(UnknownKeysWalk, VisitsTheKnownLevels) {
   const Kind tuning = kinds()[3];
   Walker w(tuning, d);
   w.run();
-  for (const char* level : {"", "scenarios[]", "parameters", "parameters.kd", "cost", "cost.penalties", "algorithm", "algorithm.pso",
-                            "algorithm.cmaes", "algorithm.de", "algorithm.nsga2", "budget"})
+  for (const char* level :
+       {"", "scenarios[]", "parameters", "parameters.kd", "cost", "cost.penalties", "algorithm", "algorithm.pso", "algorithm.cmaes",
+        "algorithm.de", "algorithm.nsga2", "budget", "island_algorithms[]", "island_algorithms[].de"})
     EXPECT_TRUE(w.walked().count(level)) << "'" << level << "'";
   const Kind robot = kinds()[0];
   Walker robots(robot, d);

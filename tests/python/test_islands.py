@@ -1,5 +1,5 @@
 """cdcr.islands: the islands of a tuning file as Dask tasks write the folder `cdcr tune` writes
-(best.json byte for byte, whatever the threads), lose nothing when a worker dies, refuse bad
+(best.json byte for byte, whatever the threads, each island with its own algorithm too), lose nothing when a worker dies, refuse bad
 files as the CLI does, stop cleanly on SIGINT, and load pagmo only when tuning. Dask must be
 installed (scripts/install-deps.sh): without it these tests fail at import, they do not skip."""
 import json
@@ -39,10 +39,10 @@ islands: {islands}
 """
 
 
-def write_tuning(tmp_path, islands, generations=2, name="tune.yaml"):
+def write_tuning(tmp_path, islands, generations=2, name="tune.yaml", extra=""):
     (tmp_path / "a.yaml").write_text(SCENARIO.format(eq="{1_1: 2.0}"))
     (tmp_path / "b.yaml").write_text(SCENARIO.format(eq="{2_1: 2.0}"))
-    (tmp_path / name).write_text(TUNING.format(islands=islands, generations=generations))
+    (tmp_path / name).write_text(TUNING.format(islands=islands, generations=generations) + extra)
     return str(tmp_path / name)
 
 
@@ -87,6 +87,44 @@ def test_three_islands_on_dask_write_the_folder_of_cdcr_tune(cli, tmp_path, clie
     assert prov["command"] == "tune" and prov["threads"] == 2 and prov["seeds"] == {"seed": 7}
     re = run_cli(cli, "rerun", remote, check=False)  # cdcr rerun runs it locally and finds it equal
     assert re.returncode == 0 and "rerun: equal" in re.stdout, re.stdout + re.stderr
+
+
+# Each island its own algorithm (island i: entry i mod 2); DE and CMA-ES evaluate one
+# candidate at a time, PSO a batch: the workers' islands are cdcr tune's all the same.
+ISLAND_ALGORITHMS = "island_algorithms: [{name: de}, {name: cmaes, population: 5, cmaes: {sigma0: 0.2}}]\n"
+
+
+def test_islands_with_their_own_algorithms_on_dask_write_the_folder_of_cdcr_tune(cli, tmp_path, client):
+    file = write_tuning(tmp_path, 3, extra=ISLAND_ALGORITHMS)
+    local, remote = str(tmp_path / "local"), str(tmp_path / "dask")
+    run_cli(cli, "tune", file, "--out", local, "--threads", "2")
+    r = cdcr.tune_islands(file, remote, client=client)
+    assert_same_folder(local, remote)
+    best = json.loads(read(os.path.join(remote, "best.json")))
+    assert [i["algorithm"] for i in best["islands"]] == ["de", "cmaes", "de"]
+    assert [i["evaluations"] for i in best["islands"]] == [6 * 3, 5 * 3, 6 * 3]  # population x (1 + generations)
+    assert best["algorithm"] == best["islands"][r["best_island"]]["algorithm"]
+    assert best["cost"] == min(i["cost"] for i in best["islands"])
+    # An island alone: cdcr tune of one island of its algorithm with its seed gives its cost.
+    one = str(tmp_path / "one")
+    run_cli(cli, "tune", file, "--out", one, "--threads", "1", "--set", "islands=1", "--set", "island_algorithms=[{name: cmaes, population: 5, "
+            "cmaes: {sigma0: 0.2}}]", "--seed", str(best["islands"][1]["seed"]))
+    assert json.loads(read(os.path.join(one, "best.json")))["cost"] == best["islands"][1]["cost"]
+    re = run_cli(cli, "rerun", remote, check=False)  # inputs/ carry every island's algorithm
+    assert re.returncode == 0 and "rerun: equal" in re.stdout, re.stdout + re.stderr
+
+
+def test_a_bad_island_algorithm_exits_2_as_cdcr_tune_does_and_writes_nothing(cli, tmp_path):
+    file = write_tuning(tmp_path, 2, extra=ISLAND_ALGORITHMS)
+    local, remote = str(tmp_path / "local"), str(tmp_path / "dask")
+    for bad in ("island_algorithms[1].name=nsga2", "island_algorithms[0].de.variant=11", "island_algorithms[0].name=ga"):
+        c = run_cli(cli, "tune", file, "--out", local, "--set", bad, check=False)
+        p = subprocess.run([sys.executable, "-m", "cdcr.islands", file, "--out", remote, "--workers", "1", "--set", bad],
+                           capture_output=True, text=True, timeout=120)
+        key, value = bad.split("=")
+        assert c.returncode == p.returncode == 2, p.stderr
+        assert p.stderr == c.stderr and f"--set {key}: {value}" in p.stderr.replace("'", ""), p.stderr
+        assert not os.path.exists(remote) and not os.path.exists(local)
 
 
 def test_one_island_from_the_command_line(cli, tmp_path):

@@ -249,6 +249,128 @@ TEST(Tuning, IslandsAreRefusedWhereTheyCannotApply) {
   }
 }
 
+// island_algorithms: island i runs entry i mod n, each entry read as `algorithm` over the
+// file's `algorithm`. An island with its own algorithm is exactly the one-island run of that
+// algorithm with that island's seed, the merged best is the lowest island, and islands run
+// alone on one thread merge into what tune() gives on two.
+TEST(Tuning, IslandAlgorithmsRunEachIslandItsOwnAlgorithm) {
+  io::TuningFile f = io::loadTuningFile(
+      writeTuningFile("island_algorithms",
+                      "algorithm: {name: pso, population: 6, de: {F: 0.6}}\nbudget: {generations: 2}\nseed: 4\nislands: 3\n"
+                      "island_algorithms: [{name: de}, {name: cmaes, population: 5, cmaes: {sigma0: 0.2}}]\n",
+                      "controller.preset=PID, duration=0.15"));
+  ASSERT_EQ(f.spec.island_algorithms.size(), 2u);
+  const AlgorithmSpec& de = f.spec.island_algorithms[0];
+  EXPECT_EQ(de.kind, Algorithm::De);
+  EXPECT_EQ(de.population, 6);  // from `algorithm`
+  EXPECT_EQ(de.de.F, 0.6);
+  EXPECT_EQ(f.spec.island_algorithms[1].population, 5);
+  EXPECT_EQ(f.spec.islandAlgorithm(2).kind, Algorithm::De);  // 2 mod 2: entry 0 again
+  f.spec.threads = 2;
+  const TuningResult r = tune(f.spec);
+  ASSERT_EQ(r.islands.size(), 3u);
+  const std::vector<Algorithm> expect = {Algorithm::De, Algorithm::Cmaes, Algorithm::De};
+  double best = r.islands[0].best_cost;
+  for (int i = 0; i < 3; ++i) {
+    const IslandOutcome& o = r.islands[static_cast<std::size_t>(i)];
+    EXPECT_EQ(o.algorithm, expect[static_cast<std::size_t>(i)]) << i;
+    // The island alone: a file of one island running that algorithm, seeded with the island's seed.
+    TuningSpec alone = f.spec;
+    alone.islands = 1;
+    alone.island_algorithms.clear();
+    alone.algorithm = f.spec.islandAlgorithm(i);
+    alone.seed = islandSeed(4, i);
+    const TuningResult one = tune(alone);
+    EXPECT_EQ(o.seed, alone.seed) << i;
+    EXPECT_EQ(o.best_cost, one.best.cost) << i;
+    EXPECT_EQ(o.evaluations, one.run.evaluations) << i;
+    if (i == r.best_island) {
+      EXPECT_EQ(r.run.best_x, one.run.best_x);
+    }
+    best = std::min(best, o.best_cost);
+  }
+  EXPECT_EQ(r.best.cost, best);
+  EXPECT_EQ(r.islands[static_cast<std::size_t>(r.best_island)].best_cost, best);
+  EXPECT_EQ(r.islands[0].evaluations, 6 * 3);  // DE: population 6 for the initial population and 2 generations
+  EXPECT_EQ(r.islands[1].evaluations, 5 * 3);
+  // Islands 0 and 2 run the same algorithm with other seeds: other outcomes.
+  EXPECT_NE(r.islands[0].best_cost, r.islands[2].best_cost);
+
+  // One thread per island, one island at a time (a cluster's workers), in any order: the same bytes.
+  TuningSpec one_thread = f.spec;
+  one_thread.threads = 1;
+  std::vector<IslandRun> runs(3);
+  for (int i = 2; i >= 0; --i) runs[static_cast<std::size_t>(i)] = tuneIsland(one_thread, i);
+  const TuningResult merged = mergeIslands(f.spec, runs);
+  const std::string json = io::tuningBestJson(f, r);
+  EXPECT_EQ(io::tuningBestJson(f, merged), json);
+  EXPECT_EQ(historyWithoutWallTime(merged), historyWithoutWallTime(r));
+  // best.json names every island's algorithm and, at the top, the best island's.
+  const auto j = nlohmann::json::parse(json);
+  ASSERT_EQ(j["islands"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(j["islands"][i]["algorithm"], algorithmName(expect[i])) << i;
+  EXPECT_EQ(j["algorithm"], algorithmName(expect[static_cast<std::size_t>(r.best_island)]));
+  // An outcome of another algorithm than the island's is not merged.
+  IslandRun other = runs[1];
+  other.outcome.algorithm = Algorithm::Pso;
+  try {
+    mergeIslands(f.spec, {runs[0], other});
+    ADD_FAILURE() << "merged an island that ran pso";
+  } catch (const InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("islands[1]: ran pso (island 1 runs cmaes)"), std::string::npos) << e.what();
+  }
+}
+
+// Without island_algorithms best.json has no per-island algorithm (the files of earlier runs
+// are unchanged); every entry given is refused with its key and value when it cannot run.
+TEST(TuningFile, IslandAlgorithmsAreCheckedEntryByEntry) {
+  {
+    io::TuningFile f = io::loadTuningFile(writeTuningFile(
+        "ia_none", "algorithm: {name: pso, population: 6}\nbudget: {generations: 1}\nislands: 2\n", "controller.preset=PID, duration=0.1"));
+    EXPECT_TRUE(f.spec.island_algorithms.empty());
+    EXPECT_EQ(&f.spec.islandAlgorithm(1), &f.spec.algorithm);
+    const auto j = nlohmann::json::parse(io::tuningBestJson(f, tune(f.spec)));
+    ASSERT_EQ(j["islands"].size(), 2u);
+    EXPECT_FALSE(j["islands"][0].contains("algorithm"));
+    EXPECT_EQ(j["algorithm"], "pso");
+  }
+  auto error = [](const std::string& name, const std::string& extra, const std::vector<std::string>& over = {}) {
+    try {
+      io::loadTuningFile(writeTuningFile(name, "algorithm: {population: 6}\nislands: 3\n" + extra), over);
+    } catch (const InvalidParameter& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  auto says = [](const std::string& message, const std::string& part) { EXPECT_NE(message.find(part), std::string::npos) << message; };
+  says(error("ia1", "island_algorithms: [{name: pso}, {name: nsga2}]\n"), "tune.yaml: island_algorithms[1].name: nsga2: the islands keep");
+  says(error("ia2", "island_algorithms: [{name: ga}]\n"), "tune.yaml:10: island_algorithms[0].name: 'ga' is not one of pso, cmaes, de");
+  says(error("ia3", "island_algorithms: [{name: de, de: {variant: 11}}]\n"), "island_algorithms[0].de.variant: 11");
+  says(error("ia4", "island_algorithms: [{name: cmaes, population: 4}]\n"), "island_algorithms[0].population: 4");
+  says(error("ia5", "island_algorithms: [{name: de, sigma0: 1}]\n"), "island_algorithms[0].sigma0: unknown key");
+  says(error("ia6", "island_algorithms: de\n"), "island_algorithms: expected a non-empty list of algorithms");
+  says(error("ia7", "island_algorithms: []\n"), "island_algorithms: expected a non-empty list");
+  says(error("ia8", "island_algorithms: [pso]\n"), "island_algorithms[0]: expected a mapping, got 'pso'");
+  says(error("ia9", "island_algorithms: [{name: pso}, {name: de}, {name: de}, {name: pso}]\n"),
+       "island_algorithms: 4 entries for 3 islands");
+  // (With islands > 1 `islands` itself refuses nsga2 and objectives; with one island the list does.)
+  says(error("ia10", "island_algorithms: [{name: de}]\nobjectives: [cost, itae]\n", {"islands=1"}),
+       "tune.yaml: island_algorithms: the islands keep the best of single-objective runs; the file has objectives");
+  says(error("ia11", "island_algorithms: [{name: de}]\n", {"islands=1", "algorithm.name=nsga2", "algorithm.population=8"}),
+       "tune.yaml: island_algorithms: the islands keep the best of single-objective runs; algorithm.name is nsga2");
+  // --set reaches an entry by its index, and its errors name the --set.
+  says(error("ia12", "island_algorithms: [{name: pso}, {name: de}]\n", {"island_algorithms[1].name=nsga2"}),
+       "--set island_algorithms[1].name: nsga2");
+  says(error("ia13", "island_algorithms: [{name: pso}, {name: de}]\n", {"island_algorithms[0].pso.variant=9"}),
+       "--set island_algorithms[0].pso.variant: 9");
+  const io::TuningFile set =
+      io::loadTuningFile(writeTuningFile("ia14", "algorithm: {population: 6}\nislands: 2\nisland_algorithms: [{name: pso}, {name: de}]\n"),
+                         {"island_algorithms[1].name=cmaes", "island_algorithms[0].population=7"});
+  EXPECT_EQ(set.spec.island_algorithms[1].kind, Algorithm::Cmaes);
+  EXPECT_EQ(set.spec.island_algorithms[1].population, 6);
+  EXPECT_EQ(set.spec.island_algorithms[0].population, 7);
+}
+
 TEST(Tuning, Nsga2GivesAFrontOfCostAgainstEffort) {
   const io::TuningFile f = io::loadTuningFile(
       writeTuningFile("nsga2", "algorithm: {name: nsga2, population: 8}\nbudget: {generations: 3}\nobjectives: [cost, control_effort]\n"));

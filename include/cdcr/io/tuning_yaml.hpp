@@ -27,7 +27,8 @@ TuningFile loadTuningFile(const std::string& path, const std::vector<std::string
 /// inputs/tuning.yaml of `inputs` (resolvedTuningInputs) with every default of `loaded` (the
 /// file loaded with the same overrides) written out: each scenario's weight, each parameter's
 /// scale, the cost, the objectives, every algorithm's settings (those of the algorithms not
-/// chosen too: the loader reads them all), the budget, seed, threads and set.
+/// chosen too: the loader reads them all), each island_algorithms entry whole, the budget,
+/// seed, threads and set.
 void writeTuningDefaults(ResolvedInputs& inputs, const TuningFile& loaded);
 
 /// "controller.gains=[{kp: ..., ...}, ...]": a --set assignment that gives every module's
@@ -35,8 +36,9 @@ void writeTuningDefaults(ResolvedInputs& inputs, const TuningFile& loaded);
 std::string gainsOverride(const ControllerSpec& controller);
 
 /// best.json: the tuned parameters by name, the cost, every scenario's status and metrics,
-/// the algorithm, seed and budget use. Nothing that depends on timing or thread count, so
-/// that the same file and seed give the same bytes.
+/// the algorithm (with island_algorithms: the best island's), seed and budget use; with
+/// islands > 1 every island's seed, algorithm (with island_algorithms), cost and evaluations. Nothing that depends on timing or thread
+/// count, so that the same file and seed give the same bytes.
 std::string tuningBestJson(const TuningFile& file, const tuning::TuningResult& result);
 /// run.json: wall time, evaluations per second, threads, how the run stopped.
 std::string tuningRunJson(const TuningFile& file, const tuning::TuningResult& result, int threads);

@@ -60,6 +60,12 @@ struct TuningSpec {
   /// Independent runs of the optimiser ("islands"), the best kept: island 0 runs with `seed`,
   /// island i > 0 with islandSeed(seed, i); 1..1024, single-objective algorithms only.
   int islands = 1;
+  /// The islands' own algorithms: island i runs island_algorithms[i % size()] (each a
+  /// complete AlgorithmSpec; the file reads every entry with `algorithm` as its defaults).
+  /// Empty: every island runs `algorithm`. Single-objective algorithms only.
+  std::vector<AlgorithmSpec> island_algorithms;
+  /// The algorithm island `island` runs: island_algorithms[island % size()], or `algorithm`.
+  const AlgorithmSpec& islandAlgorithm(int island) const;
   /// Throws std::invalid_argument naming the field and value.
   void validate() const;
 };
@@ -68,9 +74,10 @@ struct TuningSpec {
 /// (Steele, Lea and Flood 2014); island 0 keeps `seed`.
 unsigned islandSeed(unsigned seed, int island);
 
-/// One island of a run: its seed, its best cost and the evaluations it made.
+/// One island of a run: its seed, its algorithm, its best cost and the evaluations it made.
 struct IslandOutcome {
   unsigned seed = 0;
+  Algorithm algorithm = Algorithm::Pso;
   double best_cost = 0;
   long evaluations = 0;
 };
@@ -136,8 +143,8 @@ struct IslandRun {
   OptimizeResult run;
 };
 
-/// Runs island `island` (0 <= island < spec.islands) of `spec`: the optimiser seeded
-/// islandSeed(spec.seed, island), on spec.threads threads. `on_generation` and `stop` as in
+/// Runs island `island` (0 <= island < spec.islands) of `spec`: the optimiser
+/// spec.islandAlgorithm(island) seeded islandSeed(spec.seed, island), on spec.threads threads. `on_generation` and `stop` as in
 /// OptimizeOptions. Throws InvalidParameter for a bad spec or island.
 IslandRun tuneIsland(const TuningSpec& spec, int island, const std::function<void(const GenerationRecord&, double)>& on_generation = {},
                      const std::atomic<bool>* stop = nullptr);
@@ -145,7 +152,8 @@ IslandRun tuneIsland(const TuningSpec& spec, int island, const std::function<voi
 /// The result of the islands 0, 1, ..., n-1 (n <= spec.islands; fewer after a stop): the
 /// best kept (the lowest best cost, the lowest island on a tie), the evaluations and wall
 /// times summed, the start and the best candidate evaluated. tune() is tuneIsland for every
-/// island, then this. Throws InvalidParameter when the islands are not 0..n-1 of `spec`.
+/// island, then this. Throws InvalidParameter when the islands are not 0..n-1 of `spec`
+/// (each with its seed and algorithm).
 TuningResult mergeIslands(const TuningSpec& spec, std::vector<IslandRun> islands);
 
 /// Runs the optimisation: every island one after another (tuneIsland), then mergeIslands.
