@@ -258,7 +258,7 @@ TEST(Tuning, IslandAlgorithmsRunEachIslandItsOwnAlgorithm) {
       writeTuningFile("island_algorithms",
                       "algorithm: {name: pso, population: 6, de: {F: 0.6}}\nbudget: {generations: 2}\nseed: 4\nislands: 3\n"
                       "island_algorithms: [{name: de}, {name: cmaes, population: 5, cmaes: {sigma0: 0.2}}]\n",
-                      "controller.preset=PID, duration=0.15"));
+                      "controller.preset=PID, duration=0.1"));
   ASSERT_EQ(f.spec.island_algorithms.size(), 2u);
   const AlgorithmSpec& de = f.spec.island_algorithms[0];
   EXPECT_EQ(de.kind, Algorithm::De);
