@@ -154,9 +154,10 @@ void parsePso(const Ctx& ctx, const YAML::Node& p, const std::string& at, tuning
 void parseAlgorithm(const Ctx& ctx, const YAML::Node& a, const std::string& at, tuning::AlgorithmSpec& al) {
   rejectUnknownKeys(ctx, a, at, {"name", "population", "pso", "cmaes", "de", "nsga2"});
   if (a["name"]) {
+    const std::string name = text(ctx, a["name"], at + ".name");
     try {
-      al.kind = tuning::algorithmFromName(text(ctx, a["name"], at + ".name"));
-    } catch (const InvalidParameter& e) {
+      al.kind = tuning::algorithmFromName(name);
+    } catch (const InvalidParameter& e) {  // keyed "algorithm.name": this entry's key instead
       ctx.fail(a["name"], at + ".name", e.problem());
     }
   }

@@ -347,6 +347,8 @@ TEST(TuningFile, IslandAlgorithmsAreCheckedEntryByEntry) {
   says(error("ia2", "island_algorithms: [{name: ga}]\n"), "tune.yaml:10: island_algorithms[0].name: 'ga' is not one of pso, cmaes, de");
   says(error("ia3", "island_algorithms: [{name: de, de: {variant: 11}}]\n"), "island_algorithms[0].de.variant: 11");
   says(error("ia4", "island_algorithms: [{name: cmaes, population: 4}]\n"), "island_algorithms[0].population: 4");
+  says(error("ia2b", "island_algorithms: [{name: [de]}]\n"), "tune.yaml:10: island_algorithms[0].name: expected text, got a list");
+  says(error("ia2c", "", {"algorithm.name=[de]"}), "--set algorithm.name: expected text, got a list");
   says(error("ia5", "island_algorithms: [{name: de, sigma0: 1}]\n"), "island_algorithms[0].sigma0: unknown key");
   says(error("ia6", "island_algorithms: de\n"), "island_algorithms: expected a non-empty list of algorithms");
   says(error("ia7", "island_algorithms: []\n"), "island_algorithms: expected a non-empty list");
