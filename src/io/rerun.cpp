@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "cdcr/errors.hpp"
 #include "cdcr/io/files.hpp"
 #include "cdcr/io/input_file.hpp"
+#include "cdcr/io/number.hpp"
 #include "cdcr/io/output_dir.hpp"
 #include "cdcr/io/provenance.hpp"
 
@@ -63,6 +65,15 @@ struct Difference {
   std::string old_value, new_value;
 };
 
+// Two cells that are the same double in different spellings ("0.089999999999999997" of a
+// folder written with 17 digits and "0.09" in the shortest form) are equal: the values
+// compared, bit for bit, not their text. -0 and 0 differ.
+bool sameNumber(const std::string& a, const std::string& b) {
+  double x = 0, y = 0;
+  if (parseNumber(a, x) != NumberStatus::Ok || parseNumber(b, y) != NumberStatus::Ok) return false;
+  return std::memcmp(&x, &y, sizeof x) == 0;
+}
+
 bool compareCsv(const std::string& a, const std::string& b, Difference& d) {
   const std::vector<std::string> la = splitLines(a), lb = splitLines(b);
   if (la.empty() || lb.empty()) {
@@ -83,7 +94,7 @@ bool compareCsv(const std::string& a, const std::string& b, Difference& d) {
     for (std::size_t i = 0; i < std::max(ra.size(), rb.size()); ++i) {
       const std::string va = i < ra.size() && c < ra[i].size() ? ra[i][c] : "(missing)";
       const std::string vb = i < rb.size() && c < rb[i].size() ? rb[i][c] : "(missing)";
-      if (va != vb) {
+      if (va != vb && !sameNumber(va, vb)) {
         d = {ha[c], static_cast<long>(i + 1), va, vb};
         return false;
       }

@@ -172,6 +172,22 @@ TEST(ProvenanceCompare, FirstDifferingColumnAndSampleTimingSkipped) {
   EXPECT_EQ(d.old_value, "missing");
   EXPECT_EQ(d.new_value, "present");
   EXPECT_EQ(d.differing, (std::vector<std::string>{"extra.csv"}));
+  // The same doubles spelt differently (17 digits, as cdcr wrote CSV cells before, against
+  // the shortest form) are equal; -0 and 0, or a number and a word, are not.
+  writeRun(a, {{"t.csv", "t,x\n0,0.089999999999999997\n0.001,1.0000000000000001e-05\n"}});
+  writeRun(b, {{"t.csv", "t,x\n0,0.09\n0.001,1e-05\n"}});
+  d = io::compareRunFolders(a, b);
+  EXPECT_TRUE(d.equal) << d.column << " " << d.old_value << " " << d.new_value;
+  writeRun(b, {{"t.csv", "t,x\n0,0.09\n0.001,1.00000000000000003e-05\n"}});
+  EXPECT_TRUE(io::compareRunFolders(a, b).equal);  // more digits, the same double
+  writeRun(b, {{"t.csv", "t,x\n-0,0.09\n0.001,1e-05\n"}});
+  d = io::compareRunFolders(a, b);
+  EXPECT_FALSE(d.equal);
+  EXPECT_EQ(d.column, "t");
+  writeRun(b, {{"t.csv", "t,x\n0,0.09\n0.001,1.0000000000000003e-05\n"}});
+  d = io::compareRunFolders(a, b);
+  EXPECT_FALSE(d.equal);
+  EXPECT_EQ(d.new_value, "1.0000000000000003e-05");
 }
 
 TEST(ProvenanceCompare, RerunPlanNeedsProvenance) {
