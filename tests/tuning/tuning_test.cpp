@@ -390,6 +390,33 @@ TEST(Tuning, Nsga2GivesAFrontOfCostAgainstEffort) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "cost,control_effort,kp,ki,kd");
 }
 
+// The example of algorithms per island is the paper's OPID tuning with four islands: every
+// key but the islands' is tune_opid.yaml's, and each entry takes `algorithm`'s population.
+TEST(TuningFile, TheIslandAlgorithmsExampleIsThePapersOpidTuningOnFourIslands) {
+  const std::string dir = std::string(CDCR_SOURCE_DIR) + "/examples/paper/";
+  const io::TuningFile f = io::loadTuningFile(dir + "tune_opid_islands.yaml");
+  const io::TuningFile one = io::loadTuningFile(dir + "tune_opid.yaml");
+  ASSERT_EQ(f.spec.islands, 4);
+  ASSERT_EQ(f.spec.island_algorithms.size(), 4u);
+  const Algorithm kinds[] = {Algorithm::Pso, Algorithm::Pso, Algorithm::Cmaes, Algorithm::De};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(f.spec.islandAlgorithm(i).kind, kinds[i]) << i;
+    EXPECT_EQ(f.spec.islandAlgorithm(i).population, 30) << i;
+  }
+  EXPECT_EQ(f.spec.islandAlgorithm(0).pso.neighbourhood, one.spec.algorithm.pso.neighbourhood);
+  EXPECT_EQ(f.spec.islandAlgorithm(1).pso.neighbourhood, 1u);  // gbest
+  EXPECT_EQ(f.spec.islandAlgorithm(5).kind, Algorithm::Pso);   // i mod 4
+  EXPECT_EQ(f.spec.scenarios.size(), one.spec.scenarios.size());
+  ASSERT_EQ(f.spec.parameters.size(), one.spec.parameters.size());
+  for (std::size_t k = 0; k < f.spec.parameters.size(); ++k) {
+    EXPECT_EQ(f.spec.parameters[k].name, one.spec.parameters[k].name);
+    EXPECT_EQ(f.spec.parameters[k].lower, one.spec.parameters[k].lower);
+    EXPECT_EQ(f.spec.parameters[k].upper, one.spec.parameters[k].upper);
+  }
+  EXPECT_EQ(f.spec.budget.generations, one.spec.budget.generations);
+  EXPECT_EQ(f.spec.seed, one.spec.seed);
+}
+
 TEST(TuningFile, ErrorsNameTheKey) {
   auto error = [](const std::string& name, const std::string& extra, const std::vector<std::string>& over = {}) {
     try {
