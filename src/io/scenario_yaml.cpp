@@ -200,7 +200,7 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
   try {
     parsed = YAML::Load(value);
   } catch (const YAML::Exception& e) {
-    throw InvalidParameter(fmt::format("--set {}: value '{}' is not valid YAML: {}", path, value, e.msg));
+    throw InvalidParameter(printable(fmt::format("--set {}: value '{}' is not valid YAML: {}", path, value, e.msg)));
   }
   YAML::Node cur;
   cur.reset(root);

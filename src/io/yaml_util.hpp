@@ -188,7 +188,7 @@ auto locatedYamlErrors(const std::string& source, F&& parse) {
   try {
     return parse();
   } catch (const YAML::Exception& e) {
-    throw InvalidParameter(fmt::format("{}:{}: {}", source, e.mark.line + 1, e.msg));
+    throw InvalidParameter(printable(fmt::format("{}:{}: {}", source, e.mark.line + 1, e.msg)));
   }
 }
 

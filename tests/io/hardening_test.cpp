@@ -228,6 +228,18 @@ TEST(Messages, AnEmptyValueReadInsideARelocatingTryIsLocatedOnce) {
   EXPECT_EQ(set.find("--set controller.preset"), set.rfind("--set controller.preset")) << set;
 }
 
+// yaml-cpp's own message quotes one byte of a bad escape: the first byte of a two-byte
+// character is not text on its own. Every message that carries yaml-cpp's text is made
+// printable (found by fuzzing: --set t={"\<0xCE 0x8D>).
+TEST(Messages, YamlParserMessagesAreTextWhateverTheBytes) {
+  for (const std::string& value :
+       {std::string("{\"\\\xCE\x8D"), std::string("\"\\\xE2\x82\xAC"), std::string("[\"\\\xF0\x9F\x98\x80\"]")}) {
+    const std::string msg = rejection([&] { io::loadScenario(kPaper + "fig15a_module1.yaml", {"t=" + value}); });
+    EXPECT_EQ(io::invalidUtf8(msg), std::string::npos) << msg;
+    EXPECT_NE(msg.find("--set t: value"), std::string::npos) << msg;
+  }
+}
+
 TEST(SetPaths, EveryKeyOfThePathIsAName) {
   const std::string f = kPaper + "fig7a_step_cable11.yaml";
   for (const char* set : {"duration.=1", ".duration=1", "a..b=1", "output.dt.=1", "inputs[0].=3", "dura tion=1", "duration\x01=1", "=1",
