@@ -2,7 +2,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstring>
+#include <bit>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -71,7 +72,7 @@ struct Difference {
 bool sameNumber(const std::string& a, const std::string& b) {
   double x = 0, y = 0;
   if (parseNumber(a, x) != NumberStatus::Ok || parseNumber(b, y) != NumberStatus::Ok) return false;
-  return std::memcmp(&x, &y, sizeof x) == 0;
+  return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
 }
 
 bool compareCsv(const std::string& a, const std::string& b, Difference& d) {
