@@ -7,7 +7,6 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 
 import dask  # noqa: F401  (python3-dask: missing is a failure, not a skip)
@@ -15,7 +14,7 @@ import distributed
 import pytest
 
 import cdcr.campaign
-from conftest import run_cli
+from conftest import run_cli, run_killing_a_worker
 
 
 def write_campaign(tmp_path, body, name="c.yaml", duration=0.02):
@@ -116,30 +115,11 @@ def test_a_worker_killed_mid_campaign_changes_nothing(cli, tmp_path):
     cluster = cdcr._tasks.local_cluster(2)
     client = Client(cluster)
     try:
-        pids = client.run(os.getpid)  # worker address -> pid of its process
-        assert len(pids) == 2
-        address, victim = sorted(pids.items())[0]
-        killed = {}
-
-        def kill_when_started():
-            # As soon as the victim has a chunk: that chunk is lost with it.
-            csv = os.path.join(remote, "runs.csv")
-            deadline = time.monotonic() + 60
-            while time.monotonic() < deadline:
-                running = client.processing([address]).get(address, ())
-                if running:
-                    os.kill(victim, signal.SIGKILL)
-                    killed["rows"] = len(rows_of(csv)) - 2 if os.path.exists(csv) else 0
-                    killed["running"] = running
-                    return
-                time.sleep(0.002)
-
-        t = threading.Thread(target=kill_when_started)
-        t.start()
-        r = cdcr.campaign.run(file, remote, client=client, chunk=1)
-        t.join()
-        assert killed["rows"] < 24 and killed["running"], killed  # mid-campaign, a chunk on the victim
-        assert victim not in client.run(os.getpid).values()  # that process is gone (its nanny started another)
+        csv = os.path.join(remote, "runs.csv")
+        # A chunk lost with the worker, mid-campaign: fewer rows than points when it was killed.
+        r, rows = run_killing_a_worker(client, lambda: cdcr.campaign.run(file, remote, client=client, chunk=1),
+                                       lambda: len(rows_of(csv)) - 2 if os.path.exists(csv) else 0)
+        assert rows < 24, rows
     finally:
         client.close()
         cluster.close()

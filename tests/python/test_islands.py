@@ -7,7 +7,6 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 
 import dask  # noqa: F401  (python3-dask: missing is a failure, not a skip)
@@ -15,7 +14,7 @@ import distributed  # noqa: F401
 
 import cdcr
 import cdcr.islands
-from conftest import run_cli
+from conftest import run_cli, run_killing_a_worker
 
 # PID (the cheapest loop to simulate), population 6, 2 generations, 0.2 s tasks.
 SCENARIO = """robot: dcm-cdcr
@@ -148,28 +147,7 @@ def test_a_worker_killed_mid_run_changes_nothing(cli, tmp_path):
     cluster = cdcr._tasks.local_cluster(2)
     client = Client(cluster)
     try:
-        pids = client.run(os.getpid)  # worker address -> pid of its process
-        assert len(pids) == 2
-        address, victim = sorted(pids.items())[0]
-        killed = {}
-
-        def kill_when_started():
-            # As soon as the victim runs an island: that island is lost with it.
-            deadline = time.monotonic() + 60
-            while time.monotonic() < deadline:
-                running = client.processing([address]).get(address, ())
-                if running:
-                    os.kill(victim, signal.SIGKILL)
-                    killed["running"] = running
-                    return
-                time.sleep(0.002)
-
-        t = threading.Thread(target=kill_when_started)
-        t.start()
-        cdcr.tune_islands(file, remote, client=client)
-        t.join()
-        assert killed["running"], killed
-        assert victim not in client.run(os.getpid).values()  # that process is gone (its nanny started another)
+        run_killing_a_worker(client, lambda: cdcr.tune_islands(file, remote, client=client))  # an island lost with it
     finally:
         client.close()
         cluster.close()
